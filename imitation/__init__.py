@@ -1,0 +1,1 @@
+"""k2p.imitation: the cloning network, its training and the cloned policy (imports motion, torch)."""

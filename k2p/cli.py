@@ -1,0 +1,59 @@
+"""The ``k2p`` command line: parses arguments and hands over to one command module.
+
+Each command lives in ``k2p/commands/<name>.py`` with ``add_arguments(parser)`` and
+``run(args) -> int``; this file only lists them. Errors that k2p raises on purpose
+(``K2PError``: bad input files, bad options) are printed as one line, never as a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+# name: (module under k2p.commands, one-line help). Commands are imported only when run.
+COMMANDS: dict[str, tuple[str, str]] = {
+    "info": ("info", "describe a keyframe file, dataset, checkpoint or rollout"),
+    "convert": ("convert", "convert a keyframe file between team formats"),
+    "eval": ("eval", "run the 100-kick evaluation protocol on a kick source"),
+    "bench": ("bench", "control steps per second of the kick world vs bare MuJoCo"),
+    "dataset": ("dataset", "build a training dataset from a keyframe file"),
+    "clone": ("clone", "clone a kick into the 75-50-23 network"),
+    "export": ("export", "export a clone as ONNX or as a keyframe file"),
+    "view": ("view", "web viewer: kicks side by side"),
+}
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="k2p", description="keyframe-to-policy for the RoboCup 3D simulated Nao")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name, (module, help_text) in COMMANDS.items():
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        if only is None or name == only:
+            _module(module).add_arguments(p)
+    return parser
+
+
+def _module(name: str):
+    return importlib.import_module(f"k2p.commands.{name}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    from k2p.motion.errors import K2PError
+
+    argv = sys.argv[1:] if argv is None else argv
+    chosen = next((a for a in argv if a in COMMANDS), None)
+    parser = build_parser(only=chosen if chosen else "__none__")
+    args = parser.parse_args(argv)
+    try:
+        return int(_module(COMMANDS[args.command][0]).run(args) or 0)
+    except K2PError as exc:
+        print(f"k2p {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"k2p {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""One module per ``k2p`` command (see ``k2p.cli.COMMANDS``)."""

@@ -1,0 +1,125 @@
+"""Canonical joints of the simulated Nao: ids, order, ranges and speed limits per body type.
+
+Ids are the server's perceptor names in one fixed order (DESIGN.md): hj1 hj2, laj1-4, raj1-4,
+llj1-6, rlj1-6, and llj7 rlj7 on type 4. Ranges are the server's, in degrees in the table and
+radians everywhere else (nao-model-facts.md §1.2, §2.1).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ConfigError
+
+ROBOT_TYPES: tuple[int, ...] = (0, 1, 2, 3, 4)
+
+CYCLE_S: float = 0.02
+"""The server's control cycle [s]."""
+
+MAX_SPEED_RAD_S: float = math.radians(351.77)
+"""The server's joint speed limit, 6.1395 rad/s (7.035 deg per cycle)."""
+
+MAX_TORQUE_NM: float = 10.0
+"""ODE hinge motor force cap (dParamFMax) [N·m]."""
+
+# id: (min_deg, max_deg), raw SimSpark convention.
+_RANGES_DEG: dict[str, tuple[float, float]] = {
+    "hj1": (-120.0, 120.0),
+    "hj2": (-45.0, 45.0),
+    "laj1": (-120.0, 120.0),
+    "laj2": (-1.0, 95.0),
+    "laj3": (-120.0, 120.0),
+    "laj4": (-90.0, 1.0),
+    "raj1": (-120.0, 120.0),
+    "raj2": (-95.0, 1.0),
+    "raj3": (-120.0, 120.0),
+    "raj4": (-1.0, 90.0),
+    "llj1": (-90.0, 1.0),
+    "llj2": (-25.0, 45.0),
+    "llj3": (-25.0, 100.0),
+    "llj4": (-130.0, 1.0),
+    "llj5": (-45.0, 75.0),
+    "llj6": (-45.0, 25.0),
+    "rlj1": (-90.0, 1.0),
+    "rlj2": (-45.0, 25.0),
+    "rlj3": (-25.0, 100.0),
+    "rlj4": (-130.0, 1.0),
+    "rlj5": (-45.0, 75.0),
+    "rlj6": (-25.0, 45.0),
+    "llj7": (-1.0, 70.0),
+    "rlj7": (-1.0, 70.0),
+}
+
+JOINTS_22: tuple[str, ...] = tuple(j for j in _RANGES_DEG if not j.endswith("7"))
+JOINTS_24: tuple[str, ...] = JOINTS_22 + ("llj7", "rlj7")
+ALL_JOINTS: tuple[str, ...] = JOINTS_24
+
+# Type 2's ankle exceptions [rad/s] (nao-model-facts.md §2.1).
+_TYPE2_SPEED_RAD_S = {"llj5": 8.80667, "rlj5": 8.80667, "llj6": 3.47234, "rlj6": 3.47234}
+
+
+@dataclass(frozen=True)
+class JointInfo:
+    """One hinge of one body type."""
+
+    name: str
+    min_rad: float
+    max_rad: float
+    max_speed_rad_s: float
+
+    def clip(self, q_rad: float) -> float:
+        return min(max(q_rad, self.min_rad), self.max_rad)
+
+
+def check_robot_type(robot_type: int) -> int:
+    if robot_type not in ROBOT_TYPES:
+        raise ConfigError(f"robot type {robot_type!r} does not exist; valid: 0, 1, 2, 3, 4")
+    return int(robot_type)
+
+
+def joint_names(robot_type: int) -> tuple[str, ...]:
+    """Joint ids of a body type in canonical order (22, or 24 with toes on type 4)."""
+    return JOINTS_24 if check_robot_type(robot_type) == 4 else JOINTS_22
+
+
+def joint_info(robot_type: int, name: str) -> JointInfo:
+    names = joint_names(robot_type)
+    if name not in names:
+        raise ConfigError(f"joint {name!r} is not on a type-{robot_type} Nao; valid: {' '.join(names)}")
+    lo, hi = _RANGES_DEG[name]
+    speed = _TYPE2_SPEED_RAD_S.get(name, MAX_SPEED_RAD_S) if robot_type == 2 else MAX_SPEED_RAD_S
+    return JointInfo(name, math.radians(lo), math.radians(hi), speed)
+
+
+def joint_table(robot_type: int) -> tuple[JointInfo, ...]:
+    return tuple(joint_info(robot_type, n) for n in joint_names(robot_type))
+
+
+def limits_rad(robot_type: int) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) joint limits [rad], canonical order."""
+    table = joint_table(robot_type)
+    return np.array([j.min_rad for j in table]), np.array([j.max_rad for j in table])
+
+
+def max_speed_rad_s(robot_type: int) -> np.ndarray:
+    """Per-joint speed limit [rad/s], canonical order."""
+    return np.array([j.max_speed_rad_s for j in joint_table(robot_type)])
+
+
+def mirror_name(name: str) -> str:
+    """The joint on the other side (hj* map to themselves)."""
+    if name[0] == "l":
+        return "r" + name[1:]
+    if name[0] == "r":
+        return "l" + name[1:]
+    return name
+
+
+MIRROR_NEGATED: frozenset[str] = frozenset(
+    ["laj2", "laj3", "laj4", "raj2", "raj3", "raj4", "llj2", "llj6", "rlj2", "rlj6", "hj1"]
+)
+"""Joints whose raw angle changes sign under a physical left/right mirror (nao-model-facts §6.2;
+hj1, the neck yaw, too, since a full mirror turns the head the other way)."""
