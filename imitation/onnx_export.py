@@ -1,0 +1,105 @@
+"""ONNX export of a clone: one self-contained file, normalisation in the graph, dynamic batch.
+
+The graph maps ``input`` (B, n_inputs) in raw units (time [s], or phase, then q [rad] and qd
+[rad/s] for the state variant) to ``output`` (B, J + 1): joint angles [rad] and the ended flag,
+exactly as ``CloneNet.forward``. The clone's config is stored as JSON in the model's metadata
+(``k2p_clone_config``) so a runtime knows the robot type, joint order and duration.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import logging
+import warnings
+from pathlib import Path
+
+import torch
+
+from k2p.motion.errors import FormatError
+from k2p.motion.fileio import atomic_path
+
+from .network import CloneConfig, CloneNet
+
+INPUT_NAME = "input"
+OUTPUT_NAME = "output"
+CONFIG_KEY = "k2p_clone_config"
+META_KEY = "k2p_clone_meta"
+
+
+@contextlib.contextmanager
+def _quiet_exporter():
+    """The exporter logs warnings about optional packages (torchvision) and deprecations."""
+    logger = logging.getLogger("torch.onnx")
+    level = logger.level
+    logger.setLevel(logging.ERROR)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            yield
+    finally:
+        logger.setLevel(level)
+
+
+def export_onnx(net: CloneNet, path: str | Path, meta: dict | None = None, opset: int = 18) -> None:
+    """Write ``net`` to ``path`` as one ONNX file (weights inside, batch axis dynamic)."""
+    import onnx
+
+    net = net.eval()
+    example = torch.zeros(2, net.config.n_inputs)
+    with atomic_path(path) as tmp, _quiet_exporter():
+        program = torch.onnx.export(
+            net,
+            (example,),
+            dynamo=True,
+            input_names=[INPUT_NAME],
+            output_names=[OUTPUT_NAME],
+            dynamic_shapes={"x": {0: torch.export.Dim("batch")}},
+            opset_version=opset,
+            external_data=False,
+            verbose=False,
+        )
+        model = program.model_proto
+        model.doc_string = (
+            f"k2p clone, robot type {net.config.robot_type}: {INPUT_NAME} (batch, {net.config.n_inputs}) "
+            f"[{_input_doc(net.config)}] -> {OUTPUT_NAME} (batch, {net.config.n_outputs}) "
+            f"[joint angles rad in order {' '.join(net.config.joint_names)}, then the ended flag]"
+        )
+        _set_meta(model, CONFIG_KEY, net.config.to_json())
+        _set_meta(model, META_KEY, json.dumps(meta or {}, sort_keys=True))
+        onnx.checker.check_model(model)
+        onnx.save_model(model, str(tmp), save_as_external_data=False)
+
+
+def _input_doc(config: CloneConfig) -> str:
+    if config.input == "phase":
+        return "phase in [0, 1]"
+    if config.input == "time":
+        return f"time s in [0, {config.duration_s:.3f}]"
+    return "time s, q rad (J), qd rad/s (J)"
+
+
+def _set_meta(model, key: str, value: str) -> None:
+    for prop in model.metadata_props:
+        if prop.key == key:
+            prop.value = value
+            return
+    entry = model.metadata_props.add()
+    entry.key, entry.value = key, value
+
+
+def onnx_config(path: str | Path) -> CloneConfig:
+    """The clone config stored in an exported ONNX file."""
+    import onnx
+
+    try:
+        model = onnx.load_model(str(path), load_external_data=False)
+    except Exception as exc:
+        raise FormatError(path, None, f"not a readable ONNX file ({type(exc).__name__})", "an ONNX file from `k2p export`") from None
+    props = {p.key: p.value for p in model.metadata_props}
+    if CONFIG_KEY not in props:
+        raise FormatError(path, None, f"no {CONFIG_KEY} metadata", "an ONNX file from `k2p export`")
+    try:
+        return CloneConfig.from_json(props[CONFIG_KEY])
+    except Exception as exc:
+        raise FormatError(path, None, f"bad {CONFIG_KEY} metadata ({exc})") from None

@@ -1,0 +1,290 @@
+"""Training a clone: full-batch Adam on MSE, cosine learning-rate decay, stop at a target error.
+
+Seeded and repeatable on CPU: the weights are drawn from a generator seeded with ``seed``
+(the global torch RNG is left alone), the batch is the whole dataset (or fixed-order slices of
+it), and the thread count is fixed, so two runs with one seed give identical weights.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from k2p.motion.errors import ConfigError
+from k2p.motion.joints import max_speed_rad_s
+
+from .data import CloneSamples, augment_state
+from .network import CloneConfig, CloneNet, split_output
+
+SCHEDULES: tuple[str, ...] = ("cosine", "constant")
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """How to train. The run stops at ``epochs`` or as soon as the mean absolute joint error is
+    at most ``target_mae_rad`` and every sample's flag is on the right side of 0.5."""
+
+    epochs: int = 20000
+    lr: float = 3e-3
+    lr_final: float = 3e-5
+    """Learning rate reached at the last epoch (cosine schedule)."""
+    schedule: str = "cosine"
+    target_mae_rad: float = 0.005
+    """Stop when reached; 0 trains all epochs."""
+    end_weight: float = 0.1
+    """Weight of the flag's MSE beside the joints' MSE [rad^2]."""
+    speed_weight: float = 100.0
+    """Weight of the penalty on steps faster than the speed limit (time and phase nets)."""
+    speed_tolerance: float = 0.02
+    """The run stops only once no step between samples exceeds the limit by more than this
+    fraction (time and phase nets)."""
+    batch_size: int = 0
+    """0: full batch."""
+    seed: int = 0
+    threads: int = 1
+    """torch CPU threads; 1 is fastest for a net this small (docs/cloning.md)."""
+    check_every: int = 25
+    """Epochs between error checks (and progress updates)."""
+    time_limit_s: float = 0.0
+    """Stop after this wall time (0: no limit)."""
+
+    def __post_init__(self) -> None:
+        if self.epochs < 1:
+            raise ConfigError(f"epochs must be at least 1, got {self.epochs}")
+        if not (self.lr > 0 and 0 < self.lr_final <= self.lr):
+            raise ConfigError(f"need 0 < lr_final <= lr, got lr {self.lr}, lr_final {self.lr_final}")
+        if self.schedule not in SCHEDULES:
+            raise ConfigError(f"schedule {self.schedule!r} is not known; valid: {', '.join(SCHEDULES)}")
+        if self.target_mae_rad < 0 or self.end_weight < 0 or self.speed_weight < 0 or self.batch_size < 0 or self.time_limit_s < 0:
+            raise ConfigError("target_mae_rad, end_weight, speed_weight, batch_size and time_limit_s must be >= 0")
+        if self.threads < 1 or self.check_every < 1:
+            raise ConfigError("threads and check_every must be at least 1")
+
+
+@dataclass(frozen=True)
+class TrainResult:
+    """A trained net and how it got there. Errors are over all samples and joints [rad]."""
+
+    net: CloneNet
+    epochs: int
+    mae_rad: float
+    max_error_rad: float
+    flag_accuracy: float
+    """Fraction of samples whose flag is on the right side of 0.5."""
+    speed_ratio: float
+    """Fastest step between consecutive samples as a fraction of the speed limit (nan for the
+    state net, whose steps depend on the measured state)."""
+    reached_target: bool
+    wall_s: float
+    history: tuple[tuple[int, float, float], ...]
+    """(epoch, loss, mae_rad) at every check."""
+    seed: int
+
+
+def build_net(samples: CloneSamples, robot_type: int, hidden=(75, 50), negative_slope: float = 0.01,
+              cycle_s: float = 0.02, source: str = "", seed: int = 0) -> CloneNet:
+    """A fresh net sized and normalised for ``samples``; initial weights drawn with ``seed``."""
+    config = CloneConfig(
+        robot_type=robot_type,
+        duration_s=samples.duration_s,
+        input=samples.input,
+        hidden=tuple(hidden),
+        negative_slope=negative_slope,
+        cycle_s=cycle_s,
+        source=source,
+    )
+    if samples.q_rad.shape[1] != config.n_joints:
+        raise ConfigError(
+            f"samples have {samples.q_rad.shape[1]} joints; a type-{robot_type} Nao has {config.n_joints}"
+        )
+    with torch.random.fork_rng(devices=[]):
+        torch.manual_seed(seed)
+        net = CloneNet(config)
+    q = torch.as_tensor(np.array(samples.q_rad), dtype=torch.float32)
+    # One scale for all joints (the spread of the whole trajectory), so that the loss stays an
+    # error in radians and still-standing joints are not blown up.
+    scale = q.std(dim=0).max().clamp_min(1e-2).expand(q.shape[1])
+    state_mean = state_std = None
+    if samples.input == "state":
+        state_mean = torch.as_tensor(samples.state_mean, dtype=torch.float32)
+        # One spread per group (angles, velocities), like the outputs: a joint that barely moves
+        # in the data must not turn a small measured deviation into a huge input.
+        std = torch.as_tensor(samples.state_std, dtype=torch.float32)
+        j = std.shape[0] // 2
+        state_std = torch.cat([std[:j].max().expand(j), std[j:].max().expand(j)])
+    net.set_normalisation(state_mean, state_std, q.mean(dim=0), scale)
+    return net
+
+
+def _speed_excess(q_pred: torch.Tensor, max_step_rad: torch.Tensor) -> torch.Tensor:
+    """Mean squared excess of the step between consecutive samples over the speed limit [rad^2]."""
+    excess = torch.relu(torch.abs(q_pred[1:] - q_pred[:-1]) - max_step_rad)
+    return torch.mean(excess**2)
+
+
+def _lr_at(config: TrainConfig, epoch: int) -> float:
+    if config.schedule == "constant":
+        return config.lr
+    frac = epoch / max(1, config.epochs - 1)
+    return config.lr_final + 0.5 * (config.lr - config.lr_final) * (1 + math.cos(math.pi * frac))
+
+
+def evaluate(net: CloneNet, samples: CloneSamples) -> tuple[float, float, float]:
+    """(mean abs joint error, max abs joint error [rad], flag accuracy) over ``samples``."""
+    y = _predict(net, samples)
+    err = np.abs(y[:, :-1] - samples.q_rad)
+    flag_ok = (y[:, -1] > 0.5) == (samples.end_flag > 0.5)
+    return float(err.mean()), float(err.max()), float(flag_ok.mean())
+
+
+def sample_speed_ratio(net: CloneNet, samples: CloneSamples) -> float:
+    """Fastest step of the net between consecutive samples / the speed limit (nan: state net)."""
+    if samples.input == "state":
+        return float("nan")
+    y = _predict(net, samples)[:, :-1]
+    dt = np.diff(samples.time_s)
+    speed = np.abs(np.diff(y, axis=0)) / dt[:, None]
+    return float((speed / max_speed_rad_s(net.config.robot_type)).max())
+
+
+def _predict(net: CloneNet, samples: CloneSamples) -> np.ndarray:
+    with torch.no_grad():
+        return net(torch.as_tensor(np.array(samples.x), dtype=torch.float32)).double().numpy()
+
+
+def train(
+    net: CloneNet,
+    samples: CloneSamples,
+    config: TrainConfig | None = None,
+    progress: Callable[[int, float, float], None] | None = None,
+    eval_samples: CloneSamples | None = None,
+) -> TrainResult:
+    """Train ``net`` in place on ``samples``; ``progress(epoch, loss, mae_rad)`` at every check.
+    Errors are measured on ``eval_samples`` (default: ``samples``)."""
+    config = config or TrainConfig()
+    threads = torch.get_num_threads()
+    torch.set_num_threads(config.threads)
+    try:
+        return _train(net, samples, eval_samples or samples, config, progress)
+    finally:
+        torch.set_num_threads(threads)
+
+
+def _train(net, samples, eval_samples, config, progress) -> TrainResult:
+    j = net.config.n_joints
+    x = torch.as_tensor(np.array(samples.x), dtype=torch.float32)
+    q = torch.as_tensor(np.array(samples.q_rad), dtype=torch.float32)
+    end = torch.as_tensor(np.array(samples.end_flag), dtype=torch.float32)
+    n = len(x)
+    batch = n if config.batch_size in (0,) or config.batch_size >= n else config.batch_size
+    opt = torch.optim.Adam(net.parameters(), lr=config.lr)
+    speed_limit = None
+    if samples.input != "state" and config.speed_weight > 0:
+        # Per-step limit between consecutive samples (time order): max speed × their spacing.
+        dt = torch.as_tensor(np.diff(samples.time_s), dtype=torch.float32)
+        speed_limit = dt[:, None] * torch.as_tensor(max_speed_rad_s(net.config.robot_type), dtype=torch.float32)
+        if batch < n:
+            speed_limit = None  # the penalty needs consecutive samples in one batch
+    history: list[tuple[int, float, float]] = []
+    start = time.perf_counter()
+    mae = float("inf")
+    epoch = 0
+    reached = False
+    for epoch in range(1, config.epochs + 1):
+        for group in opt.param_groups:
+            group["lr"] = _lr_at(config, epoch - 1)
+        for lo in range(0, n, batch):
+            q_pred, end_pred = split_output(net(x[lo : lo + batch]), j)
+            loss = torch.mean((q_pred - q[lo : lo + batch]) ** 2) + config.end_weight * torch.mean(
+                (end_pred - end[lo : lo + batch]) ** 2
+            )
+            if speed_limit is not None:
+                loss = loss + config.speed_weight * _speed_excess(q_pred, speed_limit)
+            opt.zero_grad(set_to_none=True)
+            loss.backward()
+            opt.step()
+        if epoch % config.check_every == 0 or epoch == config.epochs:
+            mae, _, flag_acc = evaluate(net, eval_samples)
+            loss_value = float(loss.detach())
+            history.append((epoch, loss_value, mae))
+            if progress is not None:
+                progress(epoch, loss_value, mae)
+            if config.target_mae_rad > 0 and mae <= config.target_mae_rad and flag_acc == 1.0:
+                ratio = sample_speed_ratio(net, eval_samples)
+                if not ratio > 1 + config.speed_tolerance:  # nan (state net) passes
+                    reached = True
+                    break
+            if config.time_limit_s and time.perf_counter() - start > config.time_limit_s:
+                break
+    wall = time.perf_counter() - start
+    mae, max_err, flag_acc = evaluate(net, eval_samples)
+    ratio = sample_speed_ratio(net, eval_samples)
+    return TrainResult(net, epoch, mae, max_err, flag_acc, ratio, reached, wall, tuple(history), config.seed)
+
+
+def fit(
+    samples: CloneSamples,
+    robot_type: int,
+    config: TrainConfig | None = None,
+    source: str = "",
+    progress: Callable[[int, float, float], None] | None = None,
+) -> TrainResult:
+    """Build the published net for ``samples`` (initialised with ``config.seed``) and train it;
+    the state net trains on noisy copies of its samples too (``augment_state``), its error is
+    measured on the clean ones."""
+    config = config or TrainConfig()
+    net = build_net(samples, robot_type, source=source, seed=config.seed)
+    return train(net, augment_state(samples, seed=config.seed), config, progress, eval_samples=samples)
+
+
+def clone_dataset(
+    dataset,
+    output: str | Path,
+    input: str = "time",
+    config: TrainConfig | None = None,
+    dataset_path: str = "",
+    progress: Callable[[int, float, float], None] | None = None,
+) -> dict:
+    """Train a clone of ``dataset`` (a ``k2p.motion.dataset.Dataset``), write its checkpoint to
+    ``output`` and return the figures (JSON-able) that are also stored in the checkpoint."""
+    from .checkpoint import config_summary, save_checkpoint
+    from .data import samples_from_dataset
+    from .sampling import speed_ratio
+
+    config = config or TrainConfig()
+    samples = samples_from_dataset(dataset, input)
+    result = fit(samples, int(dataset.robot_type), config, source=dataset_path or str(dataset.source), progress=progress)
+    net = result.net.eval()
+    figures = {
+        "checkpoint": str(output),
+        "dataset": dataset_path,
+        "dataset_source": str(dataset.source),
+        "dataset_source_sha256": str(dataset.source_sha256),
+        "robot_type": int(dataset.robot_type),
+        "input": input,
+        "architecture": config_summary(net.config),
+        "parameters": net.n_parameters(),
+        "samples": samples.n,
+        "epochs": result.epochs,
+        "mae_rad": result.mae_rad,
+        "max_error_rad": result.max_error_rad,
+        "flag_accuracy": result.flag_accuracy,
+        "target_mae_rad": config.target_mae_rad,
+        "reached_target": result.reached_target,
+        "wall_s": result.wall_s,
+        "threads": config.threads,
+        "lr": config.lr,
+        "schedule": config.schedule,
+        "seed": config.seed,
+        "speed_ratio": speed_ratio(net) if input != "state" else None,
+        "speed_ratio_on_samples": None if input == "state" else result.speed_ratio,
+        "torch": torch.__version__,
+    }
+    save_checkpoint(output, net, meta={"training": figures})
+    return figures

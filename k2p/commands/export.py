@@ -1,0 +1,75 @@
+"""``k2p export clone.pt -o kick.onnx | kick.kf.toml [--to FORMAT]``: a clone for other runtimes."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+
+# ``--to`` also takes the extension of a format (the issue says ``--to skl`` / ``--to xml``).
+_BY_EXTENSION = {"skl": "ut", "xml": "fcp", "toml": "k2p", "kf.toml": "k2p", "native": "k2p"}
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("checkpoint", type=Path, help="clone checkpoint (.pt, from `k2p clone`)")
+    parser.add_argument("-o", "--output", type=Path, required=True,
+                        help="output file: .onnx for ONNX, else a keyframe file (format from --to or the extension)")
+    parser.add_argument("--to", metavar="FORMAT", default=None,
+                        help="format to write: k2p (kf.toml), ut (skl), fcp (xml) or onnx; default: from the extension")
+    parser.add_argument("--name", default=None, help="motion name in the keyframe file (default: the output's stem)")
+    parser.add_argument("--json", action="store_true", help="print what was written as JSON")
+
+
+def run(args: argparse.Namespace) -> int:
+    from k2p.imitation.checkpoint import load_checkpoint
+
+    clone = load_checkpoint(args.checkpoint)
+    if args.output.suffix.lower() == ".onnx" and args.to in (None, "onnx"):
+        info = _export_onnx(clone, args)
+    else:
+        info = _export_keyframes(clone, args)
+    if args.json:
+        print(json.dumps(info, indent=2))
+    else:
+        print(info["summary"])
+    return 0
+
+
+def _export_onnx(clone, args) -> dict:
+    from k2p.imitation.onnx_export import export_onnx
+
+    export_onnx(clone.net, args.output, meta={"checkpoint": str(args.checkpoint), **clone.meta})
+    size = args.output.stat().st_size
+    return {
+        "output": str(args.output),
+        "kind": "onnx",
+        "bytes": size,
+        "inputs": clone.config.n_inputs,
+        "outputs": clone.config.n_outputs,
+        "summary": f"{args.output}: ONNX, input (batch, {clone.config.n_inputs}) -> output (batch, "
+        f"{clone.config.n_outputs}), normalisation in the graph, {size} bytes, one file",
+    }
+
+
+def _export_keyframes(clone, args) -> dict:
+    from k2p.imitation.keyframe_export import clone_to_motion
+    from k2p.motion.formats import save_motion
+
+    from ._warnings import call_collecting, print_warnings
+
+    name = args.name or args.output.name.split(".")[0]
+    motion = clone_to_motion(clone.net, name=name, source=str(args.checkpoint))
+    fmt = _BY_EXTENSION.get(args.to, args.to) if args.to else None
+    files, record = call_collecting(lambda: save_motion(motion, args.output, fmt=fmt))
+    print_warnings("export", record)
+    return {
+        "output": str(args.output),
+        "files": [str(f) for f in files],
+        "kind": "keyframes",
+        "format": fmt,
+        "frames": len(motion.frames),
+        "duration_s": motion.duration_s,
+        "summary": f"{', '.join(str(f) for f in files)}: {len(motion.frames)} reach frames of 20 ms "
+        f"({motion.duration_s:.2f} s), type {motion.robot_type}",
+    }

@@ -1,0 +1,166 @@
+"""``k2p info FILE``: describe a keyframe file (any format), a rollout, a dataset or a checkpoint.
+
+Dispatch is by kind: ``kind_of`` names the kind of a file and ``DESCRIBERS`` maps each kind to
+a function ``(path, args) -> dict`` (JSON-able). Another kind plugs in by adding one entry.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from k2p.motion.errors import FormatError
+from k2p.motion.formats import ClipWarning, FormatWarning, detect_format, get_format, load_motion, read_bytes
+from k2p.motion.joints import max_speed_rad_s
+
+from ._warnings import call_collecting
+from .dataset import describe_file as describe_dataset
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", type=Path, help="keyframe file (any format), .npz rollout/dataset, .pt checkpoint")
+    parser.add_argument("--json", action="store_true", help="print the description as JSON")
+    parser.add_argument("--from", dest="fmt", help="keyframe format (default: from extension and content)")
+    parser.add_argument("--params", nargs="+", type=Path, default=[], help="UT parameter files, applied in order")
+    parser.add_argument("--robot-type", type=int, choices=range(5), help="body type 0-4")
+    parser.add_argument("--skill", help="UT skill to describe (default: the first in the file)")
+
+
+def kind_of(path: Path) -> str:
+    """'rollout'/'dataset' for a k2p .npz (its header says), 'checkpoint' for .pt, else 'keyframes'."""
+    suffix = path.suffix.lower()
+    if suffix == ".npz":
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                header = json.loads(str(data["header"]))
+            return str(header["kind"])
+        except FileNotFoundError:
+            raise FormatError(path, None, "no such file") from None
+        except (KeyError, ValueError, OSError, TypeError) as exc:
+            raise FormatError(path, None, f"not a k2p .npz ({exc})", "a rollout or dataset written by k2p") from None
+    if suffix == ".pt":
+        return "checkpoint"
+    return "keyframes"
+
+
+def describe_keyframes(path: Path, args: argparse.Namespace) -> dict:
+    """Format, robot type, joints, frames, duration, per-joint range used, targets beyond the
+    speed limit (from the world's standing start for the first frame) and beyond the joint range."""
+    data = read_bytes(path)
+    spec = get_format(args.fmt) if getattr(args, "fmt", None) else detect_format(path, data)
+    motion, record = call_collecting(
+        lambda: load_motion(path, fmt=spec.name, robot_type=getattr(args, "robot_type", None),
+                            params=tuple(getattr(args, "params", ()) or ()), skill=getattr(args, "skill", None))
+    )
+    from k2p.motion.world.stand import standing_pose_rad
+
+    names = motion.joint_names
+    start = standing_pose_rad(motion.robot_type)
+    table = motion.target_table_rad(start)
+    speed = max_speed_rad_s(motion.robot_type)
+    index = {n: i for i, n in enumerate(names)}
+    used = motion.joints_used
+    ranges = {}
+    for j in used:
+        values = [f.targets_rad[j] for f in motion.frames if j in f.targets_rad]
+        ranges[j] = [round(math.degrees(min(values)), 6), round(math.degrees(max(values)), 6)]
+    too_fast = []
+    previous = start
+    for i, frame in enumerate(motion.frames):
+        for j in frame.targets_rad:
+            k = index[j]
+            change = abs(table[i, k] - previous[k])
+            needed = change / frame.duration_s
+            if needed > speed[k] * (1 + 1e-9):
+                too_fast.append({"frame": i + 1, "line": frame.source_line, "joint": j,
+                                 "change_deg": round(math.degrees(change), 4), "duration_s": frame.duration_s,
+                                 "needed_rad_s": round(needed, 4), "limit_rad_s": round(float(speed[k]), 5)})
+        previous = table[i]
+    clipped = [{"line": w.message.line, "joint": w.message.joint, "value_deg": round(w.message.value_deg, 6),
+                "clipped_to_deg": round(w.message.limit_deg, 6)}
+               for w in record if isinstance(w.message, ClipWarning)]
+    other = [w.message.message if isinstance(w.message, FormatWarning) else str(w.message)
+             for w in record if not isinstance(w.message, ClipWarning)]
+    out = {
+        "file": str(path),
+        "kind": "keyframes",
+        "format": spec.name,
+        "format_description": spec.description,
+        "name": motion.name,
+        "robot_type": motion.robot_type,
+        "execution": motion.execution.value,
+        "frames": len(motion.frames),
+        "duration_s": round(motion.duration_s, 9),
+        "joints": list(used),
+        "scaled_joints": sorted({j for f in motion.frames for j in f.scales}, key=index.__getitem__),
+        "joint_range_used_deg": ranges,
+        "beyond_speed_limit": too_fast,
+        "beyond_joint_range": clipped,
+        "warnings": other,
+    }
+    if spec.name == "ut":
+        from k2p.motion.formats.ut import skill_names
+
+        out["skills"] = skill_names(data, path, tuple(getattr(args, "params", ()) or ()))
+    return out
+
+
+def describe_rollout(path: Path, args: argparse.Namespace) -> dict:
+    from k2p.motion.rollout import Rollout
+
+    r = Rollout.load(path)
+    return {"file": str(path), "kind": "rollout", "robot_type": r.robot_type, "steps": r.steps, "dt_s": r.dt_s,
+            "duration_s": round(r.steps * r.dt_s, 9), "joints": list(r.joint_names), "source": r.source,
+            "seed": r.seed}
+
+
+def _describe_checkpoint(path: Path) -> dict:
+    from k2p.imitation.checkpoint import describe_checkpoint
+
+    return describe_checkpoint(path)
+
+
+DESCRIBERS: dict[str, Callable[[Path, argparse.Namespace], dict]] = {
+    "keyframes": describe_keyframes,
+    "rollout": describe_rollout,
+    "dataset": describe_dataset,
+    "checkpoint": lambda path, args: _describe_checkpoint(path),
+}
+"""kind -> describe function; add 'dataset', 'checkpoint' here."""
+
+
+def describe(path: Path, args: argparse.Namespace) -> dict:
+    kind = kind_of(path)
+    if kind not in DESCRIBERS:
+        raise FormatError(path, None, f"k2p info cannot describe a {kind!r} file yet",
+                          f"one of the kinds {', '.join(DESCRIBERS)}")
+    return DESCRIBERS[kind](path, args)
+
+
+def _render(info: dict) -> str:
+    lines = []
+    for key, value in info.items():
+        if isinstance(value, dict):
+            lines.append(f"{key}:" + ("" if value else " none"))
+            lines += [f"  {k}: {v}" for k, v in value.items()]
+        elif isinstance(value, list) and value and isinstance(value[0], dict):
+            lines.append(f"{key}: {len(value)}")
+            lines += ["  " + ", ".join(f"{k} {v}" for k, v in item.items()) for item in value[:20]]
+            if len(value) > 20:
+                lines.append(f"  ... and {len(value) - 20} more")
+        elif isinstance(value, list):
+            lines.append(f"{key}: {' '.join(map(str, value)) if value else 'none'}")
+        else:
+            lines.append(f"{key}: {value}")
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    info = describe(args.file, args)
+    print(json.dumps(info, indent=2) if args.json else _render(info))
+    return 0

@@ -1,0 +1,165 @@
+"""``k2p view SOURCE...``: the web viewer. Every source (keyframe file of any format, checkpoint,
+ONNX file: anything ``k2p.sources.load_source`` turns into a policy) is simulated from the same
+start, trial 0 of the protocol under ``--seed``; a recorded rollout (``.npz``) is shown as it is.
+
+Serves on 127.0.0.1 unless ``--host`` says otherwise, prints the URL and runs until Ctrl-C.
+``--screenshot PNG`` renders the page once in headless Chromium instead; ``--bench`` measures
+server-side playback updates per second (with a headless Chromium client when one is found).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from k2p.motion.errors import K2PError
+from k2p.motion.viewer.layout import CAMERA_PRESETS, LAYOUTS
+
+from ._warnings import call_collecting, print_warnings
+
+LOCAL_HOSTS = ("127.0.0.1", "localhost", "::1")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("sources", type=Path, nargs="+", metavar="SOURCE",
+                        help="keyframe file (any format), checkpoint .pt, .onnx, or recorded rollout .npz")
+    parser.add_argument("--host", default="127.0.0.1",
+                        help="address to bind (default 127.0.0.1: this machine only; others get a warning)")
+    parser.add_argument("--port", type=int, default=8080, help="port (default 8080; 0: any free port)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the start and of evaluations (default 0)")
+    parser.add_argument("--robot-type", type=int, choices=range(5), help="body type 0-4 (default: each file's)")
+    parser.add_argument("--ball-offset", type=float, default=None,
+                        help="random ball offset range ± metres in x and y (default 0.02)")
+    parser.add_argument("--layout", choices=LAYOUTS, default="lanes", help="side by side or overlaid (default lanes)")
+    parser.add_argument("--camera", choices=CAMERA_PRESETS, default="side", help="camera preset (default side)")
+    parser.add_argument("--joint", default="rlj3", help="joint shown in the plots (default rlj3)")
+    parser.add_argument("--step", type=int, default=0, help="timeline step shown first (default 0)")
+    parser.add_argument("--screenshot", type=Path, metavar="PNG",
+                        help="render the viewer once in headless Chromium, write the PNG and exit")
+    parser.add_argument("--size", default="1600x900", help="screenshot size WxH (default 1600x900)")
+    parser.add_argument("--bench", action="store_true", help="measure playback updates/s and exit")
+    parser.add_argument("--json", action="store_true", help="with --bench: print the figures as JSON")
+
+
+def load_sources(args: argparse.Namespace) -> list:
+    """ViewerSources for the command line's files, simulated or loaded, in order."""
+    from tqdm import tqdm
+
+    from k2p.motion.viewer.sources import rollout_source, simulate_source
+    from k2p.motion.world import WorldConfig
+    from k2p.sources import load_source
+
+    out = []
+    with tqdm(total=len(args.sources), desc="view: simulating", unit="source", file=sys.stderr,
+              disable=None, leave=False) as bar:
+        for path in args.sources:
+            if path.suffix.lower() == ".npz":
+                out.append(rollout_source(path))
+            else:
+                (name, make_policy, robot_type), record = call_collecting(
+                    lambda p=path: load_source(p, args.robot_type)
+                )
+                print_warnings("view", record)
+                kw: dict = {"robot_type": robot_type}
+                if args.ball_offset is not None:
+                    kw["ball_offset_range_m"] = args.ball_offset
+                out.append(simulate_source(name, make_policy, WorldConfig(**kw), seed=args.seed))
+            bar.update(1)
+    names = [s.name for s in out]
+    for i, s in enumerate(out):  # same name twice (one kick, two robot types): number them
+        if names.count(s.name) > 1:
+            from dataclasses import replace
+
+            out[i] = replace(s, name=f"{s.name} #{names[: i + 1].count(s.name)}")
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    from k2p.motion.viewer import KickViewer
+
+    if args.port < 0 or args.port > 65535:
+        raise K2PError(f"--port {args.port}; valid: 0..65535")
+    size = _size(args.size)
+    sources = load_sources(args)
+    offline = args.screenshot is not None or args.bench
+    host = "127.0.0.1" if offline else args.host
+    if host not in LOCAL_HOSTS:
+        print(f"k2p view: warning: binding {host}: anyone who can reach this machine can open the viewer "
+              "(and start evaluations); there is no login", file=sys.stderr)
+    viewer = KickViewer(sources, host=host, port=0 if offline else args.port, layout=args.layout,
+                        camera=args.camera, joint=args.joint)
+    try:
+        viewer.show_step(args.step)
+        if args.screenshot is not None:
+            _screenshot(viewer, args.screenshot, size)
+            print(f"{args.screenshot}: {len(sources)} sources at step {viewer.step} ({size[0]}x{size[1]})")
+            return 0
+        if args.bench:
+            figures = _bench(viewer)
+            if args.json:
+                print(json.dumps(figures, indent=2))
+            else:
+                client = figures["updates_per_s_with_browser"]
+                print(f"{figures['sources']} sources, {figures['updates']} updates: "
+                      f"{figures['updates_per_s']:.0f} updates/s without a client"
+                      + (f", {client:.0f} with headless Chromium connected; playback at 1x sends "
+                         f"{figures['playback_updates_per_s_with_browser']:.0f}/s" if client else ""))
+            return 0
+        print(f"k2p view: {len(sources)} sources at {viewer.url} (Ctrl-C to stop)", flush=True)
+        try:
+            viewer.wait()
+        except KeyboardInterrupt:
+            pass
+        return 0
+    finally:
+        viewer.stop()
+
+
+def _size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(x) for x in text.lower().split("x"))
+    except ValueError:
+        raise K2PError(f"--size {text!r}; expected WxH, e.g. 1600x900") from None
+    if not (320 <= w <= 4096 and 240 <= h <= 4096):
+        raise K2PError(f"--size {text!r}; valid: 320..4096 x 240..4096")
+    return w, h
+
+
+def _screenshot(viewer, path: Path, size: tuple[int, int]) -> None:
+    from k2p.motion.viewer.browser import HeadlessChromium, save_png, scene_drawn
+
+    with HeadlessChromium(*size) as browser:
+        browser.open(viewer.url)
+        browser.wait_for(lambda image: scene_drawn(image, viewer), timeout_s=60)
+        time.sleep(1.0)  # let the last updates and shadows settle
+        save_png(path, browser.screenshot())
+
+
+def _bench(viewer, updates: int = 500) -> dict:
+    from k2p.motion.viewer import update_rate
+    from k2p.motion.viewer.browser import HeadlessChromium, find_chromium, scene_drawn
+
+    figures = {"sources": len(viewer.lanes), "updates": updates, "updates_per_s": update_rate(viewer, updates),
+               "updates_per_s_with_browser": None, "playback_updates_per_s_with_browser": None}
+    if find_chromium():
+        with HeadlessChromium() as browser:
+            browser.open(viewer.url)
+            browser.wait_for(lambda image: scene_drawn(image, viewer), timeout_s=60)
+            figures["updates_per_s_with_browser"] = update_rate(viewer, updates)
+            figures["playback_updates_per_s_with_browser"] = _playback_rate(viewer)
+    return figures
+
+
+def _playback_rate(viewer, seconds: float = 3.0) -> float:
+    """Updates per second the playback thread sends at 1x (one per 20 ms cycle at most)."""
+    viewer.show_step(0)
+    viewer.set_speed(1.0)
+    start = viewer.updates
+    t0 = time.perf_counter()
+    viewer.play()
+    time.sleep(min(seconds, 0.9 * viewer.steps * viewer.dt_s))
+    viewer.pause()
+    return (viewer.updates - start) / (time.perf_counter() - t0)

@@ -1,0 +1,151 @@
+"""THE evaluation protocol (DESIGN.md): one function, used by every command.
+
+Per trial i (seeded by (seed, i), so results do not depend on order or workers): the ball is
+offset uniformly by ± ``ball_offset_range_m`` in x and y from its nominal spot in front of the
+right foot, the robot starts from the settled standing pose, the kick source runs, and the world
+keeps running (the source keeps being asked, holding its last pose) until the ball has stopped
+(speed < 0.01 m/s) at least ``fall_check_s`` after the source said ``done``, or the time cap.
+
+Measured: distance = ball travel along +x, lateral = along +y (left), height = highest ball
+bottom above the ground, launch speed = peak ball speed, counted = launch speed > 0.5 m/s, fell
+= at ``fall_check_s`` after ``done`` the torso's z axis is tilted more than 45° from vertical
+or the torso centre is below 0.2 m (0.37 m standing); a source that never says done is checked
+at the time cap.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ConfigError
+from .joints import CYCLE_S
+from .policy import Policy
+from .report import KickReport, TrialResult
+from .world.ball import BALL_RADIUS_M
+from .world.config import WorldConfig
+from .world.kick_world import KickWorld
+
+
+@dataclass(frozen=True)
+class Protocol:
+    """The fixed numbers of the protocol."""
+
+    max_time_s: float = 12.0
+    stop_speed_m_s: float = 0.01
+    counted_speed_m_s: float = 0.5
+    fall_check_s: float = 1.0
+    fall_tilt_deg: float = 45.0
+    fall_torso_height_m: float = 0.2
+
+    def __post_init__(self) -> None:
+        for name in ("max_time_s", "stop_speed_m_s", "counted_speed_m_s", "fall_tilt_deg", "fall_torso_height_m"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ConfigError(f"protocol {name} must be a positive number, got {value!r}")
+        if not (math.isfinite(self.fall_check_s) and self.fall_check_s >= 0):
+            raise ConfigError(f"protocol fall_check_s must be >= 0, got {self.fall_check_s!r}")
+
+
+def trial_ball_offset(seed: int, trial: int, range_m: float) -> tuple[float, float]:
+    """The ball offset (x, y) of trial ``trial`` under ``seed`` [m]."""
+    rng = np.random.default_rng([int(seed), int(trial)])
+    dx, dy = rng.uniform(-range_m, range_m, size=2)
+    return float(dx), float(dy)
+
+
+def fell(world: KickWorld, protocol: Protocol) -> bool:
+    tilt = math.degrees(world.torso_tilt_rad())
+    return bool(tilt > protocol.fall_tilt_deg or world.data.qpos[2] < protocol.fall_torso_height_m)
+
+
+def run_trial(
+    world: KickWorld, policy: Policy, ball_offset_m: tuple[float, float], protocol: Protocol = Protocol()
+) -> TrialResult:
+    """One kick under the protocol (see the module docstring)."""
+    obs = world.reset(ball_offset_m=ball_offset_m)
+    policy.reset(obs)
+    start = world.ball_start_world.copy()
+    check_cycles = round(protocol.fall_check_s / CYCLE_S)
+    height_max = 0.0
+    launch = 0.0
+    done_at: int | None = None
+    fell_flag: bool | None = None
+    for n in range(round(protocol.max_time_s / CYCLE_S)):
+        action = policy.act(obs)
+        if action.done and done_at is None:
+            done_at = n
+        obs = world.step(action)
+        speed = float(np.linalg.norm(obs.ball_vel_world))
+        launch = max(launch, speed)
+        height_max = max(height_max, float(obs.ball_pos_world[2]) - BALL_RADIUS_M)
+        since_done = None if done_at is None else n + 1 - done_at
+        if since_done is not None and since_done >= check_cycles:
+            if fell_flag is None:
+                fell_flag = fell(world, protocol)
+            if speed < protocol.stop_speed_m_s:
+                break
+    if fell_flag is None:
+        fell_flag = fell(world, protocol)
+    end = obs.ball_pos_world
+    return TrialResult(
+        distance_m=float(end[0] - start[0]),
+        lateral_m=float(end[1] - start[1]),
+        height_max_m=max(0.0, height_max),
+        launch_speed_m_s=launch,
+        counted=launch > protocol.counted_speed_m_s,
+        fell=fell_flag,
+        ball_offset_m=(float(ball_offset_m[0]), float(ball_offset_m[1])),
+    )
+
+
+def evaluate(
+    make_policy: Callable[[], Policy],
+    world_config: WorldConfig | None = None,
+    *,
+    trials: int = 100,
+    seed: int = 0,
+    progress: Callable[[int], None] | None = None,
+    workers: int = 1,
+    source: str = "",
+    protocol: Protocol = Protocol(),
+) -> KickReport:
+    """Run the protocol: ``trials`` kicks of fresh ``make_policy()`` policies (one per worker
+    thread, reset every trial). ``progress(1)`` is called after each trial. The numbers depend
+    only on (source, world_config, trials, seed), not on ``workers``."""
+    config = world_config or WorldConfig()
+    if trials < 1:
+        raise ConfigError(f"trials must be >= 1, got {trials}")
+    if workers < 1:
+        raise ConfigError(f"workers must be >= 1, got {workers}")
+    offsets = [trial_ball_offset(seed, i, config.ball_offset_range_m) for i in range(trials)]
+    results: list[TrialResult | None] = [None] * trials
+    lock = threading.Lock()
+
+    def work(indices: list[int]) -> None:
+        world = KickWorld(config)
+        policy = make_policy()
+        if policy.robot_type != config.robot_type:
+            raise ConfigError(
+                f"the kick source is for robot type {policy.robot_type}, the world is type {config.robot_type}"
+            )
+        for i in indices:
+            results[i] = run_trial(world, policy, offsets[i], protocol)
+            if progress is not None:
+                with lock:
+                    progress(1)
+
+    workers = min(workers, trials)
+    chunks = [list(range(w, trials, workers)) for w in range(workers)]
+    if workers == 1:
+        work(chunks[0])
+    else:
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            for future in [pool.submit(work, c) for c in chunks]:
+                future.result()
+    return KickReport.from_results(source, config.robot_type, seed, [r for r in results if r is not None])

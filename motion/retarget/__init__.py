@@ -1,0 +1,29 @@
+"""Retargeting between robot models with Pinocchio (docs/retarget.md).
+
+`retarget(trajectory, source, target, config)` keeps the support sole flat and still, the
+kicking sole's path relative to it (scaled by leg length) and the torso orientation, inside the
+joint ranges and the per-cycle speed limit, and reports how well it did (`RetargetReport`).
+Robots are `RobotModelAdapter`s: `nao_adapter(type)` for the simulated Nao, or any MJCF / URDF
+with `RobotModelAdapter.from_file` and a `JointCorrespondence`.
+"""
+
+from .correspondence import JointCorrespondence, JointLink
+from .model import Features, FramePoint, RobotModelAdapter
+from .nao import nao_adapter
+from .report import GOALS, RetargetReport, RetargetResult
+from .retarget import RetargetConfig, retarget, support_world
+
+__all__ = [
+    "GOALS",
+    "Features",
+    "FramePoint",
+    "JointCorrespondence",
+    "JointLink",
+    "RetargetConfig",
+    "RetargetReport",
+    "RetargetResult",
+    "RobotModelAdapter",
+    "nao_adapter",
+    "retarget",
+    "support_world",
+]

@@ -1,0 +1,128 @@
+"""What the viewer shows per source: a Rollout, and optionally a way to evaluate it.
+
+The viewer never sees a policy: a source is a name, a recorded ``Rollout`` and, when the
+source can act again, an ``evaluate(trials, progress)`` callable that runs the evaluation
+protocol. ``simulate_source`` makes both from any ``make_policy`` (keyframe player, clone,
+fine-tuned network, or any later ``Policy`` kind); ``rollout_source`` loads a recorded ``.npz``.
+The shown episode is trial 0 of the protocol under the seed: the ball offset of
+``trial_ball_offset(seed, 0)`` and the protocol's stopping rule, so the numbers under the
+picture are the ones the protocol would count for that kick.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from ..episode import run_episode
+from ..evaluate import Protocol, evaluate, trial_ball_offset
+from ..policy import Action, Observation, Policy
+from ..report import KickReport
+from ..rollout import Rollout
+from ..world.ball import BALL_RADIUS_M
+from ..world.config import WorldConfig
+from ..world.kick_world import KickWorld
+
+Evaluator = Callable[[int, Callable[[int], None]], KickReport]
+"""``evaluate(trials, progress)``: the protocol over ``trials`` kicks, ``progress(1)`` per kick."""
+
+
+@dataclass(frozen=True)
+class ViewerSource:
+    """One lane of the viewer."""
+
+    name: str
+    rollout: Rollout
+    evaluate: Evaluator | None = field(default=None, compare=False)
+    """None for recorded rollouts: nothing can act again."""
+
+    def __post_init__(self) -> None:
+        if self.rollout.steps < 1:
+            raise ValueError(f"source {self.name!r}: the rollout has no steps")
+
+
+@dataclass(frozen=True)
+class EpisodeStats:
+    """The protocol's per-kick numbers, measured on one rollout (see ``evaluate.run_trial``)."""
+
+    distance_m: float
+    lateral_m: float
+    height_max_m: float
+    launch_speed_m_s: float
+    counted: bool
+
+    @classmethod
+    def of(cls, rollout: Rollout, counted_speed_m_s: float = Protocol().counted_speed_m_s) -> EpisodeStats:
+        ball = np.asarray(rollout.ball_pos_world, dtype=float)
+        start, end = ball[0], ball[-1]
+        speed = np.linalg.norm(np.asarray(rollout.ball_vel_world, dtype=float), axis=1)
+        launch = float(speed.max()) if speed.size else 0.0
+        return cls(
+            distance_m=float(end[0] - start[0]),
+            lateral_m=float(end[1] - start[1]),
+            height_max_m=max(0.0, float(ball[:, 2].max() - BALL_RADIUS_M)),
+            launch_speed_m_s=launch,
+            counted=launch > counted_speed_m_s,
+        )
+
+
+def simulate_source(
+    name: str,
+    make_policy: Callable[[], Policy],
+    world_config: WorldConfig | None = None,
+    *,
+    seed: int = 0,
+    protocol: Protocol = Protocol(),
+) -> ViewerSource:
+    """Run trial 0 of the protocol under ``seed`` with a fresh policy and record it."""
+    config = world_config or WorldConfig()
+    world = KickWorld(config)
+    policy = make_policy()
+    offset = trial_ball_offset(seed, 0, config.ball_offset_range_m)
+    rollout = run_episode(
+        world,
+        policy,
+        max_time_s=protocol.max_time_s,
+        seed=seed,
+        ball_offset_m=offset,
+        source=name,
+        until=_protocol_end(protocol),
+    )
+    assert rollout is not None
+
+    def run_protocol(trials: int, progress: Callable[[int], None]) -> KickReport:
+        return evaluate(make_policy, config, trials=trials, seed=seed, progress=progress, source=name,
+                        protocol=protocol)
+
+    return ViewerSource(name=name, rollout=rollout, evaluate=run_protocol)
+
+
+def _protocol_end(protocol: Protocol) -> Callable[[KickWorld, Observation, Action], bool]:
+    """The protocol's end of a kick: the ball has stopped, at least ``fall_check_s`` after done."""
+    check_cycles = round(protocol.fall_check_s / 0.02)
+    done_at: list[int] = []
+
+    def until(world: KickWorld, obs: Observation, action: Action) -> bool:
+        if action.done and not done_at:
+            done_at.append(obs.step)
+        if not done_at or obs.step - done_at[0] < check_cycles:
+            return False
+        return bool(math.sqrt(float(obs.ball_vel_world @ obs.ball_vel_world)) < protocol.stop_speed_m_s)
+
+    return until
+
+
+def rollout_source(path: str | Path) -> ViewerSource:
+    """A recorded rollout (``.npz`` written by ``Rollout.save``); shown, never re-run."""
+    rollout = Rollout.load(path)
+    return ViewerSource(name=Path(path).name.removesuffix(".npz"), rollout=rollout)
+
+
+def world_config_for(rollout: Rollout, base: WorldConfig | None = None) -> WorldConfig:
+    """The kick-world configuration the viewer draws ``rollout`` with (field lines on)."""
+    base = base or WorldConfig(robot_type=rollout.robot_type)
+    return replace(base, robot_type=rollout.robot_type, field_lines=True)

@@ -1,0 +1,125 @@
+"""WorldConfig: every number of the kick world, frozen and validated once.
+
+The physics substep and the contact parameters are ours to choose (DESIGN.md, "The
+simulation"); docs/simulation.md gives each choice and its measured effect.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..errors import ConfigError
+from ..joints import CYCLE_S, MAX_TORQUE_NM, check_robot_type
+
+STOP_RULES: tuple[str, ...] = ("server", "off")
+"""``server``: a joint at or beyond a stop keeps its previous motor velocity unless the new
+command moves it back into range (see actuation.py); ``off``: every command is applied."""
+
+INTEGRATORS: tuple[str, ...] = ("implicitfast", "implicit", "euler")
+CONES: tuple[str, ...] = ("pyramidal", "elliptic")
+SERVOS: tuple[str, ...] = ("shaped", "mujoco")
+"""``shaped``: the world shapes the servo command before every substep so that a torque-capped
+step never overshoots (kick_world.py); ``mujoco``: the command goes to MuJoCo's capped velocity
+actuator as it is, in one mj_step call per cycle (faster, but a saturated servo on a light
+link chatters between ±cap; docs/simulation.md)."""
+
+
+@dataclass(frozen=True)
+class WorldConfig:
+    """The kick world: robot body type, physics settings, the start (ball and standing pose)."""
+
+    robot_type: int = 0
+    substeps: int = 4
+    """MuJoCo steps per 20 ms cycle (timestep = 0.02 / substeps)."""
+    integrator: str = "implicitfast"
+    solver_iterations: int = 50
+    cone: str = "pyramidal"
+    impratio: float = 1.0
+    """MuJoCo's frictional-to-normal impedance ratio (> 1 makes friction stiffer: less creep)."""
+    actuator_kv: float = 20.0
+    """Velocity-servo gain [N·m·s/rad]; the servo torque kv·(v_cmd − qd) is capped at
+    ``torque_limit_nm`` (the server's ODE motor, dParamFMax = 10)."""
+    torque_limit_nm: float = MAX_TORQUE_NM
+    servo: str = "shaped"
+    joint_armature: float = 0.01
+    """Rotor inertia added to every hinge [kg·m²]. The server has none, but without it the
+    servo on the model's near-massless links (hip1/hip2/ankle, 5e-6 kg·m²) chatters and the
+    standing robot hops (docs/simulation.md)."""
+    stop_rule: str = "server"
+    robot_friction: float = 1.0
+    """Sliding friction of robot parts and the field (the server has μ = ∞ with slip)."""
+    robot_solref: tuple[float, float] = (0.01, 1.0)
+    """MuJoCo solref (time constant [s], damping ratio) of robot–field contacts."""
+    ball_friction: float = 0.5
+    """Sliding friction of the ball against anything (ball geom priority wins)."""
+    ball_solref: tuple[float, float] = (0.062, 0.08)
+    """Ball contacts (MuJoCo solref): natural frequency 1/(0.062·0.08) = 202 rad/s, six
+    substeps per period at 4 substeps; damping ratio 0.08 gives bounces of restitution
+    0.73-0.84 (0.78 from 1 m) with the discretisation (measured, docs/simulation.md)."""
+    ball_rest_solref: tuple[float, float] = (0.01, 1.0)
+    """Ball–field contact when the ball would reach the field slower than
+    ``ball_bounce_min_speed_m_s``: critically damped, no bounce (the server's ball bounces only
+    above its minimum bounce velocity 0.8 m/s; without this a resting ball chatters)."""
+    ball_bounce_min_speed_m_s: float = 0.8
+    ball_drag: bool = True
+    """Apply the server's ball drag law (ball.py)."""
+    body_drag_coef: float = 0.01
+    """Robot body drag: force −c·v and torque −c·ω on every body [N·s/m, N·m·s]."""
+    ball_gap_m: float = 0.03
+    """Nominal gap between the right foot's toe edge and the ball's surface [m]."""
+    ball_lateral_m: float = 0.0
+    """Nominal ball centre offset from the right foot's centre line, + left [m]."""
+    ball_offset_range_m: float = 0.02
+    """Per-trial uniform random offset of the ball, ± this in x and in y [m]."""
+    settle_s: float = 0.5
+    """Time the robot holds its start pose on the field before the kick source takes over."""
+    field_lines: bool = False
+
+    def __post_init__(self) -> None:
+        check_robot_type(self.robot_type)
+        if not (isinstance(self.substeps, int) and 1 <= self.substeps <= 100):
+            raise ConfigError(f"substeps must be an integer 1..100, got {self.substeps!r}")
+        if self.integrator not in INTEGRATORS:
+            raise ConfigError(f"integrator {self.integrator!r}; valid: {', '.join(INTEGRATORS)}")
+        if self.servo not in SERVOS:
+            raise ConfigError(f"servo {self.servo!r}; valid: {', '.join(SERVOS)}")
+        if self.cone not in CONES:
+            raise ConfigError(f"cone {self.cone!r}; valid: {', '.join(CONES)}")
+        if self.stop_rule not in STOP_RULES:
+            raise ConfigError(f"stop rule {self.stop_rule!r}; valid: {', '.join(STOP_RULES)}")
+        positive = {
+            "solver_iterations": self.solver_iterations,
+            "impratio": self.impratio,
+            "actuator_kv": self.actuator_kv,
+            "torque_limit_nm": self.torque_limit_nm,
+            "robot_friction": self.robot_friction,
+            "ball_friction": self.ball_friction,
+        }
+        for name, value in positive.items():
+            if not (math.isfinite(value) and value > 0):
+                raise ConfigError(f"{name} must be a positive number, got {value!r}")
+        non_negative = {
+            "joint_armature": self.joint_armature,
+            "body_drag_coef": self.body_drag_coef,
+            "ball_offset_range_m": self.ball_offset_range_m,
+            "ball_bounce_min_speed_m_s": self.ball_bounce_min_speed_m_s,
+            "settle_s": self.settle_s,
+        }
+        for name, value in non_negative.items():
+            if not (math.isfinite(value) and value >= 0):
+                raise ConfigError(f"{name} must be a number >= 0, got {value!r}")
+        refs = (("robot_solref", self.robot_solref), ("ball_solref", self.ball_solref),
+                ("ball_rest_solref", self.ball_rest_solref))
+        for name, ref in refs:
+            if len(ref) != 2 or not all(math.isfinite(x) and x > 0 for x in ref):
+                raise ConfigError(f"{name} must be (time constant > 0, damping ratio > 0), got {ref!r}")
+            if ref[0] < 2 * self.timestep_s:
+                raise ConfigError(
+                    f"{name} time constant {ref[0]} s is below 2 timesteps ({2 * self.timestep_s} s); "
+                    "MuJoCo would silently stiffen it; use more substeps or a longer time constant"
+                )
+
+    @property
+    def timestep_s(self) -> float:
+        return CYCLE_S / self.substeps

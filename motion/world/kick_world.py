@@ -1,0 +1,271 @@
+"""KickWorld: the MuJoCo kick world, stepped one 20 ms server cycle at a time.
+
+``reset`` puts the robot in its standing start (settled once per world and cached, so every
+trial starts from the identical state) and the ball in front of the right foot with the trial's
+offset; ``step(action)`` advances one cycle with SimSpark actuation (actuation.py), the ball's
+drag law (ball.py) and body drag. Per-cycle work is a few numpy operations on cached indices
+and views; per substep only the servo command is shaped (a handful of vector operations) before
+``mj_step``, which releases the GIL (with ``servo="mujoco"`` the substeps run in one call).
+
+Each world owns its MjModel (the ball drag writes ``dof_damping`` and the bounce switch
+``pair_solref`` every cycle) and its MjData (fixed for the world's life: views of it are
+cached), so worlds in different threads never share mutable state.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from ..joints import CYCLE_S, joint_names
+from ..policy import Action, Observation
+from .actuation import Actuation
+from .ball import BALL_RADIUS_M, drag_coefficient
+from .config import WorldConfig
+from .scene import BALL_BODY, BALL_FLOOR_PAIR, FLOOR_GEOM, TORSO_BODY, build_model
+from .stand import hold_velocity_rad_s, place_on_ground, standing_pose_rad
+
+BALL_AIRBORNE_M: float = 0.001
+"""Ball bottom this far above the field counts as in the air (the resting ball sinks 0.02 mm)."""
+
+
+class KickWorld:
+    """One robot, one ball, one field. Frames: world x = kick direction, y left, z up."""
+
+    def __init__(self, config: WorldConfig | None = None) -> None:
+        self.config = config or WorldConfig()
+        self.robot_type = self.config.robot_type
+        self.joint_names: tuple[str, ...] = joint_names(self.robot_type)
+        self.model = build_model(self.config)
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        self.substeps = self.config.substeps
+        self._jq = np.array([m.joint(n).qposadr[0] for n in self.joint_names])
+        self._jv = np.array([m.joint(n).dofadr[0] for n in self.joint_names])
+        self._act = np.array([m.actuator(n).id for n in self.joint_names])
+        ball_joint = m.joint(BALL_BODY)
+        self._bq = int(ball_joint.qposadr[0])
+        self._bv = int(ball_joint.dofadr[0])
+        self._ball_body = m.body(BALL_BODY).id
+        torso = m.body(TORSO_BODY).id
+        self._robot_bodies = np.array([b for b in range(1, m.nbody) if m.body_rootid[b] == torso])
+        self._robot_roots = m.body_rootid[self._robot_bodies]
+        self._floor = m.geom(FLOOR_GEOM).id
+        self._floor_pair = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_PAIR, BALL_FLOOR_PAIR)
+        self._bounce_solref = np.array(self.config.ball_solref)
+        self._rest_solref = np.array(self.config.ball_rest_solref)
+        self._bounce_min_sq = self.config.ball_bounce_min_speed_m_s**2
+        feet = [("lfoot", "ltoe"), ("rfoot", "rtoe")]
+        self._foot_geoms = [
+            np.array([m.geom(f"{b}_geom").id for b in side if _has_geom(m, f"{b}_geom")]) for side in feet
+        ]
+        self._sole_geoms = np.concatenate(self._foot_geoms)
+        self._rfoot_geom = m.geom("rfoot_geom").id
+        self.stand_pose_rad = standing_pose_rad(self.robot_type)
+        self._madr = m.dof_Madr[self._jv]
+        self._jv_s = _as_slice(self._jv)  # plain slices where contiguous: cheaper than fancy indexing
+        self._act_s = _as_slice(self._act)
+        self._views()
+        self.actuation = Actuation(self.robot_type, self.config.stop_rule)
+        self.step_count = 0
+        self.ball_start_world = np.zeros(3)
+        self.ball_offset_m = (0.0, 0.0)
+        self._settled: tuple[mujoco.MjData, np.ndarray, np.ndarray] | None = None
+        self._ball_rest_z = BALL_RADIUS_M
+
+    # ---- episode control -------------------------------------------------------------------
+
+    def reset(self, seed: int | None = None, *, ball_offset_m: tuple[float, float] | None = None) -> Observation:
+        """Standing start; the ball in front of the right foot, offset by ``ball_offset_m`` or,
+        if not given, by a uniform draw of ± ``ball_offset_range_m`` in x and y from ``seed``
+        (no offset without either). Returns the first observation (time 0)."""
+        if ball_offset_m is None:
+            if seed is None:
+                ball_offset_m = (0.0, 0.0)
+            else:
+                r = self.config.ball_offset_range_m
+                ball_offset_m = tuple(np.random.default_rng(seed).uniform(-r, r, size=2))
+        if self._settled is None:
+            self._settled = self._settle()
+        settled, motor, pending = self._settled
+        mujoco.mj_copyData(self.data, self.model, settled)
+        self.actuation.motor_velocity_rad_s = motor.copy()
+        self.actuation.pending_rad_s = pending.copy()
+        self._place_ball(ball_offset_m)
+        self.step_count = 0
+        return self.observe()
+
+    def _settle(self) -> tuple[mujoco.MjData, np.ndarray, np.ndarray]:
+        """Place the robot and hold the standing pose for ``settle_s``; the ball waits aside."""
+        mujoco.mj_resetData(self.model, self.data)
+        self.model.pair_solref[self._floor_pair] = self._rest_solref
+        self._park_ball()
+        place_on_ground(self.model, self.data, self.stand_pose_rad, self._jq, self._sole_geoms)
+        self.actuation.reset()
+        for _ in range(round(self.config.settle_s / CYCLE_S)):
+            q = self.data.qpos[self._jq]
+            self._advance(hold_velocity_rad_s(self.stand_pose_rad, q))
+        self._ball_rest_z = float(self.data.qpos[self._bq + 2])
+        snapshot = mujoco.MjData(self.model)
+        mujoco.mj_copyData(snapshot, self.model, self.data)
+        return snapshot, self.actuation.motor_velocity_rad_s.copy(), self.actuation.pending_rad_s.copy()
+
+    def _park_ball(self) -> None:
+        """Put the ball on the field out of the way; it settles into its (soft) contact while
+        the robot settles, so its resting height is known when it is placed."""
+        self.data.qpos[self._bq : self._bq + 7] = [0.0, -5.0, BALL_RADIUS_M, 1.0, 0.0, 0.0, 0.0]
+        self.data.qvel[self._bv : self._bv + 6] = 0.0
+
+    def _place_ball(self, offset_m: tuple[float, float]) -> None:
+        m, d = self.model, self.data
+        foot = d.geom_xpos[self._rfoot_geom]
+        toe_x = foot[0] + m.geom_size[self._rfoot_geom][0]
+        pos = np.array([
+            toe_x + self.config.ball_gap_m + BALL_RADIUS_M + offset_m[0],
+            foot[1] + self.config.ball_lateral_m + offset_m[1],
+            self._ball_rest_z,
+        ])
+        d.qpos[self._bq : self._bq + 7] = [*pos, 1.0, 0.0, 0.0, 0.0]
+        d.qvel[self._bv : self._bv + 6] = 0.0
+        m.pair_solref[self._floor_pair] = self._rest_solref
+        mujoco.mj_forward(m, d)
+        self.ball_start_world = pos
+        self.ball_offset_m = (float(offset_m[0]), float(offset_m[1]))
+
+    def set_ball(
+        self, pos_world: np.ndarray, vel_world: np.ndarray = (0.0, 0.0, 0.0), angvel_rad_s: np.ndarray = (0.0, 0.0, 0.0)
+    ) -> None:
+        """Put the ball somewhere with a given velocity and spin (world frame): for tests, tuning
+        and approach scenarios. Rolling without slipping along +x at v: angvel (0, v/r, 0)."""
+        d = self.data
+        d.qpos[self._bq : self._bq + 7] = [*np.asarray(pos_world, dtype=float), 1.0, 0.0, 0.0, 0.0]
+        d.qvel[self._bv : self._bv + 3] = vel_world
+        d.qvel[self._bv + 3 : self._bv + 6] = angvel_rad_s
+        mujoco.mj_forward(self.model, d)
+
+    # ---- stepping ---------------------------------------------------------------------------
+
+    def step(self, action: Action | np.ndarray) -> Observation:
+        """One 20 ms cycle: ``action``'s command goes in flight, last cycle's reaches the motors."""
+        command = action.joint_velocity_rad_s if isinstance(action, Action) else action
+        self._advance(np.asarray(command, dtype=float))
+        self.step_count += 1
+        return self.observe()
+
+    def _advance(self, command_rad_s: np.ndarray) -> None:
+        m, d = self.model, self.data
+        motor = self.actuation.advance(command_rad_s, d.qpos[self._jq])
+        d.ctrl[self._act] = motor
+        if self.config.ball_drag:
+            speed = math.sqrt(float(d.qvel[self._bv : self._bv + 3] @ d.qvel[self._bv : self._bv + 3]))
+            m.dof_damping[self._bv : self._bv + 3] = drag_coefficient(speed)
+        # The ball bounces off the field only if it meets it faster than the minimum bounce
+        # speed; decided while it is in the air, kept while it touches the field.
+        height = float(d.qpos[self._bq + 2]) - BALL_RADIUS_M
+        if height > BALL_AIRBORNE_M:
+            vz = float(d.qvel[self._bv + 2])
+            bouncy = vz * vz + 2.0 * 9.81 * height > self._bounce_min_sq
+            m.pair_solref[self._floor_pair] = self._bounce_solref if bouncy else self._rest_solref
+        c = self.config.body_drag_coef
+        if c > 0:
+            ids = self._robot_bodies
+            w = d.cvel[ids, :3]
+            v = d.cvel[ids, 3:] + _cross(w, d.xipos[ids] - d.subtree_com[self._robot_roots])
+            d.xfrc_applied[ids, :3] = -c * v
+            d.xfrc_applied[ids, 3:] = -c * w
+        if self.config.servo == "mujoco":
+            mujoco.mj_step(m, d, nstep=self.substeps)
+            return
+        # MuJoCo clamps the servo force kv·(ctrl − qd) to ±cap at the start of a substep and then
+        # integrates it explicitly (exact cap); unclamped, it integrates the servo implicitly
+        # (stable for any kv). A clamped step changes qd by about dt·cap/M (M: the joint's
+        # inertia, armature included), which overshoots the command when the error is smaller
+        # than that, and the servo then chatters between ±cap. So an error that one capped step
+        # would overshoot is handed to the implicit servo instead, limited to cap/kv so that it
+        # stays unclamped: it converges without overshoot (docs/simulation.md).
+        qvel, qM, ctrl = self._qvel, self._qM, self._ctrl
+        jv, act, madr = self._jv_s, self._act_s, self._madr
+        cap, kv, dt = self.config.torque_limit_nm, self.config.actuator_kv, m.opt.timestep
+        linear = 0.999 * cap / kv  # strictly inside the cap: MuJoCo treats force == cap as clamped
+        reach = dt * cap / qM[madr]  # speed change of one capped substep (M of the cycle start)
+        for _ in range(self.substeps):
+            qd = qvel[jv]
+            e = motor - qd
+            ctrl[act] = np.where(np.abs(e) >= reach, motor, qd + np.clip(e, -linear, linear))
+            mujoco.mj_step(m, d)
+
+    def _views(self) -> None:
+        """Cache the numpy views of MjData's arrays (each attribute access builds a new view)."""
+        self._qvel, self._qM, self._ctrl = self.data.qvel, self.data.qM, self.data.ctrl
+
+    def servo_torque_nm(self) -> np.ndarray:
+        """The servo torques applied in the last substep, canonical order [N·m]: ±cap where
+        MuJoCo clamped it, else kv·(ctrl − qd) at the substep's end (the implicit step)."""
+        force = self.data.actuator_force[self._act]
+        implicit = self.config.actuator_kv * (self.data.ctrl[self._act] - self.data.qvel[self._jv])
+        return np.where(np.abs(force) >= self.config.torque_limit_nm, force, implicit)
+
+    # ---- reading the state ------------------------------------------------------------------
+
+    def observe(self) -> Observation:
+        d = self.data
+        return Observation(
+            time_s=self.step_count * CYCLE_S,
+            step=self.step_count,
+            q_rad=d.qpos[self._jq].copy(),
+            qd_rad_s=d.qvel[self._jv].copy(),
+            torso_pos_world=d.qpos[0:3].copy(),
+            torso_quat_wxyz=d.qpos[3:7].copy(),
+            torso_angvel_local_rad_s=d.qvel[3:6].copy(),
+            ball_pos_world=d.qpos[self._bq : self._bq + 3].copy(),
+            ball_vel_world=d.qvel[self._bv : self._bv + 3].copy(),
+        )
+
+    @property
+    def time_s(self) -> float:
+        return self.step_count * CYCLE_S
+
+    def ball_speed_m_s(self) -> float:
+        v = self.data.qvel[self._bv : self._bv + 3]
+        return float(math.sqrt(float(v @ v)))
+
+    def torso_tilt_rad(self) -> float:
+        """Angle between the torso's z axis and the world's."""
+        w, x, y, _z = self.data.qpos[3:7]
+        cos_tilt = 1.0 - 2.0 * (x * x + y * y) / float(self.data.qpos[3:7] @ self.data.qpos[3:7])
+        return float(math.acos(max(-1.0, min(1.0, cos_tilt))))
+
+    def foot_contacts(self) -> np.ndarray:
+        """(left, right): does a sole geom touch the field?"""
+        d = self.data
+        out = np.zeros(2, dtype=bool)
+        if d.ncon == 0:
+            return out
+        pairs = d.contact.geom[: d.ncon]
+        for side, geoms in enumerate(self._foot_geoms):
+            hit = (np.isin(pairs[:, 0], geoms) & (pairs[:, 1] == self._floor)) | (
+                np.isin(pairs[:, 1], geoms) & (pairs[:, 0] == self._floor)
+            )
+            out[side] = bool(hit.any())
+        return out
+
+
+def _as_slice(index: np.ndarray) -> slice | np.ndarray:
+    if len(index) and np.array_equal(index, np.arange(index[0], index[0] + len(index))):
+        return slice(int(index[0]), int(index[0]) + len(index))
+    return index
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross product (numpy's np.cross costs more than the physics here)."""
+    out = np.empty_like(a)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
+
+
+def _has_geom(model: mujoco.MjModel, name: str) -> bool:
+    return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, name) >= 0

@@ -1,0 +1,306 @@
+"""Design k2p's own default right-leg kick, ``keyframes/k2p_kick_right.kf.toml``, in the kick world.
+
+The kick is a parametrised keyframe motion (``build_kick``; docs/default_kick.md names the phases
+and parameters), played with FCP-style ``reach`` execution (each frame's targets are reached at the
+frame's end, at most 7°/cycle). Its parameters are searched with a seeded CMA-ES (``cma_search``)
+on a fitness from a fixed set of kicks with ball offsets inside the protocol's ±2 cm box (the four
+corners plus random draws from a seed that is not the evaluation seed): forward distance, minus
+penalties for lateral error, missed balls, falls and large torso tilts. The best kick is written
+atomically (``save_motion``) after every generation that improves it, with a header comment saying
+how it was made; at the end it is run through the 100-trial protocol (``evaluate``).
+
+    .venv/bin/python scripts/design_default_kick.py            # full search (about 30 min on one core)
+    .venv/bin/python scripts/design_default_kick.py --quick    # a few generations, to check it runs
+
+Everything random takes ``--seed``; the same seed and options give the same kick.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from k2p.motion.evaluate import Protocol, evaluate, run_trial, trial_ball_offset
+from k2p.motion.formats import save_motion
+from k2p.motion.joints import CYCLE_S
+from k2p.motion.keyframe import Execution, Keyframe, KeyframeMotion
+from k2p.motion.player import KeyframePlayer
+from k2p.motion.policy import Action, Observation
+from k2p.motion.world import WorldConfig
+from k2p.motion.world.kick_world import KickWorld
+from k2p.sources import keyframe_source
+
+REPO = Path(__file__).resolve().parents[1]
+DEFAULT_OUT = REPO / "keyframes" / "k2p_kick_right.kf.toml"
+
+STAND_DEG = {"hip": 20.0, "knee": -40.0, "ankle": 20.0}
+"""The world's standing start (motion/world/stand.py): hip pitch +20°, knee −40°, ankle +20°."""
+
+
+@dataclass(frozen=True)
+class Param:
+    name: str
+    low: float
+    high: float
+    start: float
+    unit: str
+    meaning: str
+
+
+PARAMS: tuple[Param, ...] = (
+    Param("shift_deg", 8.0, 22.0, 16.0, "deg", "weight shift: both hip rolls −s, both ankle rolls +s (parallel legs, torso over the left foot)"),
+    Param("t_shift_s", 0.24, 0.70, 0.50, "s", "duration of the weight shift"),
+    Param("support_ext_deg", 0.0, 20.0, 10.0, "deg", "support (left) knee extension from −40°, hip and ankle pitch −ext/2 each (sole flat, hip higher)"),
+    Param("support_pitch_deg", -10.0, 10.0, 0.0, "deg", "support hip pitch added during lift and swing (torso lean against the swing)"),
+    Param("back_hip_deg", -25.0, 15.0, 0.0, "deg", "kick hip pitch at the end of the draw-back"),
+    Param("back_knee_deg", -100.0, -40.0, -70.0, "deg", "kick knee at the end of the draw-back"),
+    Param("back_ankle_deg", 20.0, 75.0, 60.0, "deg", "kick ankle pitch at the end of the draw-back"),
+    Param("t_back_s", 0.14, 0.50, 0.30, "s", "duration of the lift and draw-back"),
+    Param("swing_hip_deg", 20.0, 75.0, 45.0, "deg", "kick hip pitch target of the swing"),
+    Param("swing_knee_deg", -40.0, 0.0, 0.0, "deg", "kick knee target of the swing"),
+    Param("swing_ankle_deg", -45.0, 20.0, -30.0, "deg", "kick ankle pitch target of the swing"),
+    Param("swing_roll_deg", -8.0, 8.0, 0.0, "deg", "kick hip roll added to the shift during lift and swing (aims the foot sideways)"),
+    Param("swing_support_ankle_deg", -12.0, 6.0, 0.0, "deg", "support ankle pitch added during the swing (− tips the body forward into the kick)"),
+    Param("t_swing_s", 0.06, 0.30, 0.16, "s", "duration of the swing frame"),
+    Param("t_follow_s", 0.02, 0.30, 0.10, "s", "follow-through: the swing targets are held"),
+    Param("t_return_s", 0.20, 0.60, 0.40, "s", "kick leg back to the standing pose (weight still on the left)"),
+    Param("t_unshift_s", 0.30, 0.80, 0.50, "s", "weight back to both feet, all joints to the standing pose"),
+)
+NAMES = tuple(p.name for p in PARAMS)
+LOW = np.array([p.low for p in PARAMS])
+HIGH = np.array([p.high for p in PARAMS])
+START = np.array([p.start for p in PARAMS])
+FINAL_HOLD_S = 0.40
+
+
+def _cycles_s(t: float) -> float:
+    """A duration rounded to whole 20 ms cycles (at least one)."""
+    return round(max(1, round(t / CYCLE_S)) * CYCLE_S, 2)
+
+
+def rounded(values: np.ndarray | dict[str, float]) -> dict[str, float]:
+    """Parameter values as the kick uses them: angles to 0.1°, durations to whole cycles."""
+    if not isinstance(values, dict):
+        values = dict(zip(NAMES, np.clip(np.asarray(values, float), LOW, HIGH)))
+    return {k: (round(float(v), 1) if k.endswith("_deg") else _cycles_s(float(v))) for k, v in values.items()}
+
+
+def build_kick(values: np.ndarray | dict[str, float], name: str = "k2p_kick_right", source: str = "") -> KeyframeMotion:
+    """The kick for one parameter vector (angles rounded to 0.1°, durations to whole cycles, so
+    the motion written to the file is the one that was evaluated)."""
+    p = rounded(values)
+    s, ext = p["shift_deg"], p["support_ext_deg"]
+    hip, knee, ankle = STAND_DEG["hip"], STAND_DEG["knee"], STAND_DEG["ankle"]
+    sup_hip = hip - ext / 2
+
+    def deg(**targets: float) -> dict[str, float]:
+        return {k: math.radians(round(v, 2)) for k, v in targets.items()}
+
+    frames = (
+        # 1 weight shift over the left foot; the support leg extends a little
+        Keyframe(p["t_shift_s"], deg(llj2=-s, rlj2=-s, llj6=s, rlj6=s,
+                                     llj3=sup_hip, llj4=knee + ext, llj5=ankle - ext / 2)),
+        # 2 lift the right foot and draw it back
+        Keyframe(p["t_back_s"], deg(rlj3=p["back_hip_deg"], rlj4=p["back_knee_deg"], rlj5=p["back_ankle_deg"],
+                                    rlj2=-s + p["swing_roll_deg"], llj3=sup_hip + p["support_pitch_deg"])),
+        # 3 swing through: hip forward, knee extends, ankle sets the foot's pitch
+        Keyframe(p["t_swing_s"], deg(rlj3=p["swing_hip_deg"], rlj4=p["swing_knee_deg"], rlj5=p["swing_ankle_deg"],
+                                     llj5=ankle - ext / 2 + p["swing_support_ankle_deg"])),
+        # 4 follow-through: hold the swing targets
+        Keyframe(p["t_follow_s"], {}),
+        # 5 kick leg back to the standing pose, weight still on the left foot
+        Keyframe(p["t_return_s"], deg(rlj3=hip, rlj4=knee, rlj5=ankle, rlj2=-s, llj3=sup_hip, llj5=ankle - ext / 2)),
+        # 6 weight back to both feet, standing pose
+        Keyframe(p["t_unshift_s"], deg(llj2=0.0, rlj2=0.0, llj6=0.0, rlj6=0.0,
+                                       llj3=hip, llj4=knee, llj5=ankle)),
+        # 7 hold the stand
+        Keyframe(FINAL_HOLD_S, {}),
+    )
+    return KeyframeMotion(frames, robot_type=0, execution=Execution.REACH, name=name, source=source)
+
+
+class TiltWatch:
+    """Wraps a policy and records the largest torso tilt it observes [deg]."""
+
+    def __init__(self, policy: KeyframePlayer) -> None:
+        self.policy = policy
+        self.robot_type = policy.robot_type
+        self.joint_names = policy.joint_names
+        self.max_tilt_deg = 0.0
+
+    def reset(self, obs: Observation) -> None:
+        self.max_tilt_deg = 0.0
+        self.policy.reset(obs)
+
+    def act(self, obs: Observation) -> Action:
+        w, x, y, z = obs.torso_quat_wxyz
+        cos_tilt = 1.0 - 2.0 * (x * x + y * y) / (w * w + x * x + y * y + z * z)
+        self.max_tilt_deg = max(self.max_tilt_deg, math.degrees(math.acos(max(-1.0, min(1.0, cos_tilt)))))
+        return self.policy.act(obs)
+
+
+def search_offsets(seed: int, n_random: int, range_m: float = 0.02) -> list[tuple[float, float]]:
+    """The fitness kicks' ball offsets: the four corners of the ±range box, the centre, and
+    ``n_random`` draws of the protocol's offset law under ``seed`` (not the evaluation seed 0)."""
+    corners = [(sx * range_m, sy * range_m) for sx in (-1, 1) for sy in (-1, 1)]
+    return corners + [(0.0, 0.0)] + [trial_ball_offset(seed, i, range_m) for i in range(n_random)]
+
+
+def trial_score(distance_m: float, lateral_m: float, counted: bool, fell: bool, max_tilt_deg: float) -> float:
+    """One kick's score: forward distance (capped at 12 m) minus penalties [m-equivalents]."""
+    return (min(distance_m, 12.0) - 1.0 * abs(lateral_m) - 3.0 * (not counted) - 5.0 * fell
+            - 0.05 * max(0.0, max_tilt_deg - 20.0))
+
+
+_WORLD: KickWorld | None = None
+
+
+def fitness(values: np.ndarray, offsets: list[tuple[float, float]]) -> tuple[float, dict]:
+    """Mean trial score plus 0.3 × the worst (reliability first); and the raw figures."""
+    global _WORLD
+    if _WORLD is None:
+        _WORLD = KickWorld(WorldConfig())
+    motion = build_kick(values)
+    scores, dist, falls, miss = [], [], 0, 0
+    for off in offsets:
+        watch = TiltWatch(KeyframePlayer(motion))
+        r = run_trial(_WORLD, watch, off, Protocol())
+        scores.append(trial_score(r.distance_m, r.lateral_m, r.counted, r.fell, watch.max_tilt_deg))
+        dist.append(r.distance_m)
+        falls += r.fell
+        miss += not r.counted
+    f = float(np.mean(scores) + 0.3 * np.min(scores))
+    return f, {"distance_mean_m": float(np.mean(dist)), "falls": falls, "misses": miss}
+
+
+def _fitness_job(args: tuple[np.ndarray, list[tuple[float, float]]]) -> tuple[float, dict]:
+    return fitness(*args)
+
+
+def cma_search(f_batch, x0: np.ndarray, sigma0: float, generations: int, popsize: int, seed: int, on_generation=None):
+    """A plain CMA-ES (Hansen's tutorial, rank-one + rank-mu updates) maximising ``f_batch``
+    over the unit box [0, 1]^n (candidates are clipped into it)."""
+    rng = np.random.default_rng(seed)
+    n = len(x0)
+    mu = popsize // 2
+    w = np.log(mu + 0.5) - np.log(np.arange(1, mu + 1))
+    w /= w.sum()
+    mueff = 1.0 / np.sum(w**2)
+    cc = (4 + mueff / n) / (n + 4 + 2 * mueff / n)
+    cs = (mueff + 2) / (n + mueff + 5)
+    c1 = 2 / ((n + 1.3) ** 2 + mueff)
+    cmu = min(1 - c1, 2 * (mueff - 2 + 1 / mueff) / ((n + 2) ** 2 + mueff))
+    damps = 1 + 2 * max(0.0, math.sqrt((mueff - 1) / (n + 1)) - 1) + cs
+    chin = math.sqrt(n) * (1 - 1 / (4 * n) + 1 / (21 * n * n))
+    mean, sigma = np.array(x0, float), sigma0
+    C, pc, ps = np.eye(n), np.zeros(n), np.zeros(n)
+    best_x, best_f = mean.copy(), -math.inf
+    for g in range(generations):
+        eigval, B = np.linalg.eigh(C)
+        D = np.sqrt(np.maximum(eigval, 1e-20))
+        z = rng.standard_normal((popsize, n))
+        y = (z * D) @ B.T
+        x = np.clip(mean + sigma * y, 0.0, 1.0)
+        y = (x - mean) / sigma  # the step actually taken (boundary clipping)
+        fs, infos = f_batch(x)
+        order = np.argsort(fs)[::-1]
+        if fs[order[0]] > best_f:
+            best_f, best_x = float(fs[order[0]]), x[order[0]].copy()
+        y_sel = y[order[:mu]]
+        y_w = w @ y_sel
+        mean = mean + sigma * y_w
+        C_inv_sqrt = B @ np.diag(1 / D) @ B.T
+        ps = (1 - cs) * ps + math.sqrt(cs * (2 - cs) * mueff) * (C_inv_sqrt @ y_w)
+        hsig = np.linalg.norm(ps) / math.sqrt(1 - (1 - cs) ** (2 * (g + 1))) / chin < 1.4 + 2 / (n + 1)
+        pc = (1 - cc) * pc + hsig * math.sqrt(cc * (2 - cc) * mueff) * y_w
+        C = ((1 - c1 - cmu) * C + c1 * (np.outer(pc, pc) + (1 - hsig) * cc * (2 - cc) * C)
+             + cmu * (y_sel.T * w) @ y_sel)
+        C = (C + C.T) / 2
+        sigma *= math.exp((cs / damps) * (np.linalg.norm(ps) / chin - 1))
+        sigma = min(sigma, 0.5)
+        if on_generation is not None:
+            on_generation(g, best_x, best_f, fs[order[0]], infos[order[0]], sigma)
+    return best_x, best_f
+
+
+def to_unit(values: np.ndarray) -> np.ndarray:
+    return (np.asarray(values, float) - LOW) / (HIGH - LOW)
+
+
+def from_unit(u: np.ndarray) -> np.ndarray:
+    return LOW + np.clip(u, 0.0, 1.0) * (HIGH - LOW)
+
+
+def describe(values: np.ndarray) -> str:
+    return ", ".join(f"{n}={v:g}" for n, v in rounded(values).items())
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--seed", type=int, default=0, help="seed of the search (default 0)")
+    ap.add_argument("--generations", type=int, default=60)
+    ap.add_argument("--popsize", type=int, default=12)
+    ap.add_argument("--sigma", type=float, default=0.2, help="initial CMA step in the unit box")
+    ap.add_argument("--random-offsets", type=int, default=5, help="random fitness kicks besides corners and centre")
+    ap.add_argument("--offset-seed", type=int, default=1000, help="seed of the random fitness kicks (not 0)")
+    ap.add_argument("--workers", type=int, default=2, help="processes (default 2)")
+    ap.add_argument("--start", type=str, default="", help="start values, name=value,... (default: the hand design)")
+    ap.add_argument("--out", type=Path, default=DEFAULT_OUT)
+    ap.add_argument("--final-trials", type=int, default=100)
+    ap.add_argument("--quick", action="store_true", help="3 generations of 6, 10 final trials")
+    args = ap.parse_args(argv)
+    if args.quick:
+        args.generations, args.popsize, args.random_offsets, args.final_trials = 3, 6, 1, 10
+    x0 = START.copy()
+    for item in filter(None, args.start.split(",")):
+        key, value = item.split("=")
+        x0[NAMES.index(key.strip())] = float(value)
+    offsets = search_offsets(args.offset_seed, args.random_offsets)
+    pool = ProcessPoolExecutor(args.workers) if args.workers > 1 else None
+    t0 = time.time()
+
+    def f_batch(units: np.ndarray):
+        jobs = [(from_unit(u), offsets) for u in units]
+        results = list(pool.map(_fitness_job, jobs)) if pool else [_fitness_job(j) for j in jobs]
+        return np.array([r[0] for r in results]), [r[1] for r in results]
+
+    state = {"best": -math.inf}
+
+    def header(values: np.ndarray, fit: float, generation: int) -> str:
+        return (f"k2p's own right-leg kick, designed in the k2p kick world by scripts/design_default_kick.py "
+                f"(seed {args.seed}, CMA-ES popsize {args.popsize}, generation {generation + 1} of {args.generations}, "
+                f"{len(offsets)} fitness kicks per candidate, offset seed {args.offset_seed}, fitness {fit:.3f}; "
+                f"see docs/default_kick.md). Parameters: {describe(values)}")
+
+    def on_generation(g, best_u, best_f, gen_f, gen_info, sigma):
+        print(f"gen {g + 1:3d}/{args.generations} best {best_f:7.3f} this gen {gen_f:7.3f} {gen_info} "
+              f"sigma {sigma:.3f} {time.time() - t0:6.0f}s", file=sys.stderr, flush=True)
+        if best_f > state["best"]:
+            state["best"] = best_f
+            values = from_unit(best_u)
+            save_motion(build_kick(values, source=header(values, best_f, g)), args.out)
+
+    f0, info0 = fitness(x0, offsets)
+    print(f"start fitness {f0:.3f} {info0}", file=sys.stderr)
+    best_u, best_f = cma_search(f_batch, to_unit(x0), args.sigma, args.generations, args.popsize, args.seed, on_generation)
+    if pool:
+        pool.shutdown()
+    values = from_unit(best_u)
+    print(f"best fitness {best_f:.3f}: {describe(values)}")
+    print(f"search wall time {time.time() - t0:.0f} s")
+    motion = build_kick(values)
+    report = evaluate(keyframe_source(motion), WorldConfig(), trials=args.final_trials, seed=0,
+                      workers=1, source=str(args.out))
+    print(report.summary_line())
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

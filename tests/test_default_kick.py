@@ -1,0 +1,89 @@
+"""k2p's own default kick, keyframes/k2p_kick_right.kf.toml (issue [A] item 6; docs/default_kick.md).
+
+Fast: the file loads strictly (every target inside its joint range), every frame that is meant to
+arrive can arrive at the speed limit, the kinematic execution ends in the standing pose, and three
+protocol kicks send the ball forward more than 1 m without a fall. Slow: the 100-trial protocol
+(seed 0) meets the issue's thresholds.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from k2p.motion.evaluate import evaluate
+from k2p.motion.formats import load_motion
+from k2p.motion.joints import CYCLE_S, limits_rad, max_speed_rad_s
+from k2p.motion.keyframe import Execution
+from k2p.motion.player import execute_kinematic, frame_cycles
+from k2p.motion.world import WorldConfig
+from k2p.motion.world.stand import standing_pose_rad
+from k2p.sources import keyframe_source
+
+KICK = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right.kf.toml"
+SWING_FRAMES = (2, 3)
+"""Frames 3 and 4 (swing, follow-through) are meant to run at the speed limit without arriving."""
+
+
+@pytest.fixture(scope="module")
+def kick():
+    return load_motion(KICK, strict=True)
+
+
+def test_kick_file_loads_within_ranges(kick):
+    assert kick.robot_type == 0
+    assert kick.execution is Execution.REACH
+    assert kick.name == "k2p_kick_right"
+    lower, upper = limits_rad(0)
+    table = kick.target_table_rad(standing_pose_rad(0))
+    assert np.all(table >= lower - 1e-12) and np.all(table <= upper + 1e-12)
+    # the kick ends where it started: the standing pose
+    assert np.allclose(table[-1], standing_pose_rad(0), atol=1e-9)
+    # it is a right-leg kick: the right hip pitch swings further forward than the left ever goes
+    names = list(kick.joint_names)
+    r3, l3 = names.index("rlj3"), names.index("llj3")
+    assert table[:, r3].max() > table[:, l3].max() + math.radians(15)
+
+
+def test_kick_frames_are_speed_feasible(kick):
+    """Each frame outside the swing asks for no more than the speed limit on any joint:
+    |target change| <= limit x (frame cycles - 1), the one cycle of actuation lag excluded."""
+    table = kick.target_table_rad(standing_pose_rad(0))
+    previous = standing_pose_rad(0)
+    speed = max_speed_rad_s(0)
+    for i, frame in enumerate(kick.frames):
+        cycles = frame_cycles(frame.duration_s, kick.execution)
+        if i not in SWING_FRAMES:
+            needed = np.abs(table[i] - previous) / ((cycles - 1) * CYCLE_S) if cycles > 1 else np.abs(table[i] - previous) / CYCLE_S
+            assert np.all(needed <= speed + 1e-9), f"frame {i + 1} needs {needed.max():.2f} rad/s"
+        previous = table[i]
+
+
+def test_kick_kinematic_execution_returns_to_stand(kick):
+    traj = execute_kinematic(kick, standing_pose_rad(0), hold_s=0.2)
+    assert np.max(np.abs(traj.q_rad[-1] - standing_pose_rad(0))) < math.radians(0.5)
+    step = np.abs(np.diff(traj.q_rad, axis=0))
+    assert np.all(step <= max_speed_rad_s(0) * CYCLE_S + 1e-9)
+    # the swing really is fast: the right hip pitch moves at >= 75 % of the speed limit for
+    # several cycles (reach frames spread a frame's change evenly over its cycles)
+    r3 = list(kick.joint_names).index("rlj3")
+    assert np.sum(step[:, r3] > 0.75 * max_speed_rad_s(0)[r3] * CYCLE_S) >= 4
+
+
+def test_kick_three_trials_forward(kick):
+    report = evaluate(keyframe_source(kick), WorldConfig(), trials=3, seed=0)
+    for r in report.results:
+        assert r.counted and not r.fell
+        assert r.distance_m > 1.0
+        assert abs(r.lateral_m) < 0.5 * r.distance_m
+
+
+@pytest.mark.slow
+def test_kick_meets_issue_thresholds(kick):
+    report = evaluate(keyframe_source(kick), WorldConfig(), trials=100, seed=0, workers=2)
+    assert report.distance_mean_m >= 3.0, report.summary_line()
+    assert report.accuracy >= 0.90, report.summary_line()
+    assert report.fall_rate <= 0.10, report.summary_line()

@@ -1,0 +1,344 @@
+"""Cloning: the published net, repeatable training, checkpoints, ONNX parity, the cloned policy."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from k2p.imitation.checkpoint import load_checkpoint, save_checkpoint
+from k2p.imitation.data import samples_from_arrays
+from k2p.imitation.network import CloneConfig, CloneNet
+from k2p.imitation.policy import ClonePolicy, torch_evaluator
+from k2p.imitation.sampling import sample_on_grid, speed_ratio
+from k2p.imitation.train import TrainConfig, evaluate, fit
+from k2p.motion.errors import FormatError
+from k2p.motion.joints import CYCLE_S, limits_rad, max_speed_rad_s
+from k2p.motion.keyframe import KeyframeMotion
+from k2p.motion.policy import Observation
+
+SHARED = Path(__file__).resolve().parents[1].parent / "shared"
+APOLLO = SHARED / "external-keyframes" / "dreamwing3d" / "Apollo_Open_Motion" / "Kick_15M_t0_Right.txt"
+
+
+def apollo_motion() -> KeyframeMotion:
+    """Apollo3D's open 15 m kick (DreamWing txt, reach frames of 20-300 ms)."""
+    import warnings
+
+    from k2p.motion.formats import load_motion
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # two targets 0.2 deg beyond a joint range are clipped
+        return load_motion(APOLLO, robot_type=0)
+
+
+def kick_arrays(dt_s: float = 0.02):
+    """The Apollo kick as a dataset would hold it: linear interpolation through its frames."""
+    from k2p.motion.interpolate import interpolate
+
+    motion = apollo_motion()
+    start = motion.target_table_rad(np.zeros(22))[0]
+    traj = interpolate(motion, method="linear", dt_s=dt_s, start_q_rad=start)
+    t = traj.time_s
+    end = (t >= t[-1] - 1e-9).astype(float)
+    return t, t / t[-1], traj.q_rad, traj.qd_rad_s(), end
+
+
+@pytest.fixture(scope="module")
+def kick_samples():
+    return samples_from_arrays(*kick_arrays(), input="time")
+
+
+@pytest.fixture(scope="module")
+def trained(kick_samples):
+    return fit(kick_samples, 0, TrainConfig(target_mae_rad=0.004, seed=3))
+
+
+def test_published_parameter_count():
+    net = CloneNet(CloneConfig(robot_type=0, duration_s=1.0))
+    assert net.n_parameters() == 5123 == (1 * 75 + 75) + (75 * 50 + 50) + (50 * 23 + 23)
+    assert net(torch.zeros(3, 1)).shape == (3, 23)
+    net4 = CloneNet(CloneConfig(robot_type=4, duration_s=1.0))
+    assert net4(torch.zeros(3, 1)).shape == (3, 25)
+    state = CloneNet(CloneConfig(robot_type=0, duration_s=1.0, input="state"))
+    assert state.config.n_inputs == 45 and state(torch.zeros(2, 45)).shape == (2, 23)
+
+
+def test_input_is_normalised_and_clamped_inside_the_module():
+    net = CloneNet(CloneConfig(robot_type=0, duration_s=2.0))
+    first = net.mlp[0]
+    t = torch.tensor([[0.0], [1.0], [2.0], [3.0], [-1.0]])
+    h = first((t.clamp(0, 2) - 1.0) / 1.0)
+    assert torch.allclose(net.mlp[0]((torch.minimum(torch.maximum(t, net.in_lo), net.in_hi) - net.in_offset) / net.in_scale), h)
+    y = net(t)
+    assert torch.equal(y[3], y[2]) and torch.equal(y[4], y[0])  # beyond the motion: its end poses
+
+
+def test_training_is_repeatable_for_a_seed(kick_samples):
+    config = TrainConfig(epochs=150, target_mae_rad=0.0, seed=7, check_every=50)
+    a = fit(kick_samples, 0, config).net.state_dict()
+    b = fit(kick_samples, 0, config).net.state_dict()
+    c = fit(kick_samples, 0, TrainConfig(epochs=150, target_mae_rad=0.0, seed=8, check_every=50)).net.state_dict()
+    assert all(torch.equal(a[k], b[k]) for k in a)
+    assert not torch.equal(a["mlp.0.weight"], c["mlp.0.weight"])
+
+
+def test_reaches_a_loose_target_on_a_real_kick_quickly(trained, kick_samples):
+    assert trained.reached_target and trained.mae_rad <= 0.004 and trained.wall_s < 30
+    assert trained.flag_accuracy == 1.0
+    mae, max_err, _ = evaluate(trained.net, kick_samples)
+    assert mae == pytest.approx(trained.mae_rad)
+    # The error is measured against the data, not against itself: a fresh net is far off.
+    fresh = fit(kick_samples, 0, TrainConfig(epochs=1, target_mae_rad=0.0)).net
+    assert evaluate(fresh, kick_samples)[0] > 10 * trained.mae_rad
+    # The cloned path is one the servos can follow (the data's own path is within the limit).
+    assert speed_ratio(trained.net) < 1.05
+
+
+def test_checkpoint_round_trip(tmp_path, trained):
+    path = tmp_path / "clone.pt"
+    save_checkpoint(path, trained.net, meta={"seed": 3})
+    clone = load_checkpoint(path)
+    assert clone.config == trained.net.config and clone.meta == {"seed": 3}
+    x = torch.linspace(-0.1, trained.net.config.duration_s + 0.1, 57)[:, None]
+    assert torch.equal(clone.net(x), trained.net.eval()(x))
+    assert torch.load(path, weights_only=True)["kind"] == "k2p-clone"
+    assert [p.name for p in tmp_path.iterdir()] == ["clone.pt"]  # atomic: no temporary left
+
+
+def test_corrupt_and_mismatched_checkpoints_give_one_line_errors(tmp_path, trained):
+    good = tmp_path / "clone.pt"
+    save_checkpoint(good, trained.net)
+    corrupt = tmp_path / "corrupt.pt"
+    corrupt.write_bytes(good.read_bytes()[: len(good.read_bytes()) // 2])
+    with pytest.raises(FormatError, match=r"corrupt\.pt: not a readable torch checkpoint"):
+        load_checkpoint(corrupt)
+    with pytest.raises(FormatError, match="no such file"):
+        load_checkpoint(tmp_path / "missing.pt")
+    # A pickled object needs weights_only=False: refused, not executed.
+    evil = tmp_path / "evil.pt"
+    torch.save({"kind": "k2p-clone", "obj": _Opaque()}, evil)
+    with pytest.raises(FormatError, match="not a readable torch checkpoint"):
+        load_checkpoint(evil)
+    # Weights of a different net than the config describes.
+    payload = torch.load(good, weights_only=True)
+    other = CloneNet(CloneConfig(robot_type=0, duration_s=1.0, hidden=(60, 50)))
+    payload["state_dict"] = other.state_dict()
+    mismatched = tmp_path / "mismatched.pt"
+    torch.save(payload, mismatched)
+    with pytest.raises(FormatError, match=r"mlp\.0\.weight has shape \(60, 1\).*needs \(75, 1\)") as err:
+        load_checkpoint(mismatched)
+    assert "\n" not in str(err.value)
+    payload["kind"] = "rollout"
+    torch.save(payload, wrong := tmp_path / "wrong.pt")
+    with pytest.raises(FormatError, match="kind is 'rollout'"):
+        load_checkpoint(wrong)
+
+
+class _Opaque:
+    pass
+
+
+def test_onnx_matches_torch_on_1000_inputs_with_a_dynamic_batch(tmp_path, trained):
+    onnx = pytest.importorskip("onnx")
+    ort = pytest.importorskip("onnxruntime")
+    from k2p.imitation.onnx_export import INPUT_NAME, export_onnx, onnx_config
+
+    path = tmp_path / "kick.onnx"
+    export_onnx(trained.net, path)
+    assert [p.name for p in tmp_path.iterdir()] == ["kick.onnx"]  # no side file with the weights
+    model = onnx.load(str(path))
+    assert model.graph.input[0].type.tensor_type.shape.dim[0].dim_param  # symbolic batch
+    assert onnx_config(path) == trained.net.config
+    session = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"])
+    rng = np.random.default_rng(0)
+    x = rng.uniform(-0.2, trained.net.config.duration_s + 0.2, (1000, 1)).astype(np.float32)
+    with torch.no_grad():
+        expected = trained.net(torch.from_numpy(x)).numpy()
+    got = session.run(None, {INPUT_NAME: x})[0]
+    assert got.shape == (1000, 23)
+    np.testing.assert_allclose(got, expected, atol=1e-5, rtol=0)
+    one = session.run(None, {INPUT_NAME: x[:1]})[0]
+    np.testing.assert_allclose(one, expected[:1], atol=1e-5, rtol=0)
+
+
+def _kinematic_run(policy: ClonePolicy, q0: np.ndarray, steps: int) -> np.ndarray:
+    """Joint angles under the server's actuation (one-cycle delay, speed clamp, stops) with
+    ideal servos: the world's timing without its dynamics."""
+    from k2p.motion.world.actuation import Actuation
+
+    act = Actuation(policy.robot_type)
+    lo, hi = limits_rad(policy.robot_type)
+    q = q0.copy()
+    zeros3 = np.zeros(3)
+    out = [q.copy()]
+    qd = np.zeros_like(q)
+    for n in range(steps):
+        obs = Observation(n * CYCLE_S, n, q.copy(), qd.copy(), zeros3, np.array([1.0, 0, 0, 0]), zeros3, zeros3, zeros3)
+        if n == 0:
+            policy.reset(obs)
+        action = policy.act(obs)
+        v = act.advance(action.joint_velocity_rad_s, q)
+        q_new = np.clip(q + v * CYCLE_S, lo, hi)
+        qd = (q_new - q) / CYCLE_S
+        q = q_new
+        out.append(q.copy())
+    return np.array(out)
+
+
+def test_cloned_policy_reproduces_the_kick_under_the_servers_timing(trained, kick_samples):
+    policy = ClonePolicy(trained.net.config, torch_evaluator(trained.net))
+    t = kick_samples.x[:, 0]
+    q_run = _kinematic_run(policy, kick_samples.q_rad[0], len(t) - 1)
+    err = np.abs(q_run[: len(t)] - kick_samples.q_rad)
+    assert err.mean() < 3 * trained.mae_rad
+    commands = np.diff(q_run, axis=0) / CYCLE_S
+    assert np.all(np.abs(commands) <= max_speed_rad_s(0) + 1e-9)
+
+
+def test_the_flag_ends_the_motion(trained):
+    policy = ClonePolicy(trained.net.config, torch_evaluator(trained.net))
+    duration = trained.net.config.duration_s
+    zeros3 = np.zeros(3)
+
+    def done_at(t: float) -> bool:
+        obs = Observation(t, round(t / CYCLE_S), np.zeros(22), np.zeros(22), zeros3, np.array([1.0, 0, 0, 0]), zeros3, zeros3, zeros3)
+        return policy.act(obs).done
+
+    assert not done_at(0.0) and not done_at(duration / 2)
+    grid = sample_on_grid(trained.net)
+    assert grid.time_s[-1] == pytest.approx(duration, abs=CYCLE_S + 1e-9)
+    assert done_at(duration + 2 * CYCLE_S)
+
+
+def _commands(policy, q0: np.ndarray, steps: int) -> np.ndarray:
+    """The commands a policy sends in the kinematic loop of ``_kinematic_run``."""
+    sent = []
+
+    class Spy:
+        robot_type, joint_names = policy.robot_type, policy.joint_names
+
+        def reset(self, obs):
+            policy.reset(obs)
+
+        def act(self, obs):
+            action = policy.act(obs)
+            sent.append((action.joint_velocity_rad_s, action.done))
+            return action
+
+    _kinematic_run(Spy(), q0, steps)
+    return sent
+
+
+def test_keyframe_export_replays_the_network(tmp_path, trained, kick_samples):
+    from k2p.imitation.keyframe_export import clone_to_motion
+    from k2p.motion.formats import load_motion, save_motion
+    from k2p.motion.player import KeyframePlayer
+
+    motion = clone_to_motion(trained.net, name="clone")
+    grid = sample_on_grid(trained.net)
+    assert len(motion.frames) == grid.end_index - 1
+    assert all(f.duration_s == CYCLE_S for f in motion.frames)
+    path = tmp_path / "clone.kf.toml"
+    save_motion(motion, path)
+    loaded = load_motion(path)
+    assert loaded.execution == motion.execution and loaded.robot_type == 0
+    table = loaded.target_table_rad(np.zeros(22))
+    lo, hi = limits_rad(0)
+    np.testing.assert_allclose(table, np.clip(grid.q_rad[2:], lo, hi), atol=1e-9)
+    # Played by the keyframe player, the file sends the network's commands, cycle for cycle,
+    # through the motion and the hold after it.
+    steps = len(motion.frames) + 10
+    q0 = kick_samples.q_rad[0]
+    from_net = _commands(ClonePolicy(trained.net.config, torch_evaluator(trained.net)), q0, steps)
+    from_file = _commands(KeyframePlayer(loaded), q0, steps)
+    for (v_net, done_net), (v_file, done_file) in zip(from_net, from_file):
+        assert done_net == done_file
+        np.testing.assert_allclose(v_net, v_file, atol=1e-4)  # float32 net: ~1e-7 rad / 0.02 s
+    assert from_net[len(motion.frames)][1] and not from_net[len(motion.frames) - 1][1]
+
+
+@pytest.fixture(scope="module")
+def dataset_file(tmp_path_factory):
+    from k2p.motion.dataset import build_dataset, save_dataset
+    from k2p.motion.interpolate import interpolate
+
+    path = tmp_path_factory.mktemp("data") / "apollo.npz"
+    save_dataset(build_dataset(interpolate(apollo_motion(), method="executed"), source_path=APOLLO), path)
+    return path
+
+
+@pytest.fixture(scope="module")
+def cli_clone(tmp_path_factory, dataset_file):
+    import contextlib
+    import io
+    import json
+
+    from k2p.cli import main
+
+    ckpt = tmp_path_factory.mktemp("clone") / "clone.pt"
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        code = main(["clone", str(dataset_file), "-o", str(ckpt), "--seed", "1", "--target-mae", "0.006", "--json"])
+    assert code == 0
+    return ckpt, json.loads(out.getvalue())
+
+
+def test_clone_command(cli_clone, dataset_file):
+    ckpt, figures = cli_clone
+    assert figures["parameters"] == 5123 and figures["architecture"] == "type 0, input time, 1-75-50-23"
+    assert figures["reached_target"] and figures["mae_rad"] <= 0.006 and figures["wall_s"] > 0
+    assert figures["seed"] == 1 and figures["threads"] == 1
+    clone = load_checkpoint(ckpt)
+    assert clone.meta["training"]["mae_rad"] == figures["mae_rad"]
+    assert clone.config.source == str(dataset_file)
+
+
+def test_export_command(tmp_path, cli_clone, capsys):
+    import json
+
+    from k2p.cli import main
+
+    ckpt, _ = cli_clone
+    onnx_path = tmp_path / "kick.onnx"
+    assert main(["export", str(ckpt), "-o", str(onnx_path)]) == 0
+    out = capsys.readouterr().out
+    assert onnx_path.is_file() and out.count("\n") == 1 and "one file" in out
+    kf = tmp_path / "kick.kf.toml"
+    assert main(["export", str(ckpt), "-o", str(kf), "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["frames"] == sample_on_grid(load_checkpoint(ckpt).net).end_index - 1 and kf.is_file()
+
+    bad = tmp_path / "bad.pt"
+    bad.write_text("not a checkpoint")
+    assert main(["export", str(bad), "-o", str(tmp_path / "x.onnx")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("k2p export: error: ") and "bad.pt" in err and "\n" not in err
+
+
+def test_checkpoint_onnx_and_keyframes_kick_alike_in_the_world(tmp_path, cli_clone):
+    """The three forms of one clone, loaded as ``k2p eval`` loads them, drive the MuJoCo world
+    along the same joint path (a fall amplifies float32 differences, so the path is compared,
+    not the ball's chaotic end)."""
+    from k2p.imitation.keyframe_export import clone_to_motion
+    from k2p.imitation.onnx_export import export_onnx
+    from k2p.motion.episode import run_episode
+    from k2p.motion.formats import save_motion
+    from k2p.motion.world.kick_world import KickWorld
+    from k2p.sources import load_source
+
+    ckpt, _ = cli_clone
+    clone = load_checkpoint(ckpt)
+    export_onnx(clone.net, tmp_path / "kick.onnx")
+    save_motion(clone_to_motion(clone.net), tmp_path / "kick.kf.toml")
+    world = KickWorld()
+    paths = []
+    for path in (ckpt, tmp_path / "kick.onnx", tmp_path / "kick.kf.toml"):
+        name, make_policy, robot_type = load_source(path)
+        assert robot_type == 0
+        paths.append(run_episode(world, make_policy(), max_time_s=2.0, ball_offset_m=(0.0, 0.0)).q_rad)
+    assert np.abs(paths[0][-1] - paths[0][0]).max() > 0.5  # it moved
+    for other in paths[1:]:
+        assert np.abs(other - paths[0]).max() < 1e-3

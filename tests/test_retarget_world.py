@@ -1,0 +1,48 @@
+"""Issue [C] item 3: the default kick retargeted from type 0 to types 1-4 still kicks (slow).
+
+100 trials per type in the kick world (the evaluation protocol, seed 0): each retargeted kick
+goes at least 80 % as far as the original on type 0, with accuracy >= 90 % and falls <= 10 %.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+KICK = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right.kf.toml"
+TRIALS = 100
+
+pytestmark = [pytest.mark.slow, pytest.mark.skipif(not KICK.exists(), reason="no default kick yet")]
+
+
+@pytest.fixture(scope="module")
+def baseline():
+    from k2p.motion.evaluate import evaluate
+    from k2p.motion.formats import load_motion
+    from k2p.motion.world import WorldConfig
+    from k2p.sources import keyframe_source
+
+    motion = load_motion(KICK)
+    assert motion.robot_type == 0
+    report = evaluate(keyframe_source(motion), WorldConfig(robot_type=0), trials=TRIALS, seed=0)
+    return motion, report
+
+
+@pytest.mark.parametrize("target_type", [1, 2, 3, 4])
+def test_retargeted_default_kick_kicks(baseline, target_type):
+    from k2p.motion.evaluate import evaluate
+    from k2p.motion.interpolate import default_start_pose, interpolate
+    from k2p.motion.retarget import nao_adapter, retarget
+    from k2p.motion.sampled import keyframes_from_trajectory
+    from k2p.motion.world import WorldConfig
+    from k2p.sources import keyframe_source
+
+    motion, base = baseline
+    result = retarget(interpolate(motion), nao_adapter(0), nao_adapter(target_type))
+    assert result.report.meets_goals
+    kf = keyframes_from_trajectory(result.trajectory, start_q_rad=default_start_pose(target_type))
+    report = evaluate(keyframe_source(kf), WorldConfig(robot_type=target_type), trials=TRIALS, seed=0)
+    assert report.distance_mean_m >= 0.8 * base.distance_mean_m
+    assert report.accuracy >= 0.9
+    assert report.fall_rate <= 0.1
