@@ -89,15 +89,16 @@ def samples_from_dataset(dataset, input: str = "time", cycle_s: float = 0.02) ->
 
 def augment_state(
     samples: CloneSamples,
-    copies: int = 8,
-    noise_q_rad: float = 0.02,
-    noise_qd_rad_s: float = 0.5,
+    copies: int = 16,
+    noise_q_rad: float = 0.2,
+    noise_qd_rad_s: float = 10.0,
     seed: int = 0,
 ) -> CloneSamples:
     """The state net's samples plus ``copies`` noisy versions of each: the measured q and qd
     perturbed (Gaussian, seeded), the target left as it is, so the net learns to steer back to
     the path from states near it instead of only on it (the world never matches the data
-    exactly). Other inputs are returned unchanged."""
+    exactly). Other inputs are returned unchanged. The default noise is large on purpose: with
+    small noise the net leans on the state and drifts off the path in closed loop (docs/cloning.md)."""
     if samples.input != "state" or copies <= 0:
         return samples
     rng = np.random.default_rng(seed)

@@ -8,9 +8,10 @@ export carries it in the graph):
 * input ``time``: t [s] is clamped to the motion's [0, duration] and mapped to [-1, 1];
 * input ``phase``: phase in [0, 1] is clamped and mapped to [-1, 1];
 * input ``state`` (the comparison variant): time as above plus the measured joint angles and
-  velocities, each standardised with the dataset's mean and spread; it predicts the angles
-  ``STATE_LOOKAHEAD_CYCLES`` control cycles ahead instead of at t (a net that sees q(t) and must
-  output q(t) learns identity), the pose a command sent at t reaches under the server's delay.
+  velocities, centred on the dataset's means and divided by the largest spread of their group
+  (angles, velocities); it predicts the angles ``STATE_LOOKAHEAD_CYCLES`` control cycles ahead
+  instead of at t (a net that sees q(t) and must output q(t) learns identity), the pose a
+  command sent at t reaches under the server's delay.
 
 The first J outputs are joint angles [rad] (offset and scale buffers undo the output
 normalisation), the last is the ended flag (0 running, 1 ended; > 0.5 ends the motion).

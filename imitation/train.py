@@ -35,7 +35,7 @@ class TrainConfig:
     lr_final: float = 3e-5
     """Learning rate reached at the last epoch (cosine schedule)."""
     schedule: str = "cosine"
-    target_mae_rad: float = 0.005
+    target_mae_rad: float = 0.001
     """Stop when reached; 0 trains all epochs."""
     end_weight: float = 0.1
     """Weight of the flag's MSE beside the joints' MSE [rad^2]."""

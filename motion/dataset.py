@@ -278,7 +278,8 @@ def format_description(info: dict) -> str:
         f"{info['samples']} samples every {info['dt_s'] * 1000:.0f} ms "
         f"({info['motion_duration_s']:.2f} s motion + {info['hold_samples']} hold)",
         f"interpolation: {info['interpolation']}",
-        f"source: {info['source'] or '-'}" + (f" (sha256 {info['source_sha256'][:16]}…)" if info['source_sha256'] else ""),
+        f"source: {info['source'] or '-'}"
+        + (f" (sha256 {info['source_sha256'][:16]}…)" if info["source_sha256"] else ""),
         f"joint angles {info['q_range_deg'][0]:.1f} … {info['q_range_deg'][1]:.1f} deg, "
         f"|velocity| ≤ {info['qd_abs_max_rad_s']:.2f} rad/s",
         f"FK features ({info['fk_frame']} frame): "

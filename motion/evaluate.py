@@ -10,7 +10,8 @@ Measured: distance = ball travel along +x, lateral = along +y (left), height = h
 bottom above the ground, launch speed = peak ball speed, counted = launch speed > 0.5 m/s, fell
 = at ``fall_check_s`` after ``done`` the torso's z axis is tilted more than 45° from vertical
 or the torso centre is below 0.2 m (0.37 m standing); a source that never says done is checked
-at the time cap.
+at the time cap. Once the ball rolls freely away from the robot after the fall check, its roll
+is finished with the drag law (``Protocol.extrapolate_roll``; within 3 mm of simulating it).
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ from .errors import ConfigError
 from .joints import CYCLE_S
 from .policy import Policy
 from .report import KickReport, TrialResult
-from .world.ball import BALL_RADIUS_M
+from .world.ball import BALL_RADIUS_M, roll_out
 from .world.config import WorldConfig
 from .world.kick_world import KickWorld
 
@@ -42,9 +43,16 @@ class Protocol:
     fall_check_s: float = 1.0
     fall_tilt_deg: float = 45.0
     fall_torso_height_m: float = 0.2
+    extrapolate_roll: bool = True
+    """Once the fall check is done and the ball rolls freely away from the robot (on the field,
+    not slipping, 1 m or more from the torso and moving away), finish its roll with the drag
+    law instead of simulating it (the world reproduces the law to 0.05 %; 2-3x faster trials)."""
+    free_roll_distance_m: float = 1.0
 
     def __post_init__(self) -> None:
-        for name in ("max_time_s", "stop_speed_m_s", "counted_speed_m_s", "fall_tilt_deg", "fall_torso_height_m"):
+        positive = ("max_time_s", "stop_speed_m_s", "counted_speed_m_s", "fall_tilt_deg", "fall_torso_height_m",
+                    "free_roll_distance_m")
+        for name in positive:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ConfigError(f"protocol {name} must be a positive number, got {value!r}")
@@ -64,6 +72,20 @@ def fell(world: KickWorld, protocol: Protocol) -> bool:
     return bool(tilt > protocol.fall_tilt_deg or world.data.qpos[2] < protocol.fall_torso_height_m)
 
 
+def _rolls_freely(world: KickWorld, obs, protocol: Protocol) -> bool:
+    """The ball is on the field, rolls without slipping, and is moving away from the robot at
+    least ``free_roll_distance_m`` from the torso: nothing but the drag law acts on it any more."""
+    p, v = obs.ball_pos_world, obs.ball_vel_world
+    if p[2] - BALL_RADIUS_M > 0.002 or abs(v[2]) > 0.02:
+        return False
+    away = p[:2] - obs.torso_pos_world[:2]
+    if float(away @ away) < protocol.free_roll_distance_m**2 or float(away @ v[:2]) <= 0:
+        return False
+    w = world.ball_angvel_world()
+    slip = np.hypot(v[0] - BALL_RADIUS_M * w[1], v[1] + BALL_RADIUS_M * w[0])
+    return bool(slip < 0.02 * max(1.0, float(np.hypot(v[0], v[1]))))
+
+
 def run_trial(
     world: KickWorld, policy: Policy, ball_offset_m: tuple[float, float], protocol: Protocol = Protocol()
 ) -> TrialResult:
@@ -76,6 +98,7 @@ def run_trial(
     launch = 0.0
     done_at: int | None = None
     fell_flag: bool | None = None
+    end: np.ndarray | None = None
     for n in range(round(protocol.max_time_s / CYCLE_S)):
         action = policy.act(obs)
         if action.done and done_at is None:
@@ -84,15 +107,22 @@ def run_trial(
         speed = float(np.linalg.norm(obs.ball_vel_world))
         launch = max(launch, speed)
         height_max = max(height_max, float(obs.ball_pos_world[2]) - BALL_RADIUS_M)
-        since_done = None if done_at is None else n + 1 - done_at
-        if since_done is not None and since_done >= check_cycles:
-            if fell_flag is None:
-                fell_flag = fell(world, protocol)
-            if speed < protocol.stop_speed_m_s:
-                break
+        if done_at is None or n + 1 - done_at < check_cycles:
+            continue
+        if fell_flag is None:
+            fell_flag = fell(world, protocol)
+        if speed < protocol.stop_speed_m_s:
+            break
+        if protocol.extrapolate_roll and _rolls_freely(world, obs, protocol):
+            left_s = protocol.max_time_s - (n + 1) * CYCLE_S
+            v_xy = obs.ball_vel_world[:2]
+            distance, _ = roll_out(speed, left_s, protocol.stop_speed_m_s)
+            end = obs.ball_pos_world[:2] + distance * v_xy / float(np.linalg.norm(v_xy))
+            break
     if fell_flag is None:
         fell_flag = fell(world, protocol)
-    end = obs.ball_pos_world
+    if end is None:
+        end = obs.ball_pos_world[:2]
     return TrialResult(
         distance_m=float(end[0] - start[0]),
         lateral_m=float(end[1] - start[1]),

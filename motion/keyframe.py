@@ -70,6 +70,10 @@ class Keyframe:
             if not math.isfinite(value):
                 raise ConfigError(f"joint {name}: value must be finite, got {value!r}")
 
+    def __reduce__(self):
+        # MappingProxyType does not pickle; rebuild from plain dicts (process pools need this).
+        return (Keyframe, (self.duration_s, dict(self.targets_rad), dict(self.scales), self.source_line))
+
 
 @dataclass(frozen=True)
 class KeyframeMotion:

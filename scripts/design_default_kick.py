@@ -73,10 +73,39 @@ PARAMS: tuple[Param, ...] = (
     Param("t_return_s", 0.20, 0.60, 0.40, "s", "kick leg back to the standing pose (weight still on the left)"),
     Param("t_unshift_s", 0.30, 0.80, 0.50, "s", "weight back to both feet, all joints to the standing pose"),
 )
-NAMES = tuple(p.name for p in PARAMS)
-LOW = np.array([p.low for p in PARAMS])
-HIGH = np.array([p.high for p in PARAMS])
-START = np.array([p.start for p in PARAMS])
+SPLIT_PARAMS: tuple[Param, ...] = (
+    Param("split_frac", 0.2, 0.8, 0.5, "1", "--design split: share of the swing time in its first part (3a)"),
+    Param("mid_hip_delta_deg", -20.0, 20.0, 0.0, "deg", "--design split: kick hip target of 3a minus the straight-line point"),
+    Param("mid_knee_delta_deg", -30.0, 30.0, 0.0, "deg", "--design split: kick knee target of 3a minus the straight-line point"),
+    Param("mid_ankle_delta_deg", -40.0, 40.0, 0.0, "deg", "--design split: kick ankle target of 3a minus the straight-line point"),
+)
+DESIGNS: dict[str, tuple[Param, ...]] = {"single": PARAMS, "split": PARAMS + SPLIT_PARAMS}
+"""``single``: one swing frame; ``split``: the swing in two frames (3a, 3b), so that the hip,
+knee and ankle need not move in proportion (e.g. the ankle turns early and is still at contact)."""
+JOINT_RANGE_DEG = {"rlj3": (-25.0, 100.0), "rlj4": (-130.0, 1.0), "rlj5": (-45.0, 75.0)}
+
+
+class Space:
+    """The search box of one design: names, bounds and the hand-designed start."""
+
+    def __init__(self, design: str) -> None:
+        if design not in DESIGNS:
+            raise SystemExit(f"design {design!r}; valid: {', '.join(DESIGNS)}")
+        params = DESIGNS[design]
+        self.design = design
+        self.names = tuple(p.name for p in params)
+        self.low = np.array([p.low for p in params])
+        self.high = np.array([p.high for p in params])
+        self.start = np.array([p.start for p in params])
+
+    def values(self, u: np.ndarray) -> dict[str, float]:
+        """Parameter values for a point of the unit box."""
+        return dict(zip(self.names, self.low + np.clip(u, 0.0, 1.0) * (self.high - self.low)))
+
+    def unit(self, values: dict[str, float]) -> np.ndarray:
+        return (np.array([values[n] for n in self.names]) - self.low) / (self.high - self.low)
+
+
 FINAL_HOLD_S = 0.40
 
 
@@ -85,14 +114,19 @@ def _cycles_s(t: float) -> float:
     return round(max(1, round(t / CYCLE_S)) * CYCLE_S, 2)
 
 
-def rounded(values: np.ndarray | dict[str, float]) -> dict[str, float]:
+def rounded(values: dict[str, float]) -> dict[str, float]:
     """Parameter values as the kick uses them: angles to 0.1°, durations to whole cycles."""
-    if not isinstance(values, dict):
-        values = dict(zip(NAMES, np.clip(np.asarray(values, float), LOW, HIGH)))
-    return {k: (round(float(v), 1) if k.endswith("_deg") else _cycles_s(float(v))) for k, v in values.items()}
+    def one(k: str, v: float) -> float:
+        if k.endswith("_deg"):
+            return round(float(v), 1)
+        if k.endswith("_s"):
+            return _cycles_s(float(v))
+        return round(float(v), 2)
+
+    return {k: one(k, v) for k, v in values.items()}
 
 
-def build_kick(values: np.ndarray | dict[str, float], name: str = "k2p_kick_right", source: str = "") -> KeyframeMotion:
+def build_kick(values: dict[str, float], name: str = "k2p_kick_right", source: str = "") -> KeyframeMotion:
     """The kick for one parameter vector (angles rounded to 0.1°, durations to whole cycles, so
     the motion written to the file is the one that was evaluated)."""
     p = rounded(values)
@@ -111,8 +145,7 @@ def build_kick(values: np.ndarray | dict[str, float], name: str = "k2p_kick_righ
         Keyframe(p["t_back_s"], deg(rlj3=p["back_hip_deg"], rlj4=p["back_knee_deg"], rlj5=p["back_ankle_deg"],
                                     rlj2=-s + p["swing_roll_deg"], llj3=sup_hip + p["support_pitch_deg"])),
         # 3 swing through: hip forward, knee extends, ankle sets the foot's pitch
-        Keyframe(p["t_swing_s"], deg(rlj3=p["swing_hip_deg"], rlj4=p["swing_knee_deg"], rlj5=p["swing_ankle_deg"],
-                                     llj5=ankle - ext / 2 + p["swing_support_ankle_deg"])),
+        *swing_frames(p, llj5=ankle - ext / 2 + p["swing_support_ankle_deg"]),
         # 4 follow-through: hold the swing targets
         Keyframe(p["t_follow_s"], {}),
         # 5 kick leg back to the standing pose, weight still on the left foot
@@ -124,6 +157,27 @@ def build_kick(values: np.ndarray | dict[str, float], name: str = "k2p_kick_righ
         Keyframe(FINAL_HOLD_S, {}),
     )
     return KeyframeMotion(frames, robot_type=0, execution=Execution.REACH, name=name, source=source)
+
+
+def swing_frames(p: dict[str, float], **support: float) -> tuple[Keyframe, ...]:
+    """The swing: one frame, or (``split_frac`` given) two frames whose middle targets are the
+    straight line from the draw-back to the swing targets plus the ``mid_*_delta`` offsets."""
+    end = {"rlj3": p["swing_hip_deg"], "rlj4": p["swing_knee_deg"], "rlj5": p["swing_ankle_deg"]}
+    support_rad = {k: math.radians(round(v, 2)) for k, v in support.items()}
+    end_rad = {k: math.radians(round(v, 2)) for k, v in end.items()}
+    if "split_frac" not in p:
+        return (Keyframe(p["t_swing_s"], {**end_rad, **support_rad}),)
+    cycles = max(2, round(p["t_swing_s"] / CYCLE_S))
+    a = min(cycles - 1, max(1, round(p["split_frac"] * cycles)))
+    frac = a / cycles
+    back = {"rlj3": p["back_hip_deg"], "rlj4": p["back_knee_deg"], "rlj5": p["back_ankle_deg"]}
+    delta = {"rlj3": p["mid_hip_delta_deg"], "rlj4": p["mid_knee_delta_deg"], "rlj5": p["mid_ankle_delta_deg"]}
+    mid = {}
+    for j in end:
+        lo, hi = JOINT_RANGE_DEG[j]
+        mid[j] = math.radians(round(min(hi, max(lo, back[j] + frac * (end[j] - back[j]) + delta[j])), 2))
+    return (Keyframe(round(a * CYCLE_S, 2), {**mid, **support_rad}),
+            Keyframe(round((cycles - a) * CYCLE_S, 2), end_rad))
 
 
 class TiltWatch:
@@ -162,7 +216,7 @@ def trial_score(distance_m: float, lateral_m: float, counted: bool, fell: bool, 
 _WORLD: KickWorld | None = None
 
 
-def fitness(values: np.ndarray, offsets: list[tuple[float, float]]) -> tuple[float, dict]:
+def fitness(values: dict[str, float], offsets: list[tuple[float, float]]) -> tuple[float, dict]:
     """Mean trial score plus 0.3 × the worst (reliability first); and the raw figures."""
     global _WORLD
     if _WORLD is None:
@@ -180,7 +234,7 @@ def fitness(values: np.ndarray, offsets: list[tuple[float, float]]) -> tuple[flo
     return f, {"distance_mean_m": float(np.mean(dist)), "falls": falls, "misses": miss}
 
 
-def _fitness_job(args: tuple[np.ndarray, list[tuple[float, float]]]) -> tuple[float, dict]:
+def _fitness_job(args: tuple[dict[str, float], list[tuple[float, float]]]) -> tuple[float, dict]:
     return fitness(*args)
 
 
@@ -230,20 +284,13 @@ def cma_search(f_batch, x0: np.ndarray, sigma0: float, generations: int, popsize
     return best_x, best_f
 
 
-def to_unit(values: np.ndarray) -> np.ndarray:
-    return (np.asarray(values, float) - LOW) / (HIGH - LOW)
-
-
-def from_unit(u: np.ndarray) -> np.ndarray:
-    return LOW + np.clip(u, 0.0, 1.0) * (HIGH - LOW)
-
-
-def describe(values: np.ndarray) -> str:
+def describe(values: dict[str, float]) -> str:
     return ", ".join(f"{n}={v:g}" for n, v in rounded(values).items())
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--design", choices=tuple(DESIGNS), default="split", help="parameter set (default split)")
     ap.add_argument("--seed", type=int, default=0, help="seed of the search (default 0)")
     ap.add_argument("--generations", type=int, default=60)
     ap.add_argument("--popsize", type=int, default=12)
@@ -258,16 +305,19 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.quick:
         args.generations, args.popsize, args.random_offsets, args.final_trials = 3, 6, 1, 10
-    x0 = START.copy()
+    space = Space(args.design)
+    x0 = dict(zip(space.names, space.start))
     for item in filter(None, args.start.split(",")):
         key, value = item.split("=")
-        x0[NAMES.index(key.strip())] = float(value)
+        if key.strip() not in x0:
+            raise SystemExit(f"--start: unknown parameter {key.strip()!r}; valid: {', '.join(space.names)}")
+        x0[key.strip()] = float(value)
     offsets = search_offsets(args.offset_seed, args.random_offsets)
     pool = ProcessPoolExecutor(args.workers) if args.workers > 1 else None
     t0 = time.time()
 
     def f_batch(units: np.ndarray):
-        jobs = [(from_unit(u), offsets) for u in units]
+        jobs = [(space.values(u), offsets) for u in units]
         results = list(pool.map(_fitness_job, jobs)) if pool else [_fitness_job(j) for j in jobs]
         return np.array([r[0] for r in results]), [r[1] for r in results]
 
@@ -275,7 +325,7 @@ def main(argv: list[str] | None = None) -> int:
 
     def header(values: np.ndarray, fit: float, generation: int) -> str:
         return (f"k2p's own right-leg kick, designed in the k2p kick world by scripts/design_default_kick.py "
-                f"(seed {args.seed}, CMA-ES popsize {args.popsize}, generation {generation + 1} of {args.generations}, "
+                f"(design {args.design}, seed {args.seed}, CMA-ES popsize {args.popsize}, generation {generation + 1} of {args.generations}, "
                 f"{len(offsets)} fitness kicks per candidate, offset seed {args.offset_seed}, fitness {fit:.3f}; "
                 f"see docs/default_kick.md). Parameters: {describe(values)}")
 
@@ -284,15 +334,15 @@ def main(argv: list[str] | None = None) -> int:
               f"sigma {sigma:.3f} {time.time() - t0:6.0f}s", file=sys.stderr, flush=True)
         if best_f > state["best"]:
             state["best"] = best_f
-            values = from_unit(best_u)
+            values = space.values(best_u)
             save_motion(build_kick(values, source=header(values, best_f, g)), args.out)
 
     f0, info0 = fitness(x0, offsets)
     print(f"start fitness {f0:.3f} {info0}", file=sys.stderr)
-    best_u, best_f = cma_search(f_batch, to_unit(x0), args.sigma, args.generations, args.popsize, args.seed, on_generation)
+    best_u, best_f = cma_search(f_batch, space.unit(x0), args.sigma, args.generations, args.popsize, args.seed, on_generation)
     if pool:
         pool.shutdown()
-    values = from_unit(best_u)
+    values = space.values(best_u)
     print(f"best fitness {best_f:.3f}: {describe(values)}")
     print(f"search wall time {time.time() - t0:.0f} s")
     motion = build_kick(values)

@@ -24,8 +24,9 @@ from k2p.motion.world.stand import standing_pose_rad
 from k2p.sources import keyframe_source
 
 KICK = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right.kf.toml"
-SWING_FRAMES = (2, 3)
-"""Frames 3 and 4 (swing, follow-through) are meant to run at the speed limit without arriving."""
+ARRIVING_FRAMES = (0, -3, -2, -1)
+"""The weight shift, the return of the kick leg, the weight back and the final hold must arrive;
+the draw-back, the swing and the follow-through run the joints as fast as the servos allow."""
 
 
 @pytest.fixture(scope="module")
@@ -49,17 +50,17 @@ def test_kick_file_loads_within_ranges(kick):
 
 
 def test_kick_frames_are_speed_feasible(kick):
-    """Each frame outside the swing asks for no more than the speed limit on any joint:
+    """Each arriving frame asks for no more than the speed limit on any joint:
     |target change| <= limit x (frame cycles - 1), the one cycle of actuation lag excluded."""
     table = kick.target_table_rad(standing_pose_rad(0))
-    previous = standing_pose_rad(0)
+    rows = np.vstack([standing_pose_rad(0), table])
     speed = max_speed_rad_s(0)
-    for i, frame in enumerate(kick.frames):
-        cycles = frame_cycles(frame.duration_s, kick.execution)
-        if i not in SWING_FRAMES:
-            needed = np.abs(table[i] - previous) / ((cycles - 1) * CYCLE_S) if cycles > 1 else np.abs(table[i] - previous) / CYCLE_S
-            assert np.all(needed <= speed + 1e-9), f"frame {i + 1} needs {needed.max():.2f} rad/s"
-        previous = table[i]
+    n = len(kick.frames)
+    for i in (k % n for k in ARRIVING_FRAMES):
+        cycles = frame_cycles(kick.frames[i].duration_s, kick.execution)
+        assert cycles >= 2
+        needed = np.abs(rows[i + 1] - rows[i]) / ((cycles - 1) * CYCLE_S)
+        assert np.all(needed <= speed + 1e-9), f"frame {i + 1} needs {needed.max():.2f} rad/s"
 
 
 def test_kick_kinematic_execution_returns_to_stand(kick):

@@ -9,7 +9,7 @@ import pytest
 from k2p.cli import main
 from k2p.motion.bench import bench_motion, run_bench
 from k2p.motion.episode import run_episode
-from k2p.motion.evaluate import evaluate, trial_ball_offset
+from k2p.motion.evaluate import Protocol, evaluate, trial_ball_offset
 from k2p.motion.player import KeyframePlayer
 from k2p.motion.world import KickWorld, WorldConfig
 
@@ -74,3 +74,33 @@ def test_full_100_trial_protocol_is_reproducible():
     b = evaluate(_make, WorldConfig(), trials=100, seed=0, workers=1)
     assert a == b
     assert a.trials == 100
+
+
+EXTERNAL = __import__("pathlib").Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes"
+
+
+@pytest.mark.skipif(not (EXTERNAL / "utaustinvilla").exists(), reason="external keyframes not available")
+def test_ut_austin_villa_kick_end_to_end():
+    """UT Austin Villa's own keyframe kick (right leg) kicks in our world: 5.8 ± 0.3 m over 100
+    trials (docs/simulation.md); published SimSpark figure for a keyframe kick 6.27 ± 5.03 m."""
+    import warnings
+
+    from k2p.sources import load_source
+
+    ut = EXTERNAL / "utaustinvilla"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        name, make, robot_type = load_source(
+            ut / "skills" / "kick.skl",
+            params=(ut / "paramfiles" / "defaultParams.txt", ut / "paramfiles" / "defaultParams_t0.txt"),
+            skill="SKILL_KICK_RIGHT_LEG",
+        )
+    report = evaluate(make, WorldConfig(robot_type=robot_type), trials=2, seed=0, source=name)
+    assert report.accuracy == 1.0 and report.fall_rate == 0.0, report.summary_line()
+    assert 4.0 < report.distance_mean_m < 8.0, report.summary_line()
+    # finishing the roll with the drag law gives the simulated rest point (measured: 2.6 mm)
+    simulated = evaluate(make, WorldConfig(robot_type=robot_type), trials=2, seed=0, source=name,
+                         protocol=Protocol(extrapolate_roll=False))
+    for a, b in zip(report.results, simulated.results):
+        assert a.distance_m == pytest.approx(b.distance_m, abs=0.01)
+        assert a.lateral_m == pytest.approx(b.lateral_m, abs=0.01)

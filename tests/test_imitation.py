@@ -141,18 +141,25 @@ class _Opaque:
     pass
 
 
-def test_onnx_matches_torch_on_1000_inputs_with_a_dynamic_batch(tmp_path, trained):
+@pytest.fixture(scope="module")
+def onnx_file(tmp_path_factory, trained):
+    from k2p.imitation.onnx_export import export_onnx
+
+    folder = tmp_path_factory.mktemp("onnx")
+    export_onnx(trained.net, folder / "kick.onnx")
+    return folder / "kick.onnx"
+
+
+def test_onnx_matches_torch_on_1000_inputs_with_a_dynamic_batch(onnx_file, trained):
     onnx = pytest.importorskip("onnx")
     ort = pytest.importorskip("onnxruntime")
-    from k2p.imitation.onnx_export import INPUT_NAME, export_onnx, onnx_config
+    from k2p.imitation.onnx_export import INPUT_NAME, onnx_config
 
-    path = tmp_path / "kick.onnx"
-    export_onnx(trained.net, path)
-    assert [p.name for p in tmp_path.iterdir()] == ["kick.onnx"]  # no side file with the weights
-    model = onnx.load(str(path))
+    assert [p.name for p in onnx_file.parent.iterdir()] == ["kick.onnx"]  # no side file with the weights
+    model = onnx.load(str(onnx_file))
     assert model.graph.input[0].type.tensor_type.shape.dim[0].dim_param  # symbolic batch
-    assert onnx_config(path) == trained.net.config
-    session = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"])
+    assert onnx_config(onnx_file) == trained.net.config
+    session = ort.InferenceSession(str(onnx_file), providers=["CPUExecutionProvider"])
     rng = np.random.default_rng(0)
     x = rng.uniform(-0.2, trained.net.config.duration_s + 0.2, (1000, 1)).astype(np.float32)
     with torch.no_grad():
@@ -318,27 +325,64 @@ def test_export_command(tmp_path, cli_clone, capsys):
     assert err.startswith("k2p export: error: ") and "bad.pt" in err and "\n" not in err
 
 
-def test_checkpoint_onnx_and_keyframes_kick_alike_in_the_world(tmp_path, cli_clone):
+def test_checkpoint_onnx_and_keyframes_kick_alike_in_the_world(tmp_path, trained, onnx_file):
     """The three forms of one clone, loaded as ``k2p eval`` loads them, drive the MuJoCo world
     along the same joint path (a fall amplifies float32 differences, so the path is compared,
     not the ball's chaotic end)."""
     from k2p.imitation.keyframe_export import clone_to_motion
-    from k2p.imitation.onnx_export import export_onnx
     from k2p.motion.episode import run_episode
     from k2p.motion.formats import save_motion
     from k2p.motion.world.kick_world import KickWorld
     from k2p.sources import load_source
 
-    ckpt, _ = cli_clone
-    clone = load_checkpoint(ckpt)
-    export_onnx(clone.net, tmp_path / "kick.onnx")
-    save_motion(clone_to_motion(clone.net), tmp_path / "kick.kf.toml")
+    ckpt = tmp_path / "clone.pt"
+    save_checkpoint(ckpt, trained.net)
+    save_motion(clone_to_motion(trained.net), tmp_path / "kick.kf.toml")
     world = KickWorld()
     paths = []
-    for path in (ckpt, tmp_path / "kick.onnx", tmp_path / "kick.kf.toml"):
+    for path in (ckpt, onnx_file, tmp_path / "kick.kf.toml"):
         name, make_policy, robot_type = load_source(path)
         assert robot_type == 0
         paths.append(run_episode(world, make_policy(), max_time_s=2.0, ball_offset_m=(0.0, 0.0)).q_rad)
     assert np.abs(paths[0][-1] - paths[0][0]).max() > 0.5  # it moved
     for other in paths[1:]:
         assert np.abs(other - paths[0]).max() < 1e-3
+
+
+def test_state_samples_look_two_cycles_ahead_and_noise_only_the_state():
+    from k2p.imitation.data import augment_state
+
+    t, phase, q, qd, end = kick_arrays()
+    s = samples_from_arrays(t, phase, q, qd, end, input="state")
+    assert s.x.shape == (len(t), 45)
+    np.testing.assert_allclose(s.q_rad[:-2], q[2:])  # the pose a command sent at t reaches
+    np.testing.assert_allclose(s.x[:, 1:23], q)
+    aug = augment_state(s, copies=3, seed=1)
+    assert aug.n == 4 * s.n
+    np.testing.assert_array_equal(aug.x[:, 0], np.tile(s.x[:, 0], 4))  # time is not perturbed
+    np.testing.assert_array_equal(aug.q_rad, np.tile(s.q_rad, (4, 1)))  # nor the targets
+    noise = aug.x[s.n :, 1:23] - np.tile(s.x[:, 1:23], (3, 1))
+    assert 0.15 < noise.std() < 0.25  # 0.2 rad by default
+
+
+@pytest.mark.slow
+def test_the_clone_of_the_default_kick_kicks_like_it():
+    """Issue item 3: over the 100-kick protocol (same seeds), the clone's accuracy is within 3
+    points of the keyframe kick's and its mean distance at least 95 % of it."""
+    from k2p.motion.dataset import build_dataset
+    from k2p.motion.evaluate import evaluate as run_protocol
+    from k2p.motion.formats import load_motion
+    from k2p.motion.interpolate import interpolate
+    from k2p.motion.player import KeyframePlayer
+    from k2p.imitation.data import samples_from_dataset
+    from k2p.imitation.policy import ClonePolicy
+
+    motion = load_motion(Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right.kf.toml")
+    samples = samples_from_dataset(build_dataset(interpolate(motion)))
+    result = fit(samples, motion.robot_type, TrainConfig())
+    assert result.reached_target and result.mae_rad <= 0.005 and result.wall_s < 60
+    net = result.net.eval()
+    keyframe = run_protocol(lambda: KeyframePlayer(motion), trials=100, seed=0, workers=2)
+    clone = run_protocol(lambda: ClonePolicy(net.config, torch_evaluator(net)), trials=100, seed=0, workers=2)
+    assert abs(clone.accuracy - keyframe.accuracy) <= 0.03
+    assert clone.distance_mean_m >= 0.95 * keyframe.distance_mean_m

@@ -100,3 +100,11 @@ def test_report_statistics():
     assert rep.distance_counted_mean_m == pytest.approx(3.0)
     assert rep.lateral_mean_m == pytest.approx(0.0) and rep.lateral_abs_mean_m == pytest.approx(1 / 3)
     assert set(["trials", "accuracy", "distance_mean_m", "fall_rate", "seed"]) <= set(rep.to_dict())
+
+
+def test_motion_pickles_for_process_pools():
+    import pickle
+
+    m = KeyframeMotion((Keyframe(0.1, {"rlj3": 0.5}, {"rlj3": 2.0}, source_line=4),), robot_type=4, name="k")
+    back = pickle.loads(pickle.dumps(m))
+    assert back == m and back.frames[0].source_line == 4 and back.frames[0].scales["rlj3"] == 2.0

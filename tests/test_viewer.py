@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from k2p.motion.errors import ConfigError, K2PError
-from k2p.motion.evaluate import evaluate
+from k2p.motion.policy import Action, Observation
+from k2p.motion.evaluate import evaluate, trial_ball_offset
 from k2p.motion.robot import robot_spec
 from k2p.motion.rollout import Rollout
 from k2p.motion.viewer import (
@@ -178,8 +179,9 @@ def test_lanes_ghosts_and_camera_presets():
         lane_offsets_m(2, "stacked")
     side, look = camera_pose("side", lanes)
     assert side[1] < lanes[:, 1].min() and side[2] > 0.5  # to the right of every lane, raised
-    behind, _ = camera_pose("behind", lanes)
-    assert behind[0] < -1.0 and behind[1] == pytest.approx(look[1])
+    assert (look - side)[1] > 0 and abs((look - side)[0]) < 1e-9  # looking along +y: the kick goes right
+    behind, behind_look = camera_pose("behind", lanes)
+    assert behind[0] < -1.0 and (behind_look - behind)[0] > 0 and abs((behind_look - behind)[1]) < 1e-9
     top, top_look = camera_pose("top", lanes)
     assert top[2] > 3 and np.hypot(*(top - top_look)[:2]) < 0.1  # straight down, or nearly
     with pytest.raises(ConfigError, match="valid: side, behind, top"):
@@ -207,17 +209,22 @@ def test_episode_stats_on_a_known_ball_path():
 
 
 def test_shown_kick_is_trial_zero_of_the_protocol(sources):
-    """The numbers under the picture are the ones `evaluate` counts for trial 0 of the same seed."""
+    """The kick on screen starts where `evaluate`'s trial 0 of the same seed starts, and the
+    numbers beside it are that trial's; the recorded roll agrees with the protocol's distance."""
     name, make_policy, robot_type = load_source(FCP_KICK)
-    report = evaluate(make_policy, WorldConfig(robot_type=robot_type), trials=1, seed=3)
-    trial = report.results[0]
-    shown = EpisodeStats.of(sources[0].rollout)
-    assert shown.distance_m == pytest.approx(trial.distance_m, abs=1e-9)
-    assert shown.lateral_m == pytest.approx(trial.lateral_m, abs=1e-9)
-    assert shown.height_max_m == pytest.approx(trial.height_max_m, abs=1e-9)
-    assert shown.launch_speed_m_s == pytest.approx(trial.launch_speed_m_s, abs=1e-9)
-    assert shown.counted == trial.counted
+    config = WorldConfig(robot_type=robot_type)
+    report = evaluate(make_policy, config, trials=1, seed=3)
+    assert sources[0].trial == report.results[0]
+    offset = trial_ball_offset(3, 0, config.ball_offset_range_m)
+    assert tuple(sources[0].rollout.extra["ball_offset_m"]) == pytest.approx(offset)
+    trial, recorded = report.results[0], EpisodeStats.of(sources[0].rollout)
     assert trial.launch_speed_m_s > 0.5  # a real kick, not a ball at rest
+    assert recorded.launch_speed_m_s == pytest.approx(trial.launch_speed_m_s, rel=1e-9)
+    assert recorded.height_max_m == pytest.approx(trial.height_max_m, abs=1e-9)
+    # the protocol may extrapolate the free roll; the recording rolls it out in MuJoCo
+    assert recorded.distance_m == pytest.approx(trial.distance_m, rel=0.1, abs=0.1)
+    assert recorded.lateral_m == pytest.approx(trial.lateral_m, rel=0.1, abs=0.1)
+    assert np.linalg.norm(sources[0].rollout.ball_vel_world[-1]) < 0.05  # recorded until the ball stopped
 
 
 # ---- the server -------------------------------------------------------------------------------
@@ -247,7 +254,8 @@ def test_timeline_moves_every_source_and_short_rollouts_hold(sources):
         assert viewer.step == 5 and lane1.step == 5
         np.testing.assert_allclose(lane1.box_mesh.batched_positions, lane1.track.pos_world[5, lane1.boxes], atol=1e-6)
         # lanes: side by side; overlay: true positions, every source but the first a ghost
-        np.testing.assert_allclose([lane.root.position[1] for lane in viewer.lanes], [LANE_SPACING_M / 2, -LANE_SPACING_M / 2])
+        lane_y = [lane.root.position[1] for lane in viewer.lanes]
+        np.testing.assert_allclose(lane_y, [LANE_SPACING_M / 2, -LANE_SPACING_M / 2])
         viewer.set_layout("overlay")
         assert all(np.allclose(lane.root.position, 0) for lane in viewer.lanes)
         assert lane0.box_mesh.opacity is None and lane1.box_mesh.opacity == pytest.approx(GHOST_OPACITY)
@@ -305,6 +313,34 @@ def test_type4_and_wrong_width_rollouts(sources):
         assert len(viewer.lanes[1].shapes.robot) == len(robot_spec(4).bodies)
 
 
+class HoldStill:
+    """A policy kind the viewer has never heard of: holds the start pose and is done at once."""
+
+    def __init__(self, robot_type: int, joint_names: tuple[str, ...]) -> None:
+        self.robot_type, self.joint_names = robot_type, joint_names
+        self.q0 = None
+
+    def reset(self, obs: Observation) -> None:
+        self.q0 = obs.q_rad.copy()
+
+    def act(self, obs: Observation) -> Action:
+        return Action(joint_velocity_rad_s=(self.q0 - obs.q_rad) / 0.02 * 0.2, q_target_rad=self.q0, done=True)
+
+
+def test_any_policy_kind_is_shown_and_evaluated_unchanged():
+    from k2p.motion.joints import joint_names
+
+    make = lambda: HoldStill(0, joint_names(0))  # noqa: E731
+    source = simulate_source("hold", make, WorldConfig(robot_type=0), seed=1)
+    assert source.trial is not None and not source.trial.counted and source.trial.distance_m == pytest.approx(0)
+    assert source.rollout.steps == round(1.0 / 0.02) + 1  # done at once: fall check, ball at rest, stop
+    with KickViewer([source], port=0) as viewer:
+        viewer.show_step(viewer.steps - 1)
+        lane = viewer.lanes[0]
+        np.testing.assert_allclose(lane.box_mesh.batched_positions, lane.track.pos_world[-1, lane.boxes], atol=1e-6)
+        assert "not counted" in viewer._panels[0].stats.content
+
+
 def _rollout(t: np.ndarray, ball: np.ndarray, vel: np.ndarray) -> Rollout:
     n = len(t)
     return Rollout(
@@ -335,7 +371,7 @@ def test_view_command_serves_prints_the_url_and_warns_off_localhost(tmp_path):
 
     proc = subprocess.Popen(
         [sys.executable, "-m", "k2p.cli", "view", str(FCP_KICK), str(NEWBIE_KICK), "--robot-type", "0",
-         "--host", "0.0.0.0", "--port", "0"],
+         "--host", "0.0.0.0", "--port", "0", "--record", str(tmp_path)],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )
     try:
@@ -349,6 +385,8 @@ def test_view_command_serves_prints_the_url_and_warns_off_localhost(tmp_path):
         out, err = proc.communicate(timeout=20)
     assert proc.returncode == 0, err
     assert "warning: binding 0.0.0.0" in err
+    recorded = Rollout.load(tmp_path / "Kick_Motion.npz")  # --record: viewable later as a source
+    assert recorded.robot_type == 0 and recorded.seed == 0 and recorded.steps > 50
 
 
 def test_view_command_errors_are_one_line(tmp_path, capsys):
@@ -357,6 +395,9 @@ def test_view_command_errors_are_one_line(tmp_path, capsys):
     assert main(["view", str(tmp_path / "missing.kf.toml")]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("k2p view: error:") and "missing.kf.toml" in err and "\n" not in err
+    assert main(["view", str(FCP_KICK), "--joint", "knee"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "joint 'knee'; valid: hj1 hj2" in err and "\n" not in err
     bad = tmp_path / "bad.npz"
     bad.write_bytes(b"not a zip")
     assert main(["view", str(bad)]) == 2

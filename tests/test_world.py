@@ -93,6 +93,13 @@ def test_rolling_ball_stops_after_drag_law_distance(world, speed, expected_m):
     assert abs(obs.ball_pos_world[1]) < 0.01
 
 
+def test_roll_out_matches_stop_distance():
+    d, t = B.roll_out(5.0, 100.0, 1e-6)
+    assert d == pytest.approx(B.rolling_stop_distance_m(5.0), rel=1e-3)
+    d_cap, t_cap = B.roll_out(5.0, 1.0, 0.01)
+    assert t_cap == pytest.approx(1.0) and d_cap < d
+
+
 def test_drag_law_values():
     assert B.drag_coefficient(0.0) == pytest.approx(0.018 * 2.5)
     assert B.drag_coefficient(1.0) == pytest.approx(0.018 * (1 + 1.5 / 3))

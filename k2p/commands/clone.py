@@ -14,8 +14,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--input", choices=("time", "phase", "state"), default="time",
                         help="network input: time (as published), phase, or time + joint state (default: time)")
     parser.add_argument("--epochs", type=int, default=20000, help="most epochs (default: 20000)")
-    parser.add_argument("--target-mae", type=float, default=0.005, metavar="RAD",
-                        help="stop at this mean absolute joint error [rad] (default: 0.005; 0: all epochs)")
+    parser.add_argument("--target-mae", type=float, default=0.001, metavar="RAD",
+                        help="stop at this mean absolute joint error [rad] (default: 0.001; 0: all epochs)")
     parser.add_argument("--lr", type=float, default=3e-3, help="initial Adam learning rate (default: 3e-3)")
     parser.add_argument("--seed", type=int, default=0, help="weight initialisation seed (default: 0)")
     parser.add_argument("--threads", type=int, default=1, choices=(1, 2), help="torch CPU threads (default: 1, the fastest for this net)")

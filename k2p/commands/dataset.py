@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import warnings
+import sys
 from pathlib import Path
 
 from k2p.motion.joints import ROBOT_TYPES
+
+from ._warnings import call_collecting, print_warnings
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -33,24 +35,28 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
     from k2p.motion.dataset import build_dataset, describe_dataset, format_description, save_dataset
     from k2p.motion.formats import load_motion, save_motion
     from k2p.motion.interpolate import interpolate
 
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        motion = load_motion(args.input, fmt=args.fmt, robot_type=args.robot_type, params=args.params)
+    motion, caught = call_collecting(
+        lambda: load_motion(args.input, fmt=args.fmt, robot_type=args.robot_type, params=args.params)
+    )
+    print_warnings("dataset", caught)
     notes = [str(w.message) for w in caught]
     trajectory = interpolate(motion, method=args.interp, dt_s=args.dt)
     extra: dict = {"format_warnings": notes} if notes else {}
-    report = None
     if args.retarget_to is not None:  # the same type too: the ground and speed checks still apply
         from k2p.motion.retarget import RetargetConfig, nao_adapter, retarget
 
-        result = retarget(trajectory, nao_adapter(motion.robot_type), nao_adapter(args.retarget_to),
-                          RetargetConfig(support_foot=args.support_foot))
-        trajectory, report = result.trajectory, result.report
-        extra["retarget"] = report.as_dict()
+        with tqdm(total=len(trajectory.time_s), desc=f"retarget to type {args.retarget_to}", unit="sample",
+                  file=sys.stderr, disable=None, leave=False, mininterval=0.5) as bar:
+            result = retarget(trajectory, nao_adapter(motion.robot_type), nao_adapter(args.retarget_to),
+                              RetargetConfig(support_foot=args.support_foot), progress=bar.update)
+        trajectory = result.trajectory
+        extra["retarget"] = result.report.as_dict()
     dataset = build_dataset(trajectory, hold_s=args.hold, source_path=args.input, extra=extra)
     save_dataset(dataset, args.output)
     if args.keyframes_out is not None:

@@ -40,6 +40,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--screenshot", type=Path, metavar="PNG",
                         help="render the viewer once in headless Chromium, write the PNG and exit")
     parser.add_argument("--size", default="1600x900", help="screenshot size WxH (default 1600x900)")
+    parser.add_argument("--record", type=Path, metavar="DIR",
+                        help="also write each simulated source's rollout to DIR/<name>.npz (viewable later)")
     parser.add_argument("--bench", action="store_true", help="measure playback updates/s and exit")
     parser.add_argument("--json", action="store_true", help="with --bench: print the figures as JSON")
 
@@ -84,6 +86,12 @@ def run(args: argparse.Namespace) -> int:
         raise K2PError(f"--port {args.port}; valid: 0..65535")
     size = _size(args.size)
     sources = load_sources(args)
+    if args.record is not None:
+        for source in sources:
+            if source.evaluate is not None:  # simulated here (a loaded rollout is on disk already)
+                path = args.record / f"{_file_name(source.name)}.npz"
+                source.rollout.save(path)
+                print(f"k2p view: recorded {source.name} to {path}", file=sys.stderr)
     offline = args.screenshot is not None or args.bench
     host = "127.0.0.1" if offline else args.host
     if host not in LOCAL_HOSTS:
@@ -116,6 +124,10 @@ def run(args: argparse.Namespace) -> int:
         return 0
     finally:
         viewer.stop()
+
+
+def _file_name(name: str) -> str:
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in name).strip(".") or "source"
 
 
 def _size(text: str) -> tuple[int, int]:

@@ -134,7 +134,9 @@ class RobotModelAdapter:
         data = model.createData()
         pin.framesForwardKinematics(model, data, q0)
         legs = [
-            np.linalg.norm(data.oMf[_frame_id(model, hip_frame[s], name)].translation - data.oMf[sole_ids[s]].translation)
+            np.linalg.norm(
+                data.oMf[_frame_id(model, hip_frame[s], name)].translation - data.oMf[sole_ids[s]].translation
+            )
             for s in SIDES
         ]
         contacts = {
@@ -145,7 +147,8 @@ class RobotModelAdapter:
         hi = model.upperPositionLimit[q_idx] if upper_rad is None else np.asarray(upper_rad, float)
         vmax = model.velocityLimit[v_idx] if max_speed_rad_s is None else np.asarray(max_speed_rad_s, float)
         neutral = np.zeros(len(joint_names)) if neutral_q_rad is None else np.asarray(neutral_q_rad, float)
-        for arr, what in ((lo, "lower limits"), (hi, "upper limits"), (vmax, "speed limits"), (neutral, "neutral pose")):
+        checks = ((lo, "lower limits"), (hi, "upper limits"), (vmax, "speed limits"), (neutral, "neutral pose"))
+        for arr, what in checks:
             if arr.shape != (len(joint_names),):
                 raise ConfigError(f"robot {name}: {what} need {len(joint_names)} values, got shape {arr.shape}")
         if not np.all(vmax > 0):

@@ -22,6 +22,7 @@ the one given.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -62,7 +63,8 @@ class RetargetConfig:
         if self.support_foot not in SUPPORT_CHOICES:
             raise ConfigError(f"support foot {self.support_foot!r}; valid: {', '.join(SUPPORT_CHOICES)}")
         for name in ("support_position_cost", "support_orientation_cost", "kick_position_cost",
-                     "kick_orientation_cost", "torso_orientation_cost", "com_cost", "ground_cost", "posture_cost", "damping"):
+                     "kick_orientation_cost", "torso_orientation_cost", "com_cost", "ground_cost",
+                     "posture_cost", "damping", "reach_tolerance_m"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ConfigError(f"{name} must be a finite number >= 0, got {value!r}")
@@ -130,8 +132,10 @@ def retarget(
     target: RobotModelAdapter,
     config: RetargetConfig | None = None,
     correspondence: JointCorrespondence | None = None,
+    progress: Callable[[int], None] | None = None,
 ) -> RetargetResult:
-    """Retarget ``trajectory`` (joint angles of ``source``) onto ``target``; see the module."""
+    """Retarget ``trajectory`` (joint angles of ``source``) onto ``target``; see the module.
+    ``progress(1)`` is called after each sample."""
     config = config or RetargetConfig()
     if tuple(trajectory.joint_names) != source.joint_names:
         raise ConfigError(
@@ -176,6 +180,8 @@ def retarget(
         off_path = _path_error_m(target, sol.q, side, rel_target) > config.reach_tolerance_m
         at_range = bool(np.any(chain & _at_range_bound(target, sol.q)))
         limited[k] = (off_path and speed_limited, off_path and sol.on_ground, off_path and at_range)
+        if progress is not None:
+            progress(1)
 
     out = Trajectory(
         time_s=trajectory.time_s,
@@ -252,7 +258,10 @@ def _zero_stance(robot: RobotModelAdapter, support: str) -> np.ndarray:
     return f.sole_pose[support].actInv(f.sole_pose[other]).translation
 
 
-def _report(source, target, src_world, q_full, q_out, limited, scale, p0_src, p0_tgt, dt_s, iterations) -> RetargetReport:
+def _report(source: RobotModelAdapter, target: RobotModelAdapter, src_world: SupportWorld, q_full: list,
+            q_out: np.ndarray, limited: np.ndarray, scale: float, p0_src: np.ndarray, p0_tgt: np.ndarray,
+            dt_s: float | None, iterations: list[int]) -> RetargetReport:
+    """The report's figures, from the solved configurations (``q_full``, model q per sample)."""
     side = src_world.support
     kick = SIDES[1 - SIDES.index(side)]
     path_err, rot_err, torso_err = [], [], []

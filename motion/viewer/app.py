@@ -73,39 +73,49 @@ class _Lane:
         self.capsules = shapes.of_type(CAPSULE)
         scene = server.scene
         self.root = scene.add_frame(f"/sources/{index}", show_axes=False)
+        self._scene, self._index = scene, index
+        self.step = 0
+        self.opacity: float | None = None
+        self._add_bodies()
+        ball = self.track.ball_pos_world
+        segs = np.stack([ball[:-1], ball[1:]], axis=1) if len(ball) > 1 else np.stack([ball, ball], axis=1)
+        self._segments = segs.astype(np.float32)
+        self.trail = scene.add_line_segments(
+            f"/sources/{index}/trail", points=self._trail_points(0), colors=self.color, thickness=3.0,
+            thickness_units="screen",
+        )
+
+    def _add_bodies(self) -> None:
+        """The robot's geoms and the ball at the current step, with the current opacity."""
+        scene, index, shapes, t, opacity = self._scene, self._index, self.shapes, self.step, self.opacity
+        pos, wxyz = self.track.pos_world[t], self.track.wxyz[t]
         box_v, box_f = unit_box_mesh()
         sph_v, sph_f = unit_sphere_mesh()
         dark = tuple(int(c * 0.45) for c in self.color)
-        t0 = 0
         self.box_mesh = scene.add_batched_meshes_simple(
             f"/sources/{index}/boxes", box_v, box_f,
-            batched_wxyzs=self.track.wxyz[t0, self.boxes], batched_positions=self.track.pos_world[t0, self.boxes],
+            batched_wxyzs=wxyz[self.boxes], batched_positions=pos[self.boxes],
             batched_scales=box_scales_m(shapes), batched_colors=self.color, lod="off", flat_shading=True,
+            opacity=opacity,
         )
         sphere_colors = np.array([dark if shapes.visual[i] else self.color for i in self.spheres], dtype=np.uint8)
         self.sphere_mesh = scene.add_batched_meshes_simple(
             f"/sources/{index}/spheres", sph_v, sph_f,
-            batched_wxyzs=self.track.wxyz[t0, self.spheres], batched_positions=self.track.pos_world[t0, self.spheres],
+            batched_wxyzs=wxyz[self.spheres], batched_positions=pos[self.spheres],
             batched_scales=sphere_scales_m(shapes), batched_colors=sphere_colors.reshape(-1, 3), lod="off",
+            opacity=opacity,
         )
         self.capsule_meshes = []
         for k, i in enumerate(self.capsules):
             v, f = capsule_mesh(shapes.sizes_m[i, 0], shapes.sizes_m[i, 1])
             self.capsule_meshes.append(scene.add_mesh_simple(
-                f"/sources/{index}/capsule_{k}", v, f, color=self.color,
-                wxyz=self.track.wxyz[t0, i], position=self.track.pos_world[t0, i],
+                f"/sources/{index}/capsule_{k}", v, f, color=self.color, wxyz=wxyz[i], position=pos[i],
+                opacity=opacity,
             ))
         self.ball = scene.add_icosphere(
             f"/sources/{index}/ball", radius=shapes.ball_radius_m, color=(250, 250, 250), subdivisions=2,
-            position=self.track.ball_pos_world[t0],
+            position=self.track.ball_pos_world[t], opacity=opacity,
         )
-        ball = self.track.ball_pos_world
-        segs = np.stack([ball[:-1], ball[1:]], axis=1) if len(ball) > 1 else np.stack([ball, ball], axis=1)
-        self._segments = segs.astype(np.float32)
-        self.trail = scene.add_line_segments(
-            f"/sources/{index}/trail", points=self._trail_points(t0), colors=self.color, thickness=3.0, thickness_units="screen",
-        )
-        self.step = t0
 
     @property
     def steps(self) -> int:
@@ -136,11 +146,13 @@ class _Lane:
     def set_offset(self, offset_m: np.ndarray, ghost: bool) -> None:
         self.root.position = tuple(float(x) for x in offset_m)
         opacity = GHOST_OPACITY if ghost else None
-        self.box_mesh.opacity = opacity
-        self.sphere_mesh.opacity = opacity
-        for mesh in self.capsule_meshes:
-            mesh.opacity = opacity
-        self.ball.opacity = opacity
+        if opacity != self.opacity:
+            # viser 1.1.1's client loses a batched mesh whose opacity changes after creation:
+            # draw the bodies anew instead.
+            for handle in (self.box_mesh, self.sphere_mesh, *self.capsule_meshes, self.ball):
+                handle.remove()
+            self.opacity = opacity
+            self._add_bodies()
 
 
 class KickViewer:
@@ -161,6 +173,9 @@ class KickViewer:
         self.layout = check_layout(layout)
         camera_pose(camera, np.zeros((1, 3)))  # a bad preset fails here, before a server starts
         self.sources = tuple(sources)
+        names = _joint_names(self.sources)
+        if joint not in names:
+            raise ConfigError(f"joint {joint!r}; valid: {' '.join(names)}")
         if port == 0:
             port = _free_port(host)
         with contextlib.redirect_stdout(io.StringIO()):  # viser prints a banner; the command prints the URL
@@ -362,13 +377,8 @@ class KickViewer:
         def _(event) -> None:
             self.set_camera(event.target.value)
 
-        names = list(self.sources[0].rollout.joint_names)
-        for lane in self.lanes[1:]:
-            names += [n for n in lane.source.rollout.joint_names if n not in names]
         with gui.add_folder("Joint plots"):
-            self._joint_dropdown = gui.add_dropdown(
-                "joint", options=names, initial_value=joint if joint in names else names[0]
-            )
+            self._joint_dropdown = gui.add_dropdown("joint", options=_joint_names(self.sources), initial_value=joint)
         self._panels = [_SourcePanel(self, lane, self._joint_dropdown.value) for lane in self.lanes]
 
         @self._joint_dropdown.on_update
@@ -387,7 +397,11 @@ class _SourcePanel:
         r, g, b = lane.color
         with gui.add_folder(source.name):
             gui.add_html(f'<div style="height:4px;margin:0 12px;background:rgb({r},{g},{b})"></div>')
-            self.stats = gui.add_markdown(_episode_markdown(EpisodeStats.of(source.rollout)))
+            if source.trial is not None:
+                stats, label = EpisodeStats.of_trial(source.trial), "this kick (protocol trial 0)"
+            else:
+                stats, label = EpisodeStats.of(source.rollout), "this recording"
+            self.stats = gui.add_markdown(_episode_markdown(stats, label))
             self.report = gui.add_markdown("")
             self.trials = gui.add_number("trials", initial_value=100, min=1, max=10000, step=1)
             self.button = gui.add_button(
@@ -450,10 +464,18 @@ class _SourcePanel:
         threading.Thread(target=work, name="k2p-view-evaluate", daemon=True).start()
 
 
-def _episode_markdown(s: EpisodeStats) -> str:
+def _joint_names(sources: Sequence[ViewerSource]) -> list[str]:
+    """Every joint of any source, in the canonical order of the first one that has it."""
+    names: list[str] = []
+    for source in sources:
+        names += [n for n in source.rollout.joint_names if n not in names]
+    return names
+
+
+def _episode_markdown(s: EpisodeStats, label: str) -> str:
     counted = "counted" if s.counted else "not counted"
     return (
-        f"**this kick** ({counted}, launch {s.launch_speed_m_s:.2f} m/s)  \n"
+        f"**{label}** ({counted}, launch {s.launch_speed_m_s:.2f} m/s)  \n"
         f"distance {s.distance_m:.2f} m · lateral {s.lateral_m:+.2f} m · height {s.height_max_m:.2f} m"
     )
 

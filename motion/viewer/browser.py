@@ -171,7 +171,9 @@ class HeadlessChromium:
         image = iio.imread(io.BytesIO(base64.b64decode(data)), extension=".png")
         return np.ascontiguousarray(image[..., :3])
 
-    def wait_for(self, ready: Callable[[np.ndarray], bool], timeout_s: float = 30.0, poll_s: float = 0.25) -> np.ndarray:
+    def wait_for(
+        self, ready: Callable[[np.ndarray], bool], timeout_s: float = 30.0, poll_s: float = 0.25
+    ) -> np.ndarray:
         """Screenshots until ``ready(image)``; returns that image (K2PError on timeout)."""
         deadline = time.monotonic() + timeout_s
         while True:

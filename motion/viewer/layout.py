@@ -16,6 +16,8 @@ CAMERA_PRESETS: tuple[str, ...] = ("side", "behind", "top")
 LANE_SPACING_M: float = 1.0
 """Sideways distance between lanes: a Nao is 0.3 m wide, a kick swings the leg ±0.15 m."""
 GHOST_OPACITY: float = 0.45
+PANEL_PAN: float = 0.15
+"""Camera pan to the right, per metre of viewing distance (the control panel covers the right)."""
 
 PALETTE: tuple[tuple[int, int, int], ...] = (
     (228, 26, 28),  # red
@@ -59,8 +61,12 @@ def camera_pose(preset: str, offsets_m: np.ndarray, focus_x_m: float = 0.3) -> t
     if preset == "side":  # from the right of the kick, raised so that farther lanes show above nearer ones
         pos = np.array([focus_x_m, y.min() - 1.9 - 0.6 * half, 1.6 + 0.5 * half])
     elif preset == "behind":  # from behind the kickers, looking along the kick
-        pos = np.array([focus_x_m - 2.2 - 0.8 * half, y_c, 0.9])
+        pos = np.array([focus_x_m - 2.4 - 1.4 * half, y_c, 1.0 + 0.2 * half])
     else:  # top: from above, the kick direction pointing up the screen
         pos = np.array([focus_x_m + 0.5 - 0.05, y_c, 3.5 + 1.5 * half])
         look = np.array([focus_x_m + 0.5, y_c, 0.0])
-    return pos, look
+    # pan right, so that the lanes sit in the middle of what the control panel leaves visible
+    forward = look - pos
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    shift = PANEL_PAN * np.linalg.norm(forward) * right / np.linalg.norm(right)
+    return pos + shift, look + shift

@@ -4,9 +4,11 @@ The viewer never sees a policy: a source is a name, a recorded ``Rollout`` and, 
 source can act again, an ``evaluate(trials, progress)`` callable that runs the evaluation
 protocol. ``simulate_source`` makes both from any ``make_policy`` (keyframe player, clone,
 fine-tuned network, or any later ``Policy`` kind); ``rollout_source`` loads a recorded ``.npz``.
-The shown episode is trial 0 of the protocol under the seed: the ball offset of
-``trial_ball_offset(seed, 0)`` and the protocol's stopping rule, so the numbers under the
-picture are the ones the protocol would count for that kick.
+The shown episode is trial 0 of the protocol under the seed (the ball offset of
+``trial_ball_offset(seed, 0)``), recorded until the ball stops at least ``fall_check_s`` after
+the source says done (or the protocol's time cap). The numbers shown beside it are the
+protocol's own for that trial (``evaluate.run_trial``, run once more unrecorded), so they are
+the numbers ``k2p eval`` counts whatever the protocol's measuring rules become.
 """
 
 from __future__ import annotations
@@ -19,9 +21,9 @@ from pathlib import Path
 import numpy as np
 
 from ..episode import run_episode
-from ..evaluate import Protocol, evaluate, trial_ball_offset
+from ..evaluate import Protocol, evaluate, run_trial, trial_ball_offset
 from ..policy import Action, Observation, Policy
-from ..report import KickReport
+from ..report import KickReport, TrialResult
 from ..rollout import Rollout
 from ..world.ball import BALL_RADIUS_M
 from ..world.config import WorldConfig
@@ -39,6 +41,9 @@ class ViewerSource:
     rollout: Rollout
     evaluate: Evaluator | None = field(default=None, compare=False)
     """None for recorded rollouts: nothing can act again."""
+    trial: TrialResult | None = None
+    """The protocol's numbers for the shown kick (None for recorded rollouts: measured on the
+    recording instead, see ``EpisodeStats``)."""
 
     def __post_init__(self) -> None:
         if self.rollout.steps < 1:
@@ -47,7 +52,8 @@ class ViewerSource:
 
 @dataclass(frozen=True)
 class EpisodeStats:
-    """The protocol's per-kick numbers, measured on one rollout (see ``evaluate.run_trial``)."""
+    """The protocol's per-kick numbers measured on a recording: distance and lateral from the
+    first to the last ball position, the highest ball bottom, the peak ball speed."""
 
     distance_m: float
     lateral_m: float
@@ -68,6 +74,10 @@ class EpisodeStats:
             launch_speed_m_s=launch,
             counted=launch > counted_speed_m_s,
         )
+
+    @classmethod
+    def of_trial(cls, trial: TrialResult) -> EpisodeStats:
+        return cls(trial.distance_m, trial.lateral_m, trial.height_max_m, trial.launch_speed_m_s, trial.counted)
 
 
 def simulate_source(
@@ -93,12 +103,13 @@ def simulate_source(
         until=_protocol_end(protocol),
     )
     assert rollout is not None
+    trial = run_trial(KickWorld(config), make_policy(), offset, protocol)
 
     def run_protocol(trials: int, progress: Callable[[int], None]) -> KickReport:
         return evaluate(make_policy, config, trials=trials, seed=seed, progress=progress, source=name,
                         protocol=protocol)
 
-    return ViewerSource(name=name, rollout=rollout, evaluate=run_protocol)
+    return ViewerSource(name=name, rollout=rollout, evaluate=run_protocol, trial=trial)
 
 
 def _protocol_end(protocol: Protocol) -> Callable[[KickWorld, Observation, Action], bool]:

@@ -69,3 +69,22 @@ def bounce_height_m(drop_height_m: float, restitution: float) -> float:
     """Apex (ball bottom) after one bounce of a ball dropped from rest with its bottom at
     ``drop_height_m``: the drag law acts in the air, the bounce is instantaneous."""
     return _vertical_flight(0.0, restitution * impact_speed_m_s(drop_height_m), "apex")[0]
+
+
+def roll_out(speed_m_s: float, max_time_s: float, stop_speed_m_s: float) -> tuple[float, float]:
+    """(distance [m], time [s]) a ball rolling without slipping at ``speed_m_s`` covers until
+    its speed falls below ``stop_speed_m_s`` or ``max_time_s`` has passed (drag law only)."""
+    if speed_m_s <= stop_speed_m_s or max_time_s <= 0:
+        return 0.0, 0.0
+    m_eff = ROLLING_MASS_FACTOR * BALL_MASS_KG
+
+    def rhs(_t: float, y: np.ndarray) -> list[float]:
+        v = max(y[1], 0.0)
+        return [v, -float(drag_coefficient(v)) * v / m_eff]
+
+    def slow(_t: float, y: np.ndarray) -> float:
+        return y[1] - stop_speed_m_s
+
+    slow.terminal, slow.direction = True, -1
+    sol = solve_ivp(rhs, (0.0, max_time_s), [0.0, speed_m_s], events=slow, rtol=1e-9, atol=1e-12)
+    return float(sol.y[0, -1]), float(sol.t[-1])

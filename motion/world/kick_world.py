@@ -231,6 +231,13 @@ class KickWorld:
         v = self.data.qvel[self._bv : self._bv + 3]
         return float(math.sqrt(float(v @ v)))
 
+    def ball_angvel_world(self) -> np.ndarray:
+        """The ball's angular velocity in the world frame [rad/s] (its free joint gives it in the
+        ball's own frame)."""
+        rot = np.empty(9)
+        mujoco.mju_quat2Mat(rot, self.data.qpos[self._bq + 3 : self._bq + 7])
+        return rot.reshape(3, 3) @ self.data.qvel[self._bv + 3 : self._bv + 6]
+
     def torso_tilt_rad(self) -> float:
         """Angle between the torso's z axis and the world's."""
         w, x, y, _z = self.data.qpos[3:7]
