@@ -280,7 +280,7 @@ def cma_search(f_batch, x0: np.ndarray, sigma0: float, generations: int, popsize
         sigma *= math.exp((cs / damps) * (np.linalg.norm(ps) / chin - 1))
         sigma = min(sigma, 0.5)
         if on_generation is not None:
-            on_generation(g, best_x, best_f, fs[order[0]], infos[order[0]], sigma)
+            on_generation(g, best_x, best_f, x[order[0]], fs[order[0]], infos[order[0]], sigma)
     return best_x, best_f
 
 
@@ -292,11 +292,15 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--design", choices=tuple(DESIGNS), default="split", help="parameter set (default split)")
     ap.add_argument("--seed", type=int, default=0, help="seed of the search (default 0)")
-    ap.add_argument("--generations", type=int, default=60)
-    ap.add_argument("--popsize", type=int, default=12)
+    ap.add_argument("--generations", type=int, default=120)
+    ap.add_argument("--popsize", type=int, default=14)
     ap.add_argument("--sigma", type=float, default=0.2, help="initial CMA step in the unit box")
     ap.add_argument("--random-offsets", type=int, default=5, help="random fitness kicks besides corners and centre")
     ap.add_argument("--offset-seed", type=int, default=1000, help="seed of the random fitness kicks (not 0)")
+    ap.add_argument("--validate-top", type=int, default=6,
+                    help="re-rank this many of the best generation winners on the validation kicks (default 6)")
+    ap.add_argument("--validation-offsets", type=int, default=25, help="random validation kicks besides corners and centre")
+    ap.add_argument("--validation-seed", type=int, default=2000, help="seed of the random validation kicks (not 0)")
     ap.add_argument("--workers", type=int, default=2, help="processes (default 2)")
     ap.add_argument("--start", type=str, default="", help="start values, name=value,... (default: the hand design)")
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT)
@@ -305,6 +309,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.quick:
         args.generations, args.popsize, args.random_offsets, args.final_trials = 3, 6, 1, 10
+        args.validate_top, args.validation_offsets = 2, 2
     space = Space(args.design)
     x0 = dict(zip(space.names, space.start))
     for item in filter(None, args.start.split(",")):
@@ -322,30 +327,48 @@ def main(argv: list[str] | None = None) -> int:
         return np.array([r[0] for r in results]), [r[1] for r in results]
 
     state = {"best": -math.inf}
+    winners: list[tuple[float, int, np.ndarray]] = []
 
-    def header(values: np.ndarray, fit: float, generation: int) -> str:
+    def header(values: dict[str, float], how: str) -> str:
         return (f"k2p's own right-leg kick, designed in the k2p kick world by scripts/design_default_kick.py "
-                f"(design {args.design}, seed {args.seed}, CMA-ES popsize {args.popsize}, generation {generation + 1} of {args.generations}, "
-                f"{len(offsets)} fitness kicks per candidate, offset seed {args.offset_seed}, fitness {fit:.3f}; "
+                f"(design {args.design}, seed {args.seed}, CMA-ES popsize {args.popsize}, {args.generations} generations, "
+                f"{len(offsets)} fitness kicks per candidate, offset seed {args.offset_seed}; {how}; "
                 f"see docs/default_kick.md). Parameters: {describe(values)}")
 
-    def on_generation(g, best_u, best_f, gen_f, gen_info, sigma):
+    def on_generation(g, best_u, best_f, gen_u, gen_f, gen_info, sigma):
         print(f"gen {g + 1:3d}/{args.generations} best {best_f:7.3f} this gen {gen_f:7.3f} {gen_info} "
               f"sigma {sigma:.3f} {time.time() - t0:6.0f}s", file=sys.stderr, flush=True)
-        if best_f > state["best"]:
+        winners.append((float(gen_f), g, np.array(gen_u)))
+        if best_f > state["best"]:  # a usable kick on disk at every moment of the search
             state["best"] = best_f
             values = space.values(best_u)
-            save_motion(build_kick(values, source=header(values, best_f, g)), args.out)
+            how = f"search best so far, generation {g + 1}, fitness {best_f:.3f}"
+            save_motion(build_kick(values, source=header(values, how)), args.out)
 
     f0, info0 = fitness(x0, offsets)
     print(f"start fitness {f0:.3f} {info0}", file=sys.stderr)
     best_u, best_f = cma_search(f_batch, space.unit(x0), args.sigma, args.generations, args.popsize, args.seed, on_generation)
+    print(f"search best fitness {best_f:.3f}: {describe(space.values(best_u))}", file=sys.stderr)
+    print(f"search wall time {time.time() - t0:.0f} s", file=sys.stderr)
+    # Re-rank the best generation winners on kicks the search never saw (not the evaluation seed).
+    top = sorted(winners, key=lambda w: -w[0])[: args.validate_top]
+    validation = search_offsets(args.validation_seed, args.validation_offsets)
+    jobs = [(space.values(u), validation) for _, _, u in top]
+    checked = list(pool.map(_fitness_job, jobs)) if pool else [_fitness_job(j) for j in jobs]
     if pool:
         pool.shutdown()
-    values = space.values(best_u)
-    print(f"best fitness {best_f:.3f}: {describe(values)}")
-    print(f"search wall time {time.time() - t0:.0f} s")
-    motion = build_kick(values)
+    for (f, g, _), (fv, info) in zip(top, checked):
+        print(f"validation: generation {g + 1} search fitness {f:.3f} validation fitness {fv:.3f} {info}", file=sys.stderr)
+    pick = int(np.argmax([c[0] for c in checked]))
+    f_search, g_pick, u_pick = top[pick]
+    values = space.values(u_pick)
+    how = (f"chosen: generation {g_pick + 1} winner (search fitness {f_search:.3f}), best of the top {len(top)} on "
+           f"{len(validation)} validation kicks (seed {args.validation_seed}, fitness {checked[pick][0]:.3f})")
+    motion = build_kick(values, source=header(values, how))
+    save_motion(motion, args.out)
+    print(f"wrote {args.out}: {how}")
+    print(f"parameters: {describe(values)}")
+    print(f"wall time {time.time() - t0:.0f} s")
     report = evaluate(keyframe_source(motion), WorldConfig(), trials=args.final_trials, seed=0,
                       workers=1, source=str(args.out))
     print(report.summary_line())

@@ -108,3 +108,15 @@ def test_motion_pickles_for_process_pools():
     m = KeyframeMotion((Keyframe(0.1, {"rlj3": 0.5}, {"rlj3": 2.0}, source_line=4),), robot_type=4, name="k")
     back = pickle.loads(pickle.dumps(m))
     assert back == m and back.frames[0].source_line == 4 and back.frames[0].scales["rlj3"] == 2.0
+
+
+def test_atomic_write_gives_ordinary_permissions(tmp_path):
+    import os
+
+    from k2p.motion.fileio import write_atomic
+
+    write_atomic(tmp_path / "a.txt", "x")
+    umask = os.umask(0)
+    os.umask(umask)
+    assert (tmp_path / "a.txt").stat().st_mode & 0o777 == 0o666 & ~umask
+    assert (tmp_path / "a.txt").read_text() == "x"

@@ -31,6 +31,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--port", type=int, default=8080, help="port (default 8080; 0: any free port)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the start and of evaluations (default 0)")
     parser.add_argument("--robot-type", type=int, choices=range(5), help="body type 0-4 (default: each file's)")
+    parser.add_argument("--params", nargs="+", type=Path, default=[],
+                        help="UT parameter files for .skl sources, applied in order")
+    parser.add_argument("--skill", help="UT skill to play (default: the first in each file)")
     parser.add_argument("--ball-offset", type=float, default=None,
                         help="random ball offset range ± metres in x and y (default 0.02)")
     parser.add_argument("--layout", choices=LAYOUTS, default="lanes", help="side by side or overlaid (default lanes)")
@@ -62,7 +65,7 @@ def load_sources(args: argparse.Namespace) -> list:
                 out.append(rollout_source(path))
             else:
                 (name, make_policy, robot_type), record = call_collecting(
-                    lambda p=path: load_source(p, args.robot_type)
+                    lambda p=path: load_source(p, args.robot_type, params=tuple(args.params), skill=args.skill)
                 )
                 print_warnings("view", record)
                 kw: dict = {"robot_type": robot_type}

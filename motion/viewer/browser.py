@@ -79,7 +79,7 @@ class HeadlessChromium:
             [
                 self.executable, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                "--disable-default-apps", "--disable-extensions", "--mute-audio",
+                "--disable-default-apps", "--disable-extensions", "--mute-audio", "--disable-dev-shm-usage",
                 "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
                 f"--user-data-dir={self._profile}", f"--window-size={self.width},{self.height}",
                 f"--remote-debugging-port={port}", "about:blank",

@@ -22,6 +22,7 @@ import numpy as np
 
 from ..episode import run_episode
 from ..evaluate import Protocol, evaluate, run_trial, trial_ball_offset
+from ..joints import CYCLE_S
 from ..policy import Action, Observation, Policy
 from ..report import KickReport, TrialResult
 from ..rollout import Rollout
@@ -103,7 +104,7 @@ def simulate_source(
         until=_protocol_end(protocol),
     )
     assert rollout is not None
-    trial = run_trial(KickWorld(config), make_policy(), offset, protocol)
+    trial = run_trial(world, make_policy(), offset, protocol)  # reset restores the settled start
 
     def run_protocol(trials: int, progress: Callable[[int], None]) -> KickReport:
         return evaluate(make_policy, config, trials=trials, seed=seed, progress=progress, source=name,
@@ -114,7 +115,7 @@ def simulate_source(
 
 def _protocol_end(protocol: Protocol) -> Callable[[KickWorld, Observation, Action], bool]:
     """The protocol's end of a kick: the ball has stopped, at least ``fall_check_s`` after done."""
-    check_cycles = round(protocol.fall_check_s / 0.02)
+    check_cycles = round(protocol.fall_check_s / CYCLE_S)
     done_at: list[int] = []
 
     def until(world: KickWorld, obs: Observation, action: Action) -> bool:

@@ -1,0 +1,310 @@
+"""Why does UT Austin Villa's kick go 5.8 m in our world and 2.05 m in SimSpark? A sweep.
+
+Plays UT's ``kick.skl`` (right leg, ``defaultParams.txt`` + ``defaultParams_t0.txt``) under the
+evaluation protocol (``run_trial``: same ball offsets, same end rule) in a series of worlds that
+each change one thing (ball spot, start pose, foot–ball contact, friction, servo, armature,
+substeps, ball drag law), and prints per variant: launch speed (peak ball speed), launch
+elevation, the right foot's speed just before it meets the ball, the ball's travel in the air
+and on the ground, the final distance and lateral offset, falls. docs/team_kicks.md gives the
+results and what they mean.
+
+    .venv/bin/python scripts/team_kick_sweep.py                 # every variant, 20 trials each
+    .venv/bin/python scripts/team_kick_sweep.py --trials 5 --only base ut_spot
+    .venv/bin/python scripts/team_kick_sweep.py --list
+    .venv/bin/python scripts/team_kick_sweep.py --json out.json
+
+Seeded: the ball offsets are the protocol's (``trial_ball_offset(seed, i)``); the same options
+give the same numbers. One core; about 2 s per variant at 20 trials on a quiet machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from k2p.motion.evaluate import Protocol, run_trial, trial_ball_offset
+from k2p.motion.fileio import write_atomic
+from k2p.motion.formats import load_motion
+from k2p.motion.player import KeyframePlayer
+from k2p.motion.world import WorldConfig
+from k2p.motion.world.ball import BALL_MASS_KG, BALL_RADIUS_M
+from k2p.motion.world.kick_world import KickWorld
+from k2p.motion.world.scene import BALL_GEOM
+
+REPO = Path(__file__).resolve().parents[1]
+UT = REPO.parent / "shared" / "external-keyframes" / "utaustinvilla"
+
+# UT's fixed-kick optimisation (optimizationbehaviors.cc, OptimizationBehaviorFixedKick::beam)
+# beams the agent to (kick_xoffset, kick_yoffset) with the ball at the origin, stands 3 s, kicks
+# with the LEFT leg. Mirrored for the right leg: the ball 0.1876 m ahead of the torso centre and
+# 0.0813 m to its right.
+UT_BALL_X_REL_TORSO_M = 0.18758631052473101
+UT_BALL_Y_REL_TORSO_M = -0.08133614974057074
+
+# SimSpark's foot–ball contact (nao-model-facts §1.4, mixed pair): ERP 0.55, CFM 0.02505, one
+# ODE step h = 0.02 s. ODE's spring/damper equivalent: kp = ERP/(h·CFM), kd = (1 − ERP)/CFM.
+ODE_H_S = 0.02
+ODE_ERP, ODE_CFM = 0.55, 0.02505
+ODE_KP = ODE_ERP / (ODE_H_S * ODE_CFM)  # 1097.8 N/m
+ODE_KD = (1.0 - ODE_ERP) / ODE_CFM  # 17.96 N·s/m
+# SimSpark's ball (ball.rsg): linear drag force −0.01·v, angular drag torque −5e-5·ω.
+SIMSPARK_BALL_LIN_DRAG = 0.01
+SIMSPARK_BALL_ANG_DRAG = 5e-5
+
+
+@dataclass(frozen=True)
+class Variant:
+    name: str
+    what: str
+    config: dict = field(default_factory=dict)
+    """WorldConfig overrides."""
+    ut_spot: bool = False
+    """Place the ball where UT's kick optimisation had it (relative to the torso)."""
+    stand_legs_deg: tuple[float, float, float] | None = None
+    """Start pose hip pitch / knee / ankle pitch of both legs instead of ours (20/−40/20)."""
+    foot_ball_solref: tuple[float, float] | None = None
+    """MuJoCo solref of the ball–robot pairs only (the ball–field pair keeps ball_solref)."""
+    simspark_ball_drag: bool = False
+    """SimSpark's ball drag (ball.rsg) instead of our law; roll extrapolation off."""
+    extrapolate_roll: bool = True
+
+
+VARIANTS: tuple[Variant, ...] = (
+    Variant("base", "WorldConfig() defaults"),
+    Variant("no_extrap", "defaults, roll simulated to the end", extrapolate_roll=False),
+    Variant("ut_spot", "ball where UT's optimiser put it (0.1876 m ahead, 0.0813 m right of the torso)",
+            ut_spot=True),
+    Variant("ut_spot_fixed", "UT spot, no random offset (UT's fixed-kick protocol)", ut_spot=True,
+            config={"ball_offset_range_m": 0.0}),
+    Variant("gap_0", "ball touching the toe (gap 0 instead of 3 cm)", config={"ball_gap_m": 0.0}),
+    Variant("gap_6", "ball gap 6 cm", config={"ball_gap_m": 0.06}),
+    Variant("lat_-2", "ball 2 cm right of the foot centre line", config={"ball_lateral_m": -0.02}),
+    Variant("lat_-4", "ball 4 cm right of the foot centre line", config={"ball_lateral_m": -0.04}),
+    Variant("stand_18_30", "start pose = the kick's own first leg targets 18/-30/18",
+            stand_legs_deg=(18.0, -30.0, 18.0)),
+    Variant("stand_30_60", "deeper start crouch 30/-60/30", stand_legs_deg=(30.0, -60.0, 30.0)),
+    Variant("ball_crit", "foot-ball contact critically damped, solref (0.062, 1): no bounce",
+            foot_ball_solref=(0.062, 1.0)),
+    Variant("ball_ode", "foot-ball contact = ODE's ERP/CFM spring-damper, mass-normalised (overdamped)",
+            foot_ball_solref=(-ODE_KP / BALL_MASS_KG, -ODE_KD / BALL_MASS_KG)),
+    Variant("ball_mu_1", "ball friction 1.0", config={"ball_friction": 1.0}),
+    Variant("ball_mu_2", "ball friction 2.0", config={"ball_friction": 2.0}),
+    Variant("ball_mu_0.2", "ball friction 0.2", config={"ball_friction": 0.2}),
+    Variant("robot_mu_3", "robot-field friction 3.0", config={"robot_friction": 3.0}),
+    Variant("servo_mujoco", "plain MuJoCo clamped servo (no shaping)", config={"servo": "mujoco"}),
+    Variant("arm_0.003", "joint armature 0.003", config={"joint_armature": 0.003}),
+    Variant("arm_0.001", "joint armature 0.001", config={"joint_armature": 0.001}),
+    Variant("kv_60", "servo gain kv 60", config={"actuator_kv": 60.0}),
+    Variant("substeps_8", "8 substeps (2.5 ms)", config={"substeps": 8}),
+    Variant("simspark_drag", "SimSpark ball drag (lin 0.01, ang 5e-5) instead of our law",
+            simspark_ball_drag=True, extrapolate_roll=False),
+    Variant("ut_spot_simspark_drag", "UT spot + SimSpark ball drag", ut_spot=True,
+            simspark_ball_drag=True, extrapolate_roll=False),
+    Variant("ut_spot_fixed_simspark_drag", "UT spot, no offset, SimSpark ball drag", ut_spot=True,
+            simspark_ball_drag=True, extrapolate_roll=False, config={"ball_offset_range_m": 0.0}),
+)
+
+
+class ProbeWorld(KickWorld):
+    """The kick world plus what the sweep measures: the right foot's speed in the cycle before
+    it first touches the ball, where the ball first lands, and the variant's model edits."""
+
+    def __init__(self, config: WorldConfig, variant: Variant) -> None:
+        super().__init__(config)
+        m = self.model
+        if variant.stand_legs_deg is not None:
+            hip, knee, ankle = np.radians(variant.stand_legs_deg)
+            for side in "lr":
+                for j, value in ((3, hip), (4, knee), (5, ankle)):
+                    self.stand_pose_rad[self.joint_names.index(f"{side}lj{j}")] = value
+        robot_pairs = [p for p in range(m.npair) if p != self._floor_pair]
+        if variant.foot_ball_solref is not None:
+            m.pair_solref[robot_pairs] = variant.foot_ball_solref
+        if variant.simspark_ball_drag:
+            m.dof_damping[self._bv : self._bv + 3] = SIMSPARK_BALL_LIN_DRAG
+            m.dof_damping[self._bv + 3 : self._bv + 6] = SIMSPARK_BALL_ANG_DRAG
+        self._ball_geom = m.geom(BALL_GEOM).id
+        self._robot_pair_geoms = {int(m.pair_geom1[p]) for p in robot_pairs} | {int(m.pair_geom2[p]) for p in robot_pairs}
+        self._robot_pair_geoms.discard(self._ball_geom)
+        self._foot_ids = [m.geom(n).id for n in ("rfoot_geom", "rtoe_geom") if _geom(m, n)]
+        self._vel6 = np.zeros(6)
+
+    def reset_probe(self) -> None:
+        self.foot_speed_before_m_s = math.nan
+        self.first_touch_geom: str | None = None
+        self.landing_x_m = math.nan
+        self._prev_foot_v = np.zeros(3)
+        self._touched = False
+        self._airborne = False
+
+    def _foot_velocity(self) -> np.ndarray:
+        """Linear velocity of the right foot's front-face centre, world frame [m/s]."""
+        g = self._rfoot_geom
+        mujoco.mj_objectVelocity(self.model, self.data, mujoco.mjtObj.mjOBJ_GEOM, g, self._vel6, 0)
+        rot = self.data.geom_xmat[g].reshape(3, 3)
+        front = rot @ np.array([self.model.geom_size[g][0], 0.0, 0.0])
+        return self._vel6[3:] + np.cross(self._vel6[:3], front)
+
+    def step(self, action):
+        foot_v = self._foot_velocity()
+        obs = super().step(action)
+        d = self.data
+        if not self._touched:
+            for c in d.contact[: d.ncon]:
+                pair = {int(c.geom1), int(c.geom2)}
+                if self._ball_geom in pair and pair & self._robot_pair_geoms:
+                    self._touched = True
+                    other = (pair - {self._ball_geom}).pop()
+                    self.first_touch_geom = mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_GEOM, other)
+                    self.foot_speed_before_m_s = float(np.linalg.norm(foot_v))
+                    break
+        height = float(obs.ball_pos_world[2]) - BALL_RADIUS_M
+        if self._touched and height > 0.005:
+            self._airborne = True
+        elif self._airborne and math.isnan(self.landing_x_m) and height < 0.001:
+            self.landing_x_m = float(obs.ball_pos_world[0] - self.ball_start_world[0])
+        return obs
+
+
+def _geom(model: mujoco.MjModel, name: str) -> bool:
+    return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, name) >= 0
+
+
+class LaunchProbe:
+    """Wraps the world's step to keep the ball velocity at its peak speed (the launch)."""
+
+    def __init__(self, world: ProbeWorld) -> None:
+        self.world = world
+        self.peak = 0.0
+        self.launch_vel = np.zeros(3)
+        self.launch_spin = np.zeros(3)
+        inner = world.step
+
+        def step(action):
+            obs = inner(action)
+            speed = float(np.linalg.norm(obs.ball_vel_world))
+            if speed > self.peak:
+                self.peak = speed
+                self.launch_vel = obs.ball_vel_world.copy()
+                self.launch_spin = world.ball_angvel_world()
+            return obs
+
+        world.step = step
+
+
+def ball_gap_for_ut_spot(config: WorldConfig, variant: Variant) -> tuple[float, float]:
+    """ball_gap_m and ball_lateral_m that put the ball centre at UT's spot relative to the
+    torso centre of the settled start (measured in a world of this config)."""
+    world = ProbeWorld(config, replace(variant, ut_spot=False))
+    world.reset()
+    torso = world.data.qpos[0:3]
+    g = world._rfoot_geom
+    foot = world.data.geom_xpos[g]
+    toe_x = foot[0] + world.model.geom_size[g][0]
+    gap = torso[0] + UT_BALL_X_REL_TORSO_M - toe_x - BALL_RADIUS_M
+    lateral = torso[1] + UT_BALL_Y_REL_TORSO_M - foot[1]
+    return float(gap), float(lateral)
+
+
+def run_variant(variant: Variant, motion, trials: int, seed: int) -> dict:
+    config = WorldConfig(**variant.config)
+    extra: dict = {}
+    if variant.ut_spot:
+        gap, lateral = ball_gap_for_ut_spot(config, variant)
+        config = replace(config, ball_gap_m=gap, ball_lateral_m=lateral)
+        extra = {"ball_gap_m": gap, "ball_lateral_m": lateral}
+    if variant.simspark_ball_drag:
+        config = replace(config, ball_drag=False)
+    world = ProbeWorld(config, variant)
+    probe = LaunchProbe(world)
+    protocol = Protocol(extrapolate_roll=variant.extrapolate_roll)
+    rows = []
+    t0 = time.perf_counter()
+    for i in range(trials):
+        world.reset_probe()
+        probe.peak = 0.0
+        policy = KeyframePlayer(motion)
+        offset = trial_ball_offset(seed, i, config.ball_offset_range_m)
+        r = run_trial(world, policy, offset, protocol)
+        v = probe.launch_vel
+        rows.append({
+            "distance_m": r.distance_m, "lateral_m": r.lateral_m, "fell": r.fell,
+            "launch_m_s": r.launch_speed_m_s,
+            "launch_elev_deg": math.degrees(math.atan2(v[2], math.hypot(v[0], v[1]))),
+            "launch_dir_deg": math.degrees(math.atan2(v[1], v[0])),
+            "spin_y_rad_s": float(probe.launch_spin[1]),
+            "foot_m_s": world.foot_speed_before_m_s,
+            "first_landing_m": world.landing_x_m,
+            "height_m": r.height_max_m,
+            "touch": world.first_touch_geom,
+        })
+    def stat(key: str) -> tuple[float, float]:
+        a = np.array([row[key] for row in rows], dtype=float)
+        a = a[np.isfinite(a)]
+        return (float(a.mean()), float(a.std())) if len(a) else (math.nan, math.nan)
+    summary = {k: stat(k) for k in ("distance_m", "lateral_m", "launch_m_s", "launch_elev_deg", "launch_dir_deg",
+                                     "spin_y_rad_s", "foot_m_s", "first_landing_m", "height_m")}
+    summary["fall_rate"] = float(np.mean([row["fell"] for row in rows]))
+    summary["ratio_ball_foot"] = summary["launch_m_s"][0] / summary["foot_m_s"][0]
+    return {"name": variant.name, "what": variant.what, "trials": trials, "seed": seed, **extra,
+            "summary": summary, "wall_s": time.perf_counter() - t0, "rows": rows}
+
+
+def load_ut_kick(robot_type: int = 0):
+    params = (UT / "paramfiles" / "defaultParams.txt", UT / "paramfiles" / f"defaultParams_t{robot_type}.txt")
+    return load_motion(UT / "skills" / "kick.skl", robot_type=robot_type, params=params,
+                       skill="SKILL_KICK_RIGHT_LEG")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--trials", type=int, default=20)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--only", nargs="*", help="variant names (default: all)")
+    ap.add_argument("--list", action="store_true")
+    ap.add_argument("--json", type=Path, help="write every result (with trials) to this file")
+    args = ap.parse_args(argv)
+    if args.list:
+        for v in VARIANTS:
+            print(f"{v.name:28s} {v.what}")
+        return 0
+    names = {v.name for v in VARIANTS}
+    unknown = set(args.only or ()) - names
+    if unknown:
+        print(f"team_kick_sweep: unknown variant(s) {sorted(unknown)}; valid: {', '.join(sorted(names))}",
+              file=sys.stderr)
+        return 2
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        motion = load_ut_kick()
+    out = []
+    header = (f"{'variant':28s} {'dist m':>13s} {'lat m':>6s} {'launch m/s':>12s} {'elev°':>6s} "
+              f"{'foot m/s':>9s} {'ball/foot':>9s} {'1st land m':>10s} {'spin_y':>7s} {'falls':>5s}")
+    print(header)
+    for v in VARIANTS:
+        if args.only and v.name not in args.only:
+            continue
+        res = run_variant(v, motion, args.trials, args.seed)
+        s = res["summary"]
+        print(f"{v.name:28s} {s['distance_m'][0]:6.2f} ± {s['distance_m'][1]:4.2f} {s['lateral_m'][0]:+6.2f} "
+              f"{s['launch_m_s'][0]:5.2f} ± {s['launch_m_s'][1]:4.2f} {s['launch_elev_deg'][0]:6.1f} "
+              f"{s['foot_m_s'][0]:9.2f} {s['ratio_ball_foot']:9.2f} {s['first_landing_m'][0]:10.2f} "
+              f"{s['spin_y_rad_s'][0]:7.1f} {100 * s['fall_rate']:4.0f}%", flush=True)
+        out.append(res)
+    if args.json:
+        write_atomic(args.json, json.dumps(out, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
