@@ -49,8 +49,12 @@ def samples_from_arrays(
     end_flag: np.ndarray,
     input: str = "time",
     cycle_s: float = 0.02,
+    state_q_rad: np.ndarray | None = None,
+    state_qd_rad_s: np.ndarray | None = None,
 ) -> CloneSamples:
-    """Build the samples for one input kind from a dataset's arrays (see the module docstring)."""
+    """Build the samples for one input kind from a dataset's arrays (see the module docstring).
+    The state net's inputs are ``state_q_rad``/``state_qd_rad_s`` when given (measured poses
+    beside a path to learn), else ``q_rad``/``qd_rad_s``."""
     if input not in INPUT_KINDS:
         raise ConfigError(f"clone input {input!r} is not known; valid: {', '.join(INPUT_KINDS)}")
     t = np.asarray(time_s, dtype=float)
@@ -75,15 +79,27 @@ def samples_from_arrays(
     if input == "time":
         return CloneSamples(t[:, None], q, t, end, duration, input)
     q_next = np.stack([np.interp(t + STATE_LOOKAHEAD_CYCLES * cycle_s, t, q[:, j]) for j in range(q.shape[1])], axis=1)
-    state = np.concatenate([q, qd], axis=1)
+    sq = q if state_q_rad is None else np.asarray(state_q_rad, dtype=float)
+    sqd = qd if state_qd_rad_s is None else np.asarray(state_qd_rad_s, dtype=float)
+    if sq.shape != q.shape or sqd.shape != q.shape:
+        raise ConfigError(f"state arrays have shapes {sq.shape}, {sqd.shape}; expected {q.shape}")
+    state = np.concatenate([sq, sqd], axis=1)
     x = np.concatenate([t[:, None], state], axis=1)
     return CloneSamples(x, q_next, t, end, duration, input, state.mean(axis=0), state.std(axis=0))
 
 
 def samples_from_dataset(dataset, input: str = "time", cycle_s: float = 0.02) -> CloneSamples:
-    """Samples from a ``k2p.motion.dataset.Dataset`` (fits its executed trajectory ``q_rad``)."""
+    """Samples from a ``k2p.motion.dataset.Dataset`` (fits its trajectory ``q_rad``)."""
     return samples_from_arrays(
         dataset.time_s, dataset.phase, dataset.q_rad, dataset.qd_rad_s, dataset.end_flag, input, cycle_s
+    )
+
+
+def samples_from_training_arrays(arrays, input: str = "time", cycle_s: float = 0.02) -> CloneSamples:
+    """Samples from ``targets.TrainingArrays`` (a dataset's path or the world-command path)."""
+    return samples_from_arrays(
+        arrays.time_s, arrays.phase, arrays.q_rad, arrays.qd_rad_s, arrays.end_flag, input, cycle_s,
+        arrays.state_q_rad, arrays.state_qd_rad_s,
     )
 
 

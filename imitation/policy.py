@@ -7,9 +7,9 @@ the command already in flight has acted:
 
     v(t) = (q_net(t + 2·dt) − (q_measured + v(t − dt)·dt)) / dt,   clamped to the speed limit.
 
-With ideal servos this reproduces the cloned path exactly (the dataset's ``executed`` path is
-made by the same player law), and a clone exported as 20 ms ``reach`` keyframes (export.py)
-plays identically. ``COMMAND_LAWS`` lists the alternatives measured in docs/cloning.md. The
+With ideal servos this reproduces the cloned path exactly; in the world, a clone of the
+world-command path (targets.py) sends the keyframe player's own commands; and a clone exported
+as 20 ms ``reach`` keyframes (keyframe_export.py) plays identically to the network. ``COMMAND_LAWS`` lists the alternatives measured in docs/cloning.md. The
 motion ends when the net's flag for the next cycle exceeds 0.5 (or that cycle lies beyond the
 trained time range); from then on the policy holds its last target with UT's
 P-controller, exactly as the keyframe player does after a motion's last frame.

@@ -35,7 +35,7 @@ class TrainConfig:
     lr_final: float = 3e-5
     """Learning rate reached at the last epoch (cosine schedule)."""
     schedule: str = "cosine"
-    target_mae_rad: float = 0.001
+    target_mae_rad: float = 0.0005
     """Stop when reached; 0 trains all epochs."""
     end_weight: float = 0.1
     """Weight of the flag's MSE beside the joints' MSE [rad^2]."""
@@ -248,17 +248,21 @@ def clone_dataset(
     output: str | Path,
     input: str = "time",
     config: TrainConfig | None = None,
+    targets: str = "auto",
     dataset_path: str = "",
     progress: Callable[[int, float, float], None] | None = None,
 ) -> dict:
-    """Train a clone of ``dataset`` (a ``k2p.motion.dataset.Dataset``), write its checkpoint to
-    ``output`` and return the figures (JSON-able) that are also stored in the checkpoint."""
+    """Train a clone of ``dataset`` (a ``k2p.motion.dataset.Dataset``) on ``targets``
+    (targets.py), write its checkpoint to ``output`` and return the figures (JSON-able) that are
+    also stored in the checkpoint."""
     from .checkpoint import config_summary, save_checkpoint
-    from .data import samples_from_dataset
+    from .data import samples_from_training_arrays
     from .sampling import speed_ratio
+    from .targets import training_arrays
 
     config = config or TrainConfig()
-    samples = samples_from_dataset(dataset, input)
+    arrays = training_arrays(dataset, targets)
+    samples = samples_from_training_arrays(arrays, input)
     result = fit(samples, int(dataset.robot_type), config, source=dataset_path or str(dataset.source), progress=progress)
     net = result.net.eval()
     figures = {
@@ -268,6 +272,8 @@ def clone_dataset(
         "dataset_source_sha256": str(dataset.source_sha256),
         "robot_type": int(dataset.robot_type),
         "input": input,
+        "targets": arrays.targets,
+        "targets_note": arrays.note,
         "architecture": config_summary(net.config),
         "parameters": net.n_parameters(),
         "samples": samples.n,

@@ -261,8 +261,8 @@ def describe_dataset(dataset: Dataset) -> dict:
         "source": dataset.source,
         "source_sha256": dataset.source_sha256,
         "fk_frame": FK_FRAME,
-        "q_range_deg": [float(np.degrees(dataset.q_rad.min())), float(np.degrees(dataset.q_rad.max()))],
-        "qd_abs_max_rad_s": float(np.abs(dataset.qd_rad_s).max()),
+        "q_range_deg": [round(float(np.degrees(v)), 3) for v in (dataset.q_rad.min(), dataset.q_rad.max())],
+        "qd_abs_max_rad_s": round(float(np.abs(dataset.qd_rad_s).max()), 5),
         "lfoot_pos_range_m": _ranges(dataset.lfoot_pos),
         "rfoot_pos_range_m": _ranges(dataset.rfoot_pos),
         "com_pos_range_m": _ranges(dataset.com_pos),
@@ -307,7 +307,8 @@ def _mm(value: float | None) -> str:
 
 
 def _ranges(values: np.ndarray) -> list[list[float]]:
-    return [[float(values[:, i].min()), float(values[:, i].max())] for i in range(values.shape[1])]
+    """Per axis [min, max], rounded to 0.01 mm."""
+    return [[round(float(values[:, i].min()), 5), round(float(values[:, i].max()), 5)] for i in range(values.shape[1])]
 
 
 def _as_file(source: str) -> Path | None:

@@ -9,7 +9,8 @@ and on the ground, the final distance and lateral offset, falls. docs/team_kicks
 results and what they mean.
 
     .venv/bin/python scripts/team_kick_sweep.py                 # every variant, 20 trials each
-    .venv/bin/python scripts/team_kick_sweep.py --trials 5 --only base ut_spot
+    .venv/bin/python scripts/team_kick_sweep.py --trials 5 --only base team_spot
+    .venv/bin/python scripts/team_kick_sweep.py --kick fcp_r0 --only base team_spot return_stand
     .venv/bin/python scripts/team_kick_sweep.py --list
     .venv/bin/python scripts/team_kick_sweep.py --json out.json
 
@@ -24,6 +25,7 @@ import json
 import math
 import sys
 import time
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -41,7 +43,8 @@ from k2p.motion.world.kick_world import KickWorld
 from k2p.motion.world.scene import BALL_GEOM
 
 REPO = Path(__file__).resolve().parents[1]
-UT = REPO.parent / "shared" / "external-keyframes" / "utaustinvilla"
+EXTERNAL = REPO.parent / "shared" / "external-keyframes"
+UT = EXTERNAL / "utaustinvilla"
 
 # UT's fixed-kick optimisation (optimizationbehaviors.cc, OptimizationBehaviorFixedKick::beam)
 # beams the agent to (kick_xoffset, kick_yoffset) with the ball at the origin, stands 3 s, kicks
@@ -49,6 +52,52 @@ UT = REPO.parent / "shared" / "external-keyframes" / "utaustinvilla"
 # 0.0813 m to its right.
 UT_BALL_X_REL_TORSO_M = 0.18758631052473101
 UT_BALL_Y_REL_TORSO_M = -0.08133614974057074
+# FC Portugal's Basic_Kick walks until the ball, in the torso frame, is inside ball_x_limits ×
+# ball_y_limits (per robot type), with the torso turned bias_dir = 22° (type 0/4) LEFT of the
+# kick direction: the kick is meant to go 22° to the right of the torso heading. Centres:
+FCP_BALL_REL_TORSO_M = {0: (0.2025, -0.1075), 4: (0.2075, -0.075)}
+FCP_BIAS_DIR_DEG = {0: 22.0, 4: 22.0}
+# DreamWing3D's motion editor (FCP-based) plays recorded kicks once the ball is inside its
+# kickable_area (0.2, 0.22, -0.125, 0.095); read as y in [-0.125, -0.095]: centre (0.21, -0.11).
+DW_BALL_REL_TORSO_M = (0.21, -0.11)
+
+
+@dataclass(frozen=True)
+class Kick:
+    name: str
+    path: Path
+    robot_type: int
+    params: tuple[Path, ...] = ()
+    skill: str | None = None
+    spot_rel_torso_m: tuple[float, float] = (math.nan, math.nan)
+    """The ball centre relative to the torso centre the team's agent kicks from (x fwd, y left)."""
+
+
+def _ut_spot(t: int) -> tuple[float, float]:
+    vals = {}
+    for f in (UT / "paramfiles" / "defaultParams.txt", UT / "paramfiles" / f"defaultParams_t{t}.txt"):
+        for line in f.read_text().splitlines():
+            parts = line.split()
+            if len(parts) >= 2 and parts[0] in ("kick_xoffset", "kick_yoffset"):
+                vals[parts[0]] = float(parts[1])
+    # left-leg optimisation: agent at (xoffset, yoffset), ball at 0 -> ball at (-x, -y) from the
+    # torso; mirrored for the right leg: (-x, +y)
+    return -vals["kick_xoffset"], vals["kick_yoffset"]
+
+
+def kicks() -> dict[str, Kick]:
+    out = {}
+    for t in range(5):
+        out[f"ut{t}"] = Kick(f"ut{t}", UT / "skills" / "kick.skl", t,
+                             (UT / "paramfiles" / "defaultParams.txt", UT / "paramfiles" / f"defaultParams_t{t}.txt"),
+                             "SKILL_KICK_RIGHT_LEG", _ut_spot(t))
+    out["fcp_r0"] = Kick("fcp_r0", EXTERNAL / "fcportugal" / "slot" / "r0" / "Kick_Motion.xml", 0,
+                         spot_rel_torso_m=FCP_BALL_REL_TORSO_M[0])
+    out["fcp_r4"] = Kick("fcp_r4", EXTERNAL / "fcportugal" / "slot" / "r4" / "Kick_Motion.xml", 4,
+                         spot_rel_torso_m=FCP_BALL_REL_TORSO_M[4])
+    out["dw"] = Kick("dw", EXTERNAL / "dreamwing3d" / "Apollo_Open_Motion" / "Kick_15M_t0_Right.txt", 0,
+                     spot_rel_torso_m=DW_BALL_REL_TORSO_M)
+    return out
 
 # SimSpark's foot–ball contact (nao-model-facts §1.4, mixed pair): ERP 0.55, CFM 0.02505, one
 # ODE step h = 0.02 s. ODE's spring/damper equivalent: kp = ERP/(h·CFM), kd = (1 − ERP)/CFM.
@@ -67,8 +116,12 @@ class Variant:
     what: str
     config: dict = field(default_factory=dict)
     """WorldConfig overrides."""
-    ut_spot: bool = False
-    """Place the ball where UT's kick optimisation had it (relative to the torso)."""
+    team_spot: bool = False
+    """Place the ball where the team's agent kicks it from (relative to the torso)."""
+    return_to_stand: bool = False
+    """After the kick says done, P-control back to the start pose (what the teams' agents do:
+    UT's kick ends with a reset state, FCP/DreamWing hand over to the walk) instead of holding
+    the kick's last pose."""
     stand_legs_deg: tuple[float, float, float] | None = None
     """Start pose hip pitch / knee / ankle pitch of both legs instead of ours (20/−40/20)."""
     foot_ball_solref: tuple[float, float] | None = None
@@ -81,10 +134,13 @@ class Variant:
 VARIANTS: tuple[Variant, ...] = (
     Variant("base", "WorldConfig() defaults"),
     Variant("no_extrap", "defaults, roll simulated to the end", extrapolate_roll=False),
-    Variant("ut_spot", "ball where UT's optimiser put it (0.1876 m ahead, 0.0813 m right of the torso)",
-            ut_spot=True),
-    Variant("ut_spot_fixed", "UT spot, no random offset (UT's fixed-kick protocol)", ut_spot=True,
+    Variant("team_spot", "ball where the team's agent kicks from (UT: optimiser beam; FCP/DW: kick area centre)",
+            team_spot=True),
+    Variant("team_spot_fixed", "team spot, no random offset (UT's fixed-kick protocol)", team_spot=True,
             config={"ball_offset_range_m": 0.0}),
+    Variant("return_stand", "after done, P-control back to the start pose instead of holding the last pose",
+            return_to_stand=True),
+    Variant("team_spot_return", "team spot + return to the start pose", team_spot=True, return_to_stand=True),
     Variant("gap_0", "ball touching the toe (gap 0 instead of 3 cm)", config={"ball_gap_m": 0.0}),
     Variant("gap_6", "ball gap 6 cm", config={"ball_gap_m": 0.06}),
     Variant("lat_-2", "ball 2 cm right of the foot centre line", config={"ball_lateral_m": -0.02}),
@@ -107,9 +163,9 @@ VARIANTS: tuple[Variant, ...] = (
     Variant("substeps_8", "8 substeps (2.5 ms)", config={"substeps": 8}),
     Variant("simspark_drag", "SimSpark ball drag (lin 0.01, ang 5e-5) instead of our law",
             simspark_ball_drag=True, extrapolate_roll=False),
-    Variant("ut_spot_simspark_drag", "UT spot + SimSpark ball drag", ut_spot=True,
+    Variant("team_spot_simspark_drag", "team spot + SimSpark ball drag", team_spot=True,
             simspark_ball_drag=True, extrapolate_roll=False),
-    Variant("ut_spot_fixed_simspark_drag", "UT spot, no offset, SimSpark ball drag", ut_spot=True,
+    Variant("team_spot_fixed_simspark_drag", "team spot, no offset, SimSpark ball drag", team_spot=True,
             simspark_ball_drag=True, extrapolate_roll=False, config={"ball_offset_range_m": 0.0}),
 )
 
@@ -201,25 +257,49 @@ class LaunchProbe:
         world.step = step
 
 
-def ball_gap_for_ut_spot(config: WorldConfig, variant: Variant) -> tuple[float, float]:
-    """ball_gap_m and ball_lateral_m that put the ball centre at UT's spot relative to the
+class ReturnToStand:
+    """A kick source that, once the kick says done, P-controls back to the start pose."""
+
+    def __init__(self, inner, stand_pose_rad: np.ndarray) -> None:
+        self.inner, self.stand = inner, stand_pose_rad
+        self.robot_type = inner.robot_type
+        self._done = False
+
+    def reset(self, obs) -> None:
+        self.inner.reset(obs)
+        self._done = False
+
+    def act(self, obs):
+        from k2p.motion.policy import Action
+        from k2p.motion.world.stand import hold_velocity_rad_s
+
+        if not self._done:
+            action = self.inner.act(obs)
+            if not action.done:
+                return action
+            self._done = True
+        return Action(hold_velocity_rad_s(self.stand, obs.q_rad), self.stand.copy(), done=True)
+
+
+def ball_gap_for_spot(config: WorldConfig, variant: Variant, spot: tuple[float, float]) -> tuple[float, float]:
+    """ball_gap_m and ball_lateral_m that put the ball centre at ``spot`` relative to the
     torso centre of the settled start (measured in a world of this config)."""
-    world = ProbeWorld(config, replace(variant, ut_spot=False))
+    world = ProbeWorld(config, replace(variant, team_spot=False))
     world.reset()
     torso = world.data.qpos[0:3]
     g = world._rfoot_geom
     foot = world.data.geom_xpos[g]
     toe_x = foot[0] + world.model.geom_size[g][0]
-    gap = torso[0] + UT_BALL_X_REL_TORSO_M - toe_x - BALL_RADIUS_M
-    lateral = torso[1] + UT_BALL_Y_REL_TORSO_M - foot[1]
+    gap = torso[0] + spot[0] - toe_x - BALL_RADIUS_M
+    lateral = torso[1] + spot[1] - foot[1]
     return float(gap), float(lateral)
 
 
-def run_variant(variant: Variant, motion, trials: int, seed: int) -> dict:
-    config = WorldConfig(**variant.config)
+def run_variant(variant: Variant, kick: Kick, motion, trials: int, seed: int) -> dict:
+    config = WorldConfig(robot_type=kick.robot_type, **variant.config)
     extra: dict = {}
-    if variant.ut_spot:
-        gap, lateral = ball_gap_for_ut_spot(config, variant)
+    if variant.team_spot:
+        gap, lateral = ball_gap_for_spot(config, variant, kick.spot_rel_torso_m)
         config = replace(config, ball_gap_m=gap, ball_lateral_m=lateral)
         extra = {"ball_gap_m": gap, "ball_lateral_m": lateral}
     if variant.simspark_ball_drag:
@@ -233,6 +313,8 @@ def run_variant(variant: Variant, motion, trials: int, seed: int) -> dict:
         world.reset_probe()
         probe.peak = 0.0
         policy = KeyframePlayer(motion)
+        if variant.return_to_stand:
+            policy = ReturnToStand(policy, world.stand_pose_rad)
         offset = trial_ball_offset(seed, i, config.ball_offset_range_m)
         r = run_trial(world, policy, offset, protocol)
         v = probe.launch_vel
@@ -259,14 +341,19 @@ def run_variant(variant: Variant, motion, trials: int, seed: int) -> dict:
             "summary": summary, "wall_s": time.perf_counter() - t0, "rows": rows}
 
 
+def load_kick(kick: Kick):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return load_motion(kick.path, robot_type=kick.robot_type, params=kick.params, skill=kick.skill)
+
+
 def load_ut_kick(robot_type: int = 0):
-    params = (UT / "paramfiles" / "defaultParams.txt", UT / "paramfiles" / f"defaultParams_t{robot_type}.txt")
-    return load_motion(UT / "skills" / "kick.skl", robot_type=robot_type, params=params,
-                       skill="SKILL_KICK_RIGHT_LEG")
+    return load_kick(kicks()[f"ut{robot_type}"])
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--kick", default="ut0", help="ut0..ut4, fcp_r0, fcp_r4, dw (default ut0)")
     ap.add_argument("--trials", type=int, default=20)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--only", nargs="*", help="variant names (default: all)")
@@ -283,10 +370,14 @@ def main(argv: list[str] | None = None) -> int:
         print(f"team_kick_sweep: unknown variant(s) {sorted(unknown)}; valid: {', '.join(sorted(names))}",
               file=sys.stderr)
         return 2
-    import warnings
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        motion = load_ut_kick()
+    table = kicks()
+    if args.kick not in table:
+        print(f"team_kick_sweep: unknown kick {args.kick!r}; valid: {', '.join(table)}", file=sys.stderr)
+        return 2
+    kick = table[args.kick]
+    motion = load_kick(kick)
+    print(f"kick {kick.name}: {kick.path.name} type {kick.robot_type}, team ball spot rel. torso "
+          f"{kick.spot_rel_torso_m}, {args.trials} trials, seed {args.seed}")
     out = []
     header = (f"{'variant':28s} {'dist m':>13s} {'lat m':>6s} {'launch m/s':>12s} {'elev°':>6s} "
               f"{'foot m/s':>9s} {'ball/foot':>9s} {'1st land m':>10s} {'spin_y':>7s} {'falls':>5s}")
@@ -294,7 +385,7 @@ def main(argv: list[str] | None = None) -> int:
     for v in VARIANTS:
         if args.only and v.name not in args.only:
             continue
-        res = run_variant(v, motion, args.trials, args.seed)
+        res = run_variant(v, kick, motion, args.trials, args.seed)
         s = res["summary"]
         print(f"{v.name:28s} {s['distance_m'][0]:6.2f} ± {s['distance_m'][1]:4.2f} {s['lateral_m'][0]:+6.2f} "
               f"{s['launch_m_s'][0]:5.2f} ± {s['launch_m_s'][1]:4.2f} {s['launch_elev_deg'][0]:6.1f} "

@@ -52,7 +52,7 @@ def test_dataset_from_a_ut_skill_with_parameters(tmp_path, capsys):
     out = tmp_path / "ut.npz"
     code = main(["dataset", str(UT / "skills" / "kick.skl"), "-o", str(out), "--interp", "pchip", "--dt", "0.04",
                  "--params", str(UT / "paramfiles" / "defaultParams.txt"),
-                 "--params", str(UT / "paramfiles" / "defaultParams_t0.txt")])
+                 str(UT / "paramfiles" / "defaultParams_t0.txt")])
     assert code == 0
     text = capsys.readouterr().out
     assert "interpolation: pchip" in text and "every 40 ms" in text

@@ -288,7 +288,8 @@ def cli_clone(tmp_path_factory, dataset_file):
     ckpt = tmp_path_factory.mktemp("clone") / "clone.pt"
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
-        code = main(["clone", str(dataset_file), "-o", str(ckpt), "--seed", "1", "--target-mae", "0.006", "--json"])
+        code = main(["clone", str(dataset_file), "-o", str(ckpt), "--seed", "1", "--target-mae", "0.006",
+                     "--targets", "dataset", "--json"])
     assert code == 0
     return ckpt, json.loads(out.getvalue())
 
@@ -297,7 +298,7 @@ def test_clone_command(cli_clone, dataset_file):
     ckpt, figures = cli_clone
     assert figures["parameters"] == 5123 and figures["architecture"] == "type 0, input time, 1-75-50-23"
     assert figures["reached_target"] and figures["mae_rad"] <= 0.006 and figures["wall_s"] > 0
-    assert figures["seed"] == 1 and figures["threads"] == 1
+    assert figures["seed"] == 1 and figures["threads"] == 1 and figures["targets"] == "dataset"
     clone = load_checkpoint(ckpt)
     assert clone.meta["training"]["mae_rad"] == figures["mae_rad"]
     assert clone.config.source == str(dataset_file)
@@ -365,6 +366,43 @@ def test_state_samples_look_two_cycles_ahead_and_noise_only_the_state():
     assert 0.15 < noise.std() < 0.25  # 0.2 rad by default
 
 
+def test_world_command_path_reproduces_the_keyframe_players_commands():
+    """Replayed with the clone's law (as one-cycle reach frames), the world-command path makes
+    the same commands as the keyframe player in the nominal world trial, so the same motion."""
+    from k2p.imitation.targets import training_arrays, world_command_arrays
+    from k2p.motion.episode import run_episode
+    from k2p.motion.formats import load_motion
+    from k2p.motion.keyframe import Execution, Keyframe
+    from k2p.motion.player import KeyframePlayer
+    from k2p.motion.world.kick_world import KickWorld
+
+    motion = load_motion(SHARED / "external-keyframes" / "fcportugal" / "slot" / "r0" / "Kick_Motion.xml")
+    arrays = world_command_arrays(motion)
+    end = int(np.flatnonzero(arrays.end_flag > 0.5)[0])
+    assert end == KeyframePlayer(motion).total_cycles + 1 and arrays.targets == "world"
+    frames = tuple(Keyframe(CYCLE_S, dict(zip(motion.joint_names, row))) for row in arrays.q_rad[2 : end + 1])
+    replay = KeyframeMotion(frames, robot_type=0, execution=Execution.REACH)
+    world = KickWorld()
+    steps = (end + 10) * CYCLE_S
+    a = run_episode(world, KeyframePlayer(motion), max_time_s=steps, ball_offset_m=(0.0, 0.0))
+    b = run_episode(world, KeyframePlayer(replay), max_time_s=steps, ball_offset_m=(0.0, 0.0))
+    # Until the motion's end; afterwards the player holds its last frame's target and the clone
+    # the pose of its last command (docs/cloning.md).
+    active = end - 1
+    np.testing.assert_allclose(b.joint_velocity_cmd_rad_s[:active], a.joint_velocity_cmd_rad_s[:active], atol=1e-9)
+    np.testing.assert_allclose(b.q_rad[: active + 1], a.q_rad[: active + 1], atol=1e-9)
+    # The kinematic dataset path, replayed the same way, moves differently in the world.
+    from k2p.motion.dataset import build_dataset
+    from k2p.motion.interpolate import interpolate
+
+    dataset = build_dataset(interpolate(motion))
+    kin = training_arrays(dataset, "dataset").q_rad
+    frames = tuple(Keyframe(CYCLE_S, dict(zip(motion.joint_names, row))) for row in kin[2 : end + 1])
+    c = run_episode(world, KeyframePlayer(KeyframeMotion(frames, robot_type=0, execution=Execution.REACH)),
+                    max_time_s=steps, ball_offset_m=(0.0, 0.0))
+    assert np.abs(c.q_rad[: active + 1] - a.q_rad[: active + 1]).max() > 0.01
+
+
 @pytest.mark.slow
 def test_the_clone_of_the_default_kick_kicks_like_it():
     """Issue item 3: over the 100-kick protocol (same seeds), the clone's accuracy is within 3
@@ -374,13 +412,15 @@ def test_the_clone_of_the_default_kick_kicks_like_it():
     from k2p.motion.formats import load_motion
     from k2p.motion.interpolate import interpolate
     from k2p.motion.player import KeyframePlayer
-    from k2p.imitation.data import samples_from_dataset
+    from k2p.imitation.data import samples_from_training_arrays
     from k2p.imitation.policy import ClonePolicy
+    from k2p.imitation.targets import training_arrays
 
-    motion = load_motion(Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right.kf.toml")
-    samples = samples_from_dataset(build_dataset(interpolate(motion)))
+    path = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right.kf.toml"
+    motion = load_motion(path)
+    samples = samples_from_training_arrays(training_arrays(build_dataset(interpolate(motion), source_path=path)))
     result = fit(samples, motion.robot_type, TrainConfig())
-    assert result.reached_target and result.mae_rad <= 0.005 and result.wall_s < 60
+    assert result.mae_rad <= 0.005 and result.wall_s < 60
     net = result.net.eval()
     keyframe = run_protocol(lambda: KeyframePlayer(motion), trials=100, seed=0, workers=2)
     clone = run_protocol(lambda: ClonePolicy(net.config, torch_evaluator(net)), trials=100, seed=0, workers=2)

@@ -202,6 +202,10 @@ def test_retarget_meets_the_goals(kick_trajectory, target_type):
     lift_src = max(p.translation[2] for p in support_world(source, kick_trajectory.q_rad, "left").kick_rel)
     lift_tgt = max(p.translation[2] for p in support_world(target, q, "left").kick_rel)
     assert lift_tgt == pytest.approx(r.scale * lift_src, rel=0.02)
+    if target_type == 3:  # and an explicit scale replaces the leg-length ratio
+        same = retarget(kick_trajectory, source, target, RetargetConfig(path_scale=1.0))
+        lift = max(p.translation[2] for p in support_world(target, same.trajectory.q_rad, "left").kick_rel)
+        assert same.report.scale == 1.0 and lift == pytest.approx(lift_src, rel=0.02)
 
 
 def test_speed_limit_binds_when_the_source_is_too_fast(kick_trajectory):
@@ -253,6 +257,8 @@ def test_config_validation_names_the_choices(kick_trajectory):
         RetargetConfig(support_foot="both")
     with pytest.raises(ConfigError, match="kick_position_cost"):
         RetargetConfig(kick_position_cost=-1.0)
+    with pytest.raises(ConfigError, match="path_scale"):
+        RetargetConfig(path_scale=0.0)
     with pytest.raises(ConfigError, match="nao4"):
         retarget(kick_trajectory, nao_adapter(4), nao_adapter(0))
 

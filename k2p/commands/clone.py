@@ -13,9 +13,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-o", "--output", type=Path, required=True, help="checkpoint to write (.pt)")
     parser.add_argument("--input", choices=("time", "phase", "state"), default="time",
                         help="network input: time (as published), phase, or time + joint state (default: time)")
+    parser.add_argument("--targets", choices=("auto", "world", "dataset"), default="auto",
+                        help="what to learn: world = the path that reproduces the source kick's commands in "
+                        "the kick world, dataset = the dataset's q_rad, auto = world when the source file "
+                        "can be replayed (default: auto; docs/cloning.md)")
     parser.add_argument("--epochs", type=int, default=20000, help="most epochs (default: 20000)")
-    parser.add_argument("--target-mae", type=float, default=0.001, metavar="RAD",
-                        help="stop at this mean absolute joint error [rad] (default: 0.001; 0: all epochs)")
+    parser.add_argument("--target-mae", type=float, default=0.0005, metavar="RAD",
+                        help="stop at this mean absolute joint error [rad] (default: 0.0005; 0: all epochs)")
     parser.add_argument("--lr", type=float, default=3e-3, help="initial Adam learning rate (default: 3e-3)")
     parser.add_argument("--seed", type=int, default=0, help="weight initialisation seed (default: 0)")
     parser.add_argument("--threads", type=int, default=1, choices=(1, 2), help="torch CPU threads (default: 1, the fastest for this net)")
@@ -38,13 +42,14 @@ def run(args: argparse.Namespace) -> int:
             bar.update(epoch - bar.n)
             bar.set_postfix(mae_rad=f"{mae:.4f}")
 
-        figures = clone_dataset(dataset, args.output, input=args.input, config=config,
+        figures = clone_dataset(dataset, args.output, input=args.input, config=config, targets=args.targets,
                                 dataset_path=str(args.dataset), progress=progress)
     if args.json:
         print(json.dumps(figures, indent=2))
     else:
         print(
-            f"{args.output}: {figures['architecture']} ({figures['parameters']} parameters), "
+            f"{args.output}: {figures['architecture']} ({figures['parameters']} parameters) on the "
+            f"{figures['targets_note']}, "
             f"{figures['epochs']} epochs in {figures['wall_s']:.1f} s on {figures['threads']} threads, "
             f"mean |joint error| {figures['mae_rad']:.4f} rad (max {figures['max_error_rad']:.4f}), "
             f"flag right on {100 * figures['flag_accuracy']:.0f} % of samples"

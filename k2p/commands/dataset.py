@@ -24,11 +24,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--dt", type=float, default=0.02, metavar="S", help="sample spacing [s] (default: 0.02)")
     parser.add_argument("--hold", type=float, default=0.1, metavar="S",
                         help="hold the final pose this long after the end (default: 0.1)")
-    parser.add_argument("--format", dest="fmt", default=None, help="input format (default: from the file)")
-    parser.add_argument("--params", type=Path, action="append", default=[],
-                        help="UT parameter file (repeatable, applied in order)")
+    parser.add_argument("--from", dest="fmt", metavar="F", default=None,
+                        help="input format (default: detected from extension and content)")
+    parser.add_argument("--params", nargs="+", type=Path, default=[], metavar="P",
+                        help="UT parameter files, applied in order")
+    parser.add_argument("--skill", metavar="S", help="UT skill to use (default: the first in the file)")
     parser.add_argument("--support-foot", choices=("auto", "left", "right"), default="auto",
                         help="support foot for retargeting (default: auto)")
+    parser.add_argument("--path-scale", type=float, default=None, metavar="S",
+                        help="scale of the kicking foot's path when retargeting (default: the leg-length ratio)")
     parser.add_argument("--keyframes-out", type=Path, default=None, metavar="PATH",
                         help="also write the (retargeted) trajectory as a keyframe file, one reach frame per sample")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
@@ -42,7 +46,8 @@ def run(args: argparse.Namespace) -> int:
     from k2p.motion.interpolate import interpolate
 
     motion, caught = call_collecting(
-        lambda: load_motion(args.input, fmt=args.fmt, robot_type=args.robot_type, params=args.params)
+        lambda: load_motion(args.input, fmt=args.fmt, robot_type=args.robot_type, params=args.params,
+                            skill=args.skill)
     )
     print_warnings("dataset", caught)
     notes = [str(w.message) for w in caught]
@@ -54,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
         with tqdm(total=len(trajectory.time_s), desc=f"retarget to type {args.retarget_to}", unit="sample",
                   file=sys.stderr, disable=None, leave=False, mininterval=0.5) as bar:
             result = retarget(trajectory, nao_adapter(motion.robot_type), nao_adapter(args.retarget_to),
-                              RetargetConfig(support_foot=args.support_foot), progress=bar.update)
+                              RetargetConfig(support_foot=args.support_foot, path_scale=args.path_scale), progress=bar.update)
         trajectory = result.trajectory
         extra["retarget"] = result.report.as_dict()
     dataset = build_dataset(trajectory, hold_s=args.hold, source_path=args.input, extra=extra)

@@ -11,7 +11,7 @@ from .correspondence import JointCorrespondence, JointLink
 from .model import Features, FramePoint, RobotModelAdapter
 from .nao import nao_adapter
 from .report import GOALS, RetargetReport, RetargetResult
-from .retarget import RetargetConfig, retarget, support_world
+from .pipeline import RetargetConfig, SupportWorld, retarget, support_world
 
 __all__ = [
     "GOALS",
@@ -23,6 +23,7 @@ __all__ = [
     "RetargetReport",
     "RetargetResult",
     "RobotModelAdapter",
+    "SupportWorld",
     "nao_adapter",
     "retarget",
     "support_world",

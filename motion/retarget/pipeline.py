@@ -55,6 +55,8 @@ class RetargetConfig:
     damping: float = 1e-6
     max_iterations: int = 30
     enforce_speed_limit: bool = True
+    path_scale: float | None = None
+    """Scale of the kicking sole's displacement; None: target leg length / source leg length."""
     reach_tolerance_m: float = 0.001
     """A sample is out of reach when the kicking sole is more than this off its path [m] and the
     speed limit, the ground or a joint range held the leg back."""
@@ -68,6 +70,8 @@ class RetargetConfig:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ConfigError(f"{name} must be a finite number >= 0, got {value!r}")
+        if self.path_scale is not None and not (math.isfinite(self.path_scale) and self.path_scale > 0):
+            raise ConfigError(f"path_scale must be a positive number or None (leg-length ratio), got {self.path_scale!r}")
         if not self.max_iterations >= 1:
             raise ConfigError(f"max_iterations must be >= 1, got {self.max_iterations!r}")
 
@@ -150,7 +154,7 @@ def retarget(
 
     src_world = support_world(source, q_src, config.support_foot)
     side = src_world.support
-    scale = target.leg_length_m / source.leg_length_m
+    scale = target.leg_length_m / source.leg_length_m if config.path_scale is None else config.path_scale
     p0_src = _zero_stance(source, side)
     p0_tgt = _zero_stance(target, side)
     posture = np.clip(correspondence.map(q_src, source, target), target.lower_rad, target.upper_rad)
