@@ -11,8 +11,10 @@ clone's law v_k = (P(t_(k+2)) − q_k − v_(k−1)·dt) / dt (policy.py), the p
 
 built from the keyframe player's measured poses q_k and commands v_k in one world episode (the
 nominal, zero-offset trial) makes the clone send exactly the player's commands in that episode.
-``world_command_arrays`` records it; ``training_arrays`` uses it when the dataset's source is a
-keyframe file of the same body type it can replay (``targets="auto"``), else the dataset's path.
+``world_command_arrays`` records it; ``training_arrays`` gives it (``targets="world"``, or
+``"auto"`` when the dataset's source is a keyframe file of the same body type it can replay) or
+the dataset's path (``"dataset"``, the default: the 5,123-parameter net smooths the player's
+corrections out of P, and both targets then kick alike, see docs/cloning.md).
 """
 
 from __future__ import annotations
@@ -86,7 +88,7 @@ def world_command_arrays(motion: KeyframeMotion, hold_s: float = 0.1, world_conf
                           f"commands of {motion.name or 'the motion'} in the kick world (nominal trial)")
 
 
-def training_arrays(dataset, targets: str = "auto") -> TrainingArrays:
+def training_arrays(dataset, targets: str = "dataset") -> TrainingArrays:
     """The arrays to clone ``dataset`` with: ``world`` (its source replayed in the world, see the
     module docstring), ``dataset`` (its ``q_rad``), or ``auto`` (world when the source is a
     keyframe file of the dataset's body type whose sha256 matches, else dataset)."""

@@ -20,7 +20,7 @@ from k2p.motion.errors import ConfigError
 from k2p.motion.joints import max_speed_rad_s
 
 from .data import CloneSamples, augment_state
-from .network import CloneConfig, CloneNet, split_output
+from .network import PUBLISHED_HIDDEN, CloneConfig, CloneNet, split_output
 
 SCHEDULES: tuple[str, ...] = ("cosine", "constant")
 
@@ -82,8 +82,8 @@ class TrainResult:
     state net, whose steps depend on the measured state)."""
     reached_target: bool
     wall_s: float
-    history: tuple[tuple[int, float, float], ...]
-    """(epoch, loss, mae_rad) at every check."""
+    history: tuple[tuple[int, float, float, float], ...]
+    """(epoch, loss, mae_rad, wall_s) at every check."""
     seed: int
 
 
@@ -191,7 +191,7 @@ def _train(net, samples, eval_samples, config, progress) -> TrainResult:
         speed_limit = dt[:, None] * torch.as_tensor(max_speed_rad_s(net.config.robot_type), dtype=torch.float32)
         if batch < n:
             speed_limit = None  # the penalty needs consecutive samples in one batch
-    history: list[tuple[int, float, float]] = []
+    history: list[tuple[int, float, float, float]] = []
     start = time.perf_counter()
     mae = float("inf")
     epoch = 0
@@ -212,7 +212,7 @@ def _train(net, samples, eval_samples, config, progress) -> TrainResult:
         if epoch % config.check_every == 0 or epoch == config.epochs:
             mae, _, flag_acc = evaluate(net, eval_samples)
             loss_value = float(loss.detach())
-            history.append((epoch, loss_value, mae))
+            history.append((epoch, loss_value, mae, time.perf_counter() - start))
             if progress is not None:
                 progress(epoch, loss_value, mae)
             if config.target_mae_rad > 0 and mae <= config.target_mae_rad and flag_acc == 1.0:
@@ -234,12 +234,14 @@ def fit(
     config: TrainConfig | None = None,
     source: str = "",
     progress: Callable[[int, float, float], None] | None = None,
+    hidden: tuple[int, ...] = PUBLISHED_HIDDEN,
 ) -> TrainResult:
-    """Build the published net for ``samples`` (initialised with ``config.seed``) and train it;
+    """Build a net for ``samples`` (the published 75-50 by default; initialised with
+    ``config.seed``) and train it;
     the state net trains on noisy copies of its samples too (``augment_state``), its error is
     measured on the clean ones."""
     config = config or TrainConfig()
-    net = build_net(samples, robot_type, source=source, seed=config.seed)
+    net = build_net(samples, robot_type, hidden=hidden, source=source, seed=config.seed)
     return train(net, augment_state(samples, seed=config.seed), config, progress, eval_samples=samples)
 
 
@@ -248,9 +250,10 @@ def clone_dataset(
     output: str | Path,
     input: str = "time",
     config: TrainConfig | None = None,
-    targets: str = "auto",
+    targets: str = "dataset",
     dataset_path: str = "",
     progress: Callable[[int, float, float], None] | None = None,
+    hidden: tuple[int, ...] = PUBLISHED_HIDDEN,
 ) -> dict:
     """Train a clone of ``dataset`` (a ``k2p.motion.dataset.Dataset``) on ``targets``
     (targets.py), write its checkpoint to ``output`` and return the figures (JSON-able) that are
@@ -263,7 +266,8 @@ def clone_dataset(
     config = config or TrainConfig()
     arrays = training_arrays(dataset, targets)
     samples = samples_from_training_arrays(arrays, input)
-    result = fit(samples, int(dataset.robot_type), config, source=dataset_path or str(dataset.source), progress=progress)
+    result = fit(samples, int(dataset.robot_type), config, source=dataset_path or str(dataset.source),
+                 progress=progress, hidden=hidden)
     net = result.net.eval()
     figures = {
         "checkpoint": str(output),
@@ -284,6 +288,7 @@ def clone_dataset(
         "target_mae_rad": config.target_mae_rad,
         "reached_target": result.reached_target,
         "wall_s": result.wall_s,
+        "first_below_0.005_rad": _first_below(result.history, 0.005),
         "threads": config.threads,
         "lr": config.lr,
         "schedule": config.schedule,
@@ -294,3 +299,11 @@ def clone_dataset(
     }
     save_checkpoint(output, net, meta={"training": figures})
     return figures
+
+
+def _first_below(history, mae_rad: float) -> dict | None:
+    """Epoch and wall time [s] of the first check at or below ``mae_rad`` (None: never)."""
+    for epoch, _loss, mae, wall in history:
+        if mae <= mae_rad:
+            return {"epoch": epoch, "wall_s": wall}
+    return None

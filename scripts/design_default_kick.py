@@ -29,7 +29,7 @@ import numpy as np
 
 from k2p.motion.evaluate import Protocol, evaluate, run_trial, trial_ball_offset
 from k2p.motion.formats import save_motion
-from k2p.motion.joints import CYCLE_S
+from k2p.motion.joints import CYCLE_S, joint_info
 from k2p.motion.keyframe import Execution, Keyframe, KeyframeMotion
 from k2p.motion.player import KeyframePlayer
 from k2p.motion.policy import Action, Observation
@@ -68,7 +68,7 @@ PARAMS: tuple[Param, ...] = (
     Param("swing_ankle_deg", -45.0, 20.0, -30.0, "deg", "kick ankle pitch target of the swing"),
     Param("swing_roll_deg", -8.0, 8.0, 0.0, "deg", "kick hip roll added to the shift during lift and swing (aims the foot sideways)"),
     Param("swing_support_ankle_deg", -12.0, 6.0, 0.0, "deg", "support ankle pitch added during the swing (− tips the body forward into the kick)"),
-    Param("t_swing_s", 0.06, 0.30, 0.16, "s", "duration of the swing frame"),
+    Param("t_swing_s", 0.06, 0.30, 0.16, "s", "duration of the swing (3a + 3b together with --design split)"),
     Param("t_follow_s", 0.02, 0.30, 0.10, "s", "follow-through: the swing targets are held"),
     Param("t_return_s", 0.20, 0.60, 0.40, "s", "kick leg back to the standing pose (weight still on the left)"),
     Param("t_unshift_s", 0.30, 0.80, 0.50, "s", "weight back to both feet, all joints to the standing pose"),
@@ -82,7 +82,6 @@ SPLIT_PARAMS: tuple[Param, ...] = (
 DESIGNS: dict[str, tuple[Param, ...]] = {"single": PARAMS, "split": PARAMS + SPLIT_PARAMS}
 """``single``: one swing frame; ``split``: the swing in two frames (3a, 3b), so that the hip,
 knee and ankle need not move in proportion (e.g. the ankle turns early and is still at contact)."""
-JOINT_RANGE_DEG = {"rlj3": (-25.0, 100.0), "rlj4": (-130.0, 1.0), "rlj5": (-45.0, 75.0)}
 
 
 class Space:
@@ -174,7 +173,8 @@ def swing_frames(p: dict[str, float], **support: float) -> tuple[Keyframe, ...]:
     delta = {"rlj3": p["mid_hip_delta_deg"], "rlj4": p["mid_knee_delta_deg"], "rlj5": p["mid_ankle_delta_deg"]}
     mid = {}
     for j in end:
-        lo, hi = JOINT_RANGE_DEG[j]
+        info = joint_info(0, j)
+        lo, hi = math.degrees(info.min_rad), math.degrees(info.max_rad)
         mid[j] = math.radians(round(min(hi, max(lo, back[j] + frac * (end[j] - back[j]) + delta[j])), 2))
     return (Keyframe(round(a * CYCLE_S, 2), {**mid, **support_rad}),
             Keyframe(round((cycles - a) * CYCLE_S, 2), end_rad))
@@ -292,7 +292,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--design", choices=tuple(DESIGNS), default="split", help="parameter set (default split)")
     ap.add_argument("--seed", type=int, default=0, help="seed of the search (default 0)")
-    ap.add_argument("--generations", type=int, default=120)
+    ap.add_argument("--generations", type=int, default=250)
     ap.add_argument("--popsize", type=int, default=14)
     ap.add_argument("--sigma", type=float, default=0.2, help="initial CMA step in the unit box")
     ap.add_argument("--random-offsets", type=int, default=5, help="random fitness kicks besides corners and centre")

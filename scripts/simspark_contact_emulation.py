@@ -10,7 +10,7 @@ contact joint's equations), drives it with the right foot's motion recorded in o
 it), and lets the ball fly and roll with SimSpark's drag (ball.rsg: −0.01·v, −5e-5·ω).
 
     .venv/bin/python scripts/simspark_contact_emulation.py            # checks + kicks, ~10 s
-    .venv/bin/python scripts/simspark_contact_emulation.py --trials 10
+    .venv/bin/python scripts/simspark_contact_emulation.py --trials 20 --team-spot --no-checks
 
 Printed: (1) checks of the emulated ball against SimSpark facts — the rolling deceleration FC
 Portugal fitted in SimSpark (a = −0.01·v·|v| − 1.0·v) and the bounce (0.8 above 0.8 m/s);
@@ -33,7 +33,7 @@ import mujoco
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from team_kick_sweep import load_ut_kick  # noqa: E402
+from team_kick_sweep import VARIANTS, ball_gap_for_spot, kicks, load_ut_kick  # noqa: E402
 
 from k2p.motion.evaluate import trial_ball_offset  # noqa: E402
 from k2p.motion.player import KeyframePlayer  # noqa: E402
@@ -314,13 +314,20 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--trials", type=int, default=5)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--team-spot", action="store_true",
+                    help="ball where UT's optimiser put it (0.1876 m ahead, 0.0813 m right of the torso)")
+    ap.add_argument("--no-checks", action="store_true", help="skip the ball checks and the ball-only table")
     args = ap.parse_args(argv)
-    checks()
-    ball_only_table()
+    if not args.no_checks:
+        checks()
+        ball_only_table()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         motion = load_ut_kick()
     config = WorldConfig()
+    if args.team_spot:
+        gap, lateral = ball_gap_for_spot(config, VARIANTS[0], kicks()["ut0"].spot_rel_torso_m)
+        config = replace(config, ball_gap_m=gap, ball_lateral_m=lateral)
     variants = [
         ("SimSpark step h=0.02 s", 0.02, FOOT_BALL),
         ("same contact, h=0.005 s", 0.005, FOOT_BALL),
@@ -337,15 +344,18 @@ def main(argv: list[str] | None = None) -> int:
             res = simulate_ball(Ball(ball0.copy() - np.array([0, 0, 0.0017]), np.zeros(3), np.zeros(3)), h,
                                 feet[::stride], foot_surface=surface)
             results[name].append(res)
-    print(f"\nUT kick type 0, right foot recorded in our world, {args.trials} trials (seed {args.seed} offsets):")
-    print(f"  {'variant':30s} {'launch m/s':>11s} {'elev°':>6s} {'distance m':>12s} {'lateral m':>9s}")
+    spot = "UT's spot" if args.team_spot else "our default spot"
+    print(f"\nUT kick type 0, right foot recorded in our world, ball at {spot}, {args.trials} trials "
+          f"(seed {args.seed} offsets):")
+    print(f"  {'variant':30s} {'launch m/s':>11s} {'elev°':>6s} {'distance m':>12s} {'median [min, max]':>20s} "
+          f"{'lateral m':>9s}")
     for name, rows in results.items():
         la = np.array([r["launch_m_s"] for r in rows])
         el = np.array([r["elev_deg"] for r in rows])
         di = np.array([r["distance_m"] for r in rows])
         lat = np.array([r["lateral_m"] for r in rows])
         print(f"  {name:30s} {la.mean():5.2f}±{la.std():4.2f} {el.mean():6.1f} {di.mean():6.2f}±{di.std():4.2f} "
-              f"{lat.mean():+9.2f}")
+              f"{np.median(di):6.2f} [{di.min():5.2f}, {di.max():5.2f}] {lat.mean():+9.2f}")
     return 0
 
 

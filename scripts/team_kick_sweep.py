@@ -1,9 +1,11 @@
 """Why does UT Austin Villa's kick go 5.8 m in our world and 2.05 m in SimSpark? A sweep.
 
-Plays UT's ``kick.skl`` (right leg, ``defaultParams.txt`` + ``defaultParams_t0.txt``) under the
-evaluation protocol (``run_trial``: same ball offsets, same end rule) in a series of worlds that
-each change one thing (ball spot, start pose, foot–ball contact, friction, servo, armature,
-substeps, ball drag law), and prints per variant: launch speed (peak ball speed), launch
+Plays a team kick (default UT's ``kick.skl``, right leg, ``defaultParams.txt`` +
+``defaultParams_t0.txt``; ``--kick`` also takes UT types 1-4, FC Portugal r0/r4 and DreamWing)
+under the evaluation protocol (``run_trial``: same ball offsets, same end rule) in a series of
+worlds or set-ups that each change one thing (the team's own ball spot, going back to the start
+pose after the kick, start pose, foot–ball contact, friction, servo, armature, substeps, ball
+drag law, SimSpark's self-collision freeze), and prints per variant: launch speed (peak ball speed), launch
 elevation, the right foot's speed just before it meets the ball, the ball's travel in the air
 and on the ground, the final distance and lateral offset, falls. docs/team_kicks.md gives the
 results and what they mean.
@@ -26,7 +28,6 @@ import math
 import sys
 import time
 import warnings
-from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -48,10 +49,8 @@ UT = EXTERNAL / "utaustinvilla"
 
 # UT's fixed-kick optimisation (optimizationbehaviors.cc, OptimizationBehaviorFixedKick::beam)
 # beams the agent to (kick_xoffset, kick_yoffset) with the ball at the origin, stands 3 s, kicks
-# with the LEFT leg. Mirrored for the right leg: the ball 0.1876 m ahead of the torso centre and
-# 0.0813 m to its right.
-UT_BALL_X_REL_TORSO_M = 0.18758631052473101
-UT_BALL_Y_REL_TORSO_M = -0.08133614974057074
+# with the LEFT leg. Mirrored for the right leg (type 0): the ball 0.1876 m ahead of the torso
+# centre and 0.0813 m to its right; ``_ut_spot`` reads the offsets of each type's parameter files.
 # FC Portugal's Basic_Kick walks until the ball, in the torso frame, is inside ball_x_limits ×
 # ball_y_limits (per robot type), with the torso turned bias_dir = 22° (type 0/4) LEFT of the
 # kick direction: the kick is meant to go 22° to the right of the torso heading. Centres:
@@ -129,6 +128,10 @@ class Variant:
     simspark_ball_drag: bool = False
     """SimSpark's ball drag (ball.rsg) instead of our law; roll extrapolation off."""
     extrapolate_roll: bool = True
+    freeze_clearance_m: float | None = None
+    """Emulate SimSpark's self-collision freeze (≥ 0.7.2): when two non-adjacent robot boxes
+    come closer than this (negative: penetrate deeper than −this), the joints of both limbs are
+    held for 1.0 s, then may not freeze again for 2.0 s."""
 
 
 VARIANTS: tuple[Variant, ...] = (
@@ -141,6 +144,10 @@ VARIANTS: tuple[Variant, ...] = (
     Variant("return_stand", "after done, P-control back to the start pose instead of holding the last pose",
             return_to_stand=True),
     Variant("team_spot_return", "team spot + return to the start pose", team_spot=True, return_to_stand=True),
+    Variant("freeze_pen_4cm", "self-collision freeze when boxes penetrate > 4 cm", freeze_clearance_m=-0.04),
+    Variant("freeze_touch", "self-collision freeze when boxes touch", freeze_clearance_m=0.0),
+    Variant("freeze_clear_4cm", "self-collision freeze when boxes come within 4 cm (legs only)",
+            freeze_clearance_m=0.04),
     Variant("gap_0", "ball touching the toe (gap 0 instead of 3 cm)", config={"ball_gap_m": 0.0}),
     Variant("gap_6", "ball gap 6 cm", config={"ball_gap_m": 0.06}),
     Variant("lat_-2", "ball 2 cm right of the foot centre line", config={"ball_lateral_m": -0.02}),
@@ -214,14 +221,17 @@ class ProbeWorld(KickWorld):
         foot_v = self._foot_velocity()
         obs = super().step(action)
         d = self.data
-        if not self._touched:
+        # The first touch is the first cycle after which the (resting) ball moves; a contact that
+        # starts and ends inside one cycle's substeps is not in d.contact at the cycle's end.
+        if not self._touched and float(np.linalg.norm(obs.ball_vel_world)) > 0.05:
+            self._touched = True
+            self.foot_speed_before_m_s = float(np.linalg.norm(foot_v))
+            self.first_touch_geom = "?"
             for c in d.contact[: d.ncon]:
                 pair = {int(c.geom1), int(c.geom2)}
                 if self._ball_geom in pair and pair & self._robot_pair_geoms:
-                    self._touched = True
                     other = (pair - {self._ball_geom}).pop()
                     self.first_touch_geom = mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_GEOM, other)
-                    self.foot_speed_before_m_s = float(np.linalg.norm(foot_v))
                     break
         height = float(obs.ball_pos_world[2]) - BALL_RADIUS_M
         if self._touched and height > 0.005:
@@ -281,6 +291,84 @@ class ReturnToStand:
         return Action(hold_velocity_rad_s(self.stand, obs.q_rad), self.stand.copy(), done=True)
 
 
+SC_EXEMPT = {frozenset(p) for p in (("torso", "lthigh"), ("torso", "rthigh"), ("lthigh", "lshank"),
+                                    ("rthigh", "rshank"), ("lshank", "lfoot"), ("rshank", "rfoot"),
+                                    ("lfoot", "ltoe"), ("rfoot", "rtoe"))}
+"""Pairs SimSpark's self-collision check skips (nao-model-facts §1.3)."""
+
+
+def box_separation_m(pa, Ra, ha, pb, Rb, hb) -> float:
+    """Separating-axis distance of two oriented boxes (largest gap over the 15 axes; negative:
+    they overlap by at least that much)."""
+    T = pb - pa
+    axes = [Ra[:, i] for i in range(3)] + [Rb[:, j] for j in range(3)]
+    for i in range(3):
+        for j in range(3):
+            c = np.cross(Ra[:, i], Rb[:, j])
+            n = np.linalg.norm(c)
+            if n > 1e-6:
+                axes.append(c / n)
+    A = np.array(axes)
+    ra = np.abs(A @ Ra) @ ha
+    rb = np.abs(A @ Rb) @ hb
+    return float(np.max(np.abs(A @ T) - ra - rb))
+
+
+class SelfCollisionFreeze:
+    """Wraps a kick source: SimSpark's self-collision rule, emulated on our boxes."""
+
+    def __init__(self, inner, world: KickWorld, clearance_m: float) -> None:
+        self.inner, self.world, self.clearance = inner, world, clearance_m
+        self.robot_type = inner.robot_type
+        m = world.model
+        torso = m.body("torso").id
+        boxes = [g for g in range(m.ngeom) if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX
+                 and m.body_rootid[m.geom_bodyid[g]] == torso and (m.geom_contype[g] or m.geom_conaffinity[g])]
+        name = {g: mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g).removesuffix("_geom") for g in boxes}
+        legs_only = clearance_m > 0  # a positive clearance would flag the arms' own standing pose
+        self.pairs = [(a, b) for i, a in enumerate(boxes) for b in boxes[i + 1:]
+                      if frozenset((name[a], name[b])) not in SC_EXEMPT
+                      and not (legs_only and ("arm" in name[a] or "arm" in name[b]))]
+        self.limb = {g: self._limb_joints(name[g]) for g in boxes}
+        self.frozen_until = np.full(len(world.joint_names), -1)
+        self.thaw_until = np.full(len(world.joint_names), -1)
+        self.events: list[tuple[int, str, str]] = []
+        self._name = name
+
+    def _limb_joints(self, box: str) -> np.ndarray:
+        names = self.world.joint_names
+        if box == "torso":
+            return np.zeros(len(names), dtype=bool)
+        prefix = box[0] + ("l" if any(k in box for k in ("thigh", "shank", "foot", "toe")) else "a") + "j"
+        return np.array([n.startswith(prefix) for n in names])
+
+    def reset(self, obs) -> None:
+        self.inner.reset(obs)
+        self.frozen_until[:] = -1
+        self.thaw_until[:] = -1
+        self.events = []
+
+    def act(self, obs):
+        from k2p.motion.policy import Action
+
+        action = self.inner.act(obs)
+        n = obs.step
+        m, d = self.world.model, self.world.data
+        for a, b in self.pairs:
+            sep = box_separation_m(d.geom_xpos[a], d.geom_xmat[a].reshape(3, 3), m.geom_size[a],
+                                   d.geom_xpos[b], d.geom_xmat[b].reshape(3, 3), m.geom_size[b])
+            if sep < self.clearance:
+                limb = self.limb[a] | self.limb[b]
+                can = limb & (self.frozen_until < n) & (self.thaw_until < n)
+                if can.any():
+                    self.frozen_until[can] = n + 50
+                    self.thaw_until[can] = n + 150
+                    self.events.append((n, self._name[a], self._name[b]))
+        v = action.joint_velocity_rad_s.copy()
+        v[self.frozen_until >= n] = 0.0
+        return Action(v, action.q_target_rad, action.done)
+
+
 def ball_gap_for_spot(config: WorldConfig, variant: Variant, spot: tuple[float, float]) -> tuple[float, float]:
     """ball_gap_m and ball_lateral_m that put the ball centre at ``spot`` relative to the
     torso centre of the settled start (measured in a world of this config)."""
@@ -315,6 +403,8 @@ def run_variant(variant: Variant, kick: Kick, motion, trials: int, seed: int) ->
         policy = KeyframePlayer(motion)
         if variant.return_to_stand:
             policy = ReturnToStand(policy, world.stand_pose_rad)
+        if variant.freeze_clearance_m is not None:
+            policy = SelfCollisionFreeze(policy, world, variant.freeze_clearance_m)
         offset = trial_ball_offset(seed, i, config.ball_offset_range_m)
         r = run_trial(world, policy, offset, protocol)
         v = probe.launch_vel
@@ -328,6 +418,7 @@ def run_variant(variant: Variant, kick: Kick, motion, trials: int, seed: int) ->
             "first_landing_m": world.landing_x_m,
             "height_m": r.height_max_m,
             "touch": world.first_touch_geom,
+            "freezes": list(getattr(policy, "events", [])),
         })
     def stat(key: str) -> tuple[float, float]:
         a = np.array([row[key] for row in rows], dtype=float)

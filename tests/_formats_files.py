@@ -1,6 +1,6 @@
 """The shared external keyframe files the format tests read (never copied into the repo).
 
-A missing file fails the test (it does not skip): CI must have /work/shared/external-keyframes.
+A missing file fails the test (it does not skip): CI must have ../shared/external-keyframes.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ PARAMS = EXTERNAL / "utaustinvilla" / "paramfiles"
 
 def external(rel: str) -> Path:
     path = EXTERNAL / rel
-    assert path.is_file(), f"shared keyframe file missing: {path} (the format tests need /work/shared)"
+    assert path.is_file(), f"shared keyframe file missing: {path} (the format tests need ../shared beside the repository)"
     return path
 
 

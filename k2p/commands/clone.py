@@ -13,10 +13,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-o", "--output", type=Path, required=True, help="checkpoint to write (.pt)")
     parser.add_argument("--input", choices=("time", "phase", "state"), default="time",
                         help="network input: time (as published), phase, or time + joint state (default: time)")
-    parser.add_argument("--targets", choices=("auto", "world", "dataset"), default="auto",
-                        help="what to learn: world = the path that reproduces the source kick's commands in "
-                        "the kick world, dataset = the dataset's q_rad, auto = world when the source file "
-                        "can be replayed (default: auto; docs/cloning.md)")
+    parser.add_argument("--targets", choices=("dataset", "world", "auto"), default="dataset",
+                        help="what to learn: dataset = the dataset's q_rad (default); world = the path that "
+                        "reproduces the source kick's commands in the kick world; auto = world when the "
+                        "source file can be replayed, else dataset (docs/cloning.md)")
+    parser.add_argument("--hidden", type=_sizes, default=(75, 50), metavar="N,N",
+                        help="hidden layer sizes (default: 75,50, the published net; wider nets follow "
+                        "fast kicks more closely, docs/cloning.md)")
     parser.add_argument("--epochs", type=int, default=20000, help="most epochs (default: 20000)")
     parser.add_argument("--target-mae", type=float, default=0.0005, metavar="RAD",
                         help="stop at this mean absolute joint error [rad] (default: 0.0005; 0: all epochs)")
@@ -24,6 +27,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0, help="weight initialisation seed (default: 0)")
     parser.add_argument("--threads", type=int, default=1, choices=(1, 2), help="torch CPU threads (default: 1, the fastest for this net)")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
+
+
+def _sizes(text: str) -> tuple[int, ...]:
+    try:
+        sizes = tuple(int(x) for x in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a comma-separated list of layer sizes, e.g. 75,50") from None
+    if not sizes or any(n < 1 for n in sizes):
+        raise argparse.ArgumentTypeError(f"layer sizes must be positive, got {text!r}")
+    return sizes
 
 
 def run(args: argparse.Namespace) -> int:
@@ -43,7 +56,8 @@ def run(args: argparse.Namespace) -> int:
             bar.set_postfix(mae_rad=f"{mae:.4f}")
 
         figures = clone_dataset(dataset, args.output, input=args.input, config=config, targets=args.targets,
-                                dataset_path=str(args.dataset), progress=progress)
+                                dataset_path=str(args.dataset), progress=progress,
+                                hidden=args.hidden)
     if args.json:
         print(json.dumps(figures, indent=2))
     else:

@@ -121,7 +121,8 @@ class KickWorld:
     def _place_ball(self, offset_m: tuple[float, float]) -> None:
         m, d = self.model, self.data
         foot = d.geom_xpos[self._rfoot_geom]
-        toe_x = foot[0] + m.geom_size[self._rfoot_geom][0]
+        # The front of the right foot: on type 4 the toe box continues the shorter foot box.
+        toe_x = max(_front_x(m, d, g) for g in self._foot_geoms[1])
         pos = np.array([
             toe_x + self.config.ball_gap_m + BALL_RADIUS_M + offset_m[0],
             foot[1] + self.config.ball_lateral_m + offset_m[1],
@@ -272,6 +273,14 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
     out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
     return out
+
+
+def _front_x(model: mujoco.MjModel, data: mujoco.MjData, geom_id: int) -> float:
+    """Largest world x of a box geom's corners (its front edge for a foot)."""
+    half = model.geom_size[geom_id]
+    rot = data.geom_xmat[geom_id].reshape(3, 3)
+    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
+    return float((data.geom_xpos[geom_id][0] + corners @ rot[0]).max())
 
 
 def _has_geom(model: mujoco.MjModel, name: str) -> bool:
