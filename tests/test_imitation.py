@@ -304,6 +304,17 @@ def test_clone_command(cli_clone, dataset_file):
     assert clone.config.source == str(dataset_file)
 
 
+def test_info_describes_a_checkpoint(cli_clone, capsys):
+    import json
+
+    from k2p.cli import main
+
+    ckpt, figures = cli_clone
+    assert main(["info", str(ckpt), "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["kind"] == "checkpoint" and info["parameters"] == 5123 and info["mae_rad"] == figures["mae_rad"]
+
+
 def test_export_command(tmp_path, cli_clone, capsys):
     import json
 
