@@ -7,10 +7,12 @@ on a fitness from a fixed set of kicks with ball offsets inside the protocol's Â
 corners plus random draws from a seed that is not the evaluation seed): forward distance, minus
 penalties for lateral error, missed balls, falls and large torso tilts. The best kick is written
 atomically (``save_motion``) after every generation that improves it, with a header comment saying
-how it was made; at the end it is run through the 100-trial protocol (``evaluate``).
+how it was made. At the end the best generation winners are re-ranked on validation kicks (another
+seed), the chosen kick is written, and it is run through the 100-trial protocol (``evaluate``, seed
+0), which takes no part in any choice.
 
-    .venv/bin/python scripts/design_default_kick.py            # full search (about 30 min on one core)
-    .venv/bin/python scripts/design_default_kick.py --quick    # a few generations, to check it runs
+    .venv/bin/python scripts/design_default_kick.py            # full search (~21 min, two processes)
+    .venv/bin/python scripts/design_default_kick.py --quick    # 3 generations of 6, to check it runs
 
 Everything random takes ``--seed``; the same seed and options give the same kick.
 """
