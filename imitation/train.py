@@ -1,4 +1,5 @@
-"""Training a clone: full-batch Adam on MSE, cosine learning-rate decay, stop at a target error.
+"""Training a clone: full-batch Adam on a speed-weighted MSE, cosine learning-rate decay, stop at
+a target mean and largest error.
 
 Seeded and repeatable on CPU: the weights are drawn from a generator seeded with ``seed``
 (the global torch RNG is left alone), the batch is the whole dataset (or fixed-order slices of
@@ -28,15 +29,24 @@ SCHEDULES: tuple[str, ...] = ("cosine", "constant")
 @dataclass(frozen=True)
 class TrainConfig:
     """How to train. The run stops at ``epochs`` or as soon as the mean absolute joint error is
-    at most ``target_mae_rad`` and every sample's flag is on the right side of 0.5."""
+    at most ``target_mae_rad``, the largest at most ``target_max_error_rad``, every sample's flag
+    is on the right side of 0.5 and no step is more than ``speed_tolerance`` over the limit."""
 
     epochs: int = 20000
     lr: float = 3e-3
     lr_final: float = 3e-5
     """Learning rate reached at the last epoch (cosine schedule)."""
     schedule: str = "cosine"
-    target_mae_rad: float = 0.0005
+    target_mae_rad: float = 0.0001
     """Stop when reached; 0 trains all epochs."""
+    target_max_error_rad: float = 0.005
+    """And stop only once the largest absolute joint error (over samples and joints) is at most
+    this; 0: no condition on the largest error. The mean alone hides 3-4 degrees on the kicking
+    leg at the swing (docs/cloning.md)."""
+    fast_weight: float = 20.0
+    """Weight of a sample in the joints' MSE: 1 + fast_weight · s², normalised to mean 1, where s
+    is the fastest joint step next to the sample as a fraction of the speed limit (time and phase
+    nets; 0: all samples alike)."""
     end_weight: float = 0.1
     """Weight of the flag's MSE beside the joints' MSE [rad^2]."""
     speed_weight: float = 100.0
@@ -61,6 +71,8 @@ class TrainConfig:
             raise ConfigError(f"need 0 < lr_final <= lr, got lr {self.lr}, lr_final {self.lr_final}")
         if self.schedule not in SCHEDULES:
             raise ConfigError(f"schedule {self.schedule!r} is not known; valid: {', '.join(SCHEDULES)}")
+        if self.target_max_error_rad < 0 or self.fast_weight < 0:
+            raise ConfigError("target_max_error_rad and fast_weight must be >= 0")
         if self.target_mae_rad < 0 or self.end_weight < 0 or self.speed_weight < 0 or self.batch_size < 0 or self.time_limit_s < 0:
             raise ConfigError("target_mae_rad, end_weight, speed_weight, batch_size and time_limit_s must be >= 0")
         if self.threads < 1 or self.check_every < 1:
@@ -128,6 +140,20 @@ def _speed_excess(q_pred: torch.Tensor, max_step_rad: torch.Tensor) -> torch.Ten
     return torch.mean(excess**2)
 
 
+def fast_sample_weights(samples: CloneSamples, robot_type: int, fast_weight: float) -> np.ndarray:
+    """(N,) loss weight per sample: 1 + fast_weight · s², normalised to mean 1, with s the fastest
+    joint step into or out of the sample as a fraction of the speed limit (the swing of a kick
+    gets the most weight)."""
+    q = np.asarray(samples.q_rad, dtype=float)
+    dt = np.diff(np.asarray(samples.time_s, dtype=float))
+    step = (np.abs(np.diff(q, axis=0)) / (dt[:, None] * max_speed_rad_s(robot_type))).max(axis=1)
+    s = np.zeros(len(q))
+    s[1:] = step
+    s[:-1] = np.maximum(s[:-1], step)
+    w = 1.0 + fast_weight * s**2
+    return w / w.mean()
+
+
 def _lr_at(config: TrainConfig, epoch: int) -> float:
     if config.schedule == "constant":
         return config.lr
@@ -191,6 +217,10 @@ def _train(net, samples, eval_samples, config, progress) -> TrainResult:
         speed_limit = dt[:, None] * torch.as_tensor(max_speed_rad_s(net.config.robot_type), dtype=torch.float32)
         if batch < n:
             speed_limit = None  # the penalty needs consecutive samples in one batch
+    weight = None
+    if samples.input != "state" and config.fast_weight > 0:
+        weight = fast_sample_weights(samples, net.config.robot_type, config.fast_weight)
+        weight = torch.as_tensor(weight, dtype=torch.float32)[:, None]
     history: list[tuple[int, float, float, float]] = []
     start = time.perf_counter()
     mae = float("inf")
@@ -201,7 +231,10 @@ def _train(net, samples, eval_samples, config, progress) -> TrainResult:
             group["lr"] = _lr_at(config, epoch - 1)
         for lo in range(0, n, batch):
             q_pred, end_pred = split_output(net(x[lo : lo + batch]), j)
-            loss = torch.mean((q_pred - q[lo : lo + batch]) ** 2) + config.end_weight * torch.mean(
+            sq = (q_pred - q[lo : lo + batch]) ** 2
+            if weight is not None:
+                sq = weight[lo : lo + batch] * sq
+            loss = torch.mean(sq) + config.end_weight * torch.mean(
                 (end_pred - end[lo : lo + batch]) ** 2
             )
             if speed_limit is not None:
@@ -210,12 +243,13 @@ def _train(net, samples, eval_samples, config, progress) -> TrainResult:
             loss.backward()
             opt.step()
         if epoch % config.check_every == 0 or epoch == config.epochs:
-            mae, _, flag_acc = evaluate(net, eval_samples)
+            mae, max_err, flag_acc = evaluate(net, eval_samples)
             loss_value = float(loss.detach())
             history.append((epoch, loss_value, mae, time.perf_counter() - start))
             if progress is not None:
                 progress(epoch, loss_value, mae)
-            if config.target_mae_rad > 0 and mae <= config.target_mae_rad and flag_acc == 1.0:
+            if (config.target_mae_rad > 0 and mae <= config.target_mae_rad and flag_acc == 1.0
+                    and (config.target_max_error_rad <= 0 or max_err <= config.target_max_error_rad)):
                 ratio = sample_speed_ratio(net, eval_samples)
                 if not ratio > 1 + config.speed_tolerance:  # nan (state net) passes
                     reached = True
@@ -286,6 +320,8 @@ def clone_dataset(
         "max_error_rad": result.max_error_rad,
         "flag_accuracy": result.flag_accuracy,
         "target_mae_rad": config.target_mae_rad,
+        "target_max_error_rad": config.target_max_error_rad,
+        "fast_weight": config.fast_weight,
         "reached_target": result.reached_target,
         "wall_s": result.wall_s,
         "first_below_0.005_rad": _first_below(result.history, 0.005),

@@ -53,7 +53,8 @@ def kick_samples():
 
 @pytest.fixture(scope="module")
 def trained(kick_samples):
-    return fit(kick_samples, 0, TrainConfig(target_mae_rad=0.004, seed=3))
+    # Mean-error stop only, plain MSE: a quick clone for the tests of checkpoints, export and policy.
+    return fit(kick_samples, 0, TrainConfig(target_mae_rad=0.004, target_max_error_rad=0.0, fast_weight=0.0, seed=3))
 
 
 def test_published_parameter_count():
@@ -95,6 +96,32 @@ def test_reaches_a_loose_target_on_a_real_kick_quickly(trained, kick_samples):
     assert evaluate(fresh, kick_samples)[0] > 10 * trained.mae_rad
     # The cloned path is one the servos can follow (the data's own path is within the limit).
     assert speed_ratio(trained.net) < 1.05
+
+
+def test_fast_samples_weigh_more_by_their_speed():
+    """1 + w·s² per sample, s = the fastest joint step next to it / the speed limit, mean 1."""
+    from k2p.imitation.train import fast_sample_weights
+
+    limit_step = max_speed_rad_s(0)[0] * CYCLE_S
+    steps = np.array([0.0, 0.0, 1.0, 1.0, 0.5, 0.0, 0.0]) * limit_step  # joint 0 only
+    q = np.zeros((len(steps) + 1, 22))
+    q[1:, 0] = np.cumsum(steps)
+    t = np.arange(len(q)) * CYCLE_S
+    samples = samples_from_arrays(t, t / t[-1], q, np.gradient(q, t, axis=0), (t >= t[-1]).astype(float))
+    w = fast_sample_weights(samples, 0, 20.0)
+    assert w.mean() == pytest.approx(1.0)
+    s = np.array([0, 0, 1, 1, 1, 0.5, 0, 0])  # the faster of the steps into and out of each sample
+    np.testing.assert_allclose(w / w[0], 1 + 20 * s**2)
+
+
+def test_the_stop_waits_for_the_largest_error(kick_samples):
+    """With a bound on the largest error the run goes on past the mean target until it holds."""
+    mean_only = fit(kick_samples, 0, TrainConfig(target_mae_rad=0.005, target_max_error_rad=0.0, seed=1))
+    assert mean_only.reached_target and mean_only.max_error_rad > 0.06
+    bound = 0.06
+    both = fit(kick_samples, 0, TrainConfig(target_mae_rad=0.005, target_max_error_rad=bound, seed=1))
+    assert both.reached_target and both.max_error_rad <= bound and both.mae_rad <= 0.005
+    assert both.epochs > mean_only.epochs
 
 
 def test_checkpoint_round_trip(tmp_path, trained):
@@ -289,7 +316,7 @@ def cli_clone(tmp_path_factory, dataset_file):
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         code = main(["clone", str(dataset_file), "-o", str(ckpt), "--seed", "1", "--target-mae", "0.006",
-                     "--targets", "dataset", "--json"])
+                     "--target-max-error", "0", "--fast-weight", "0", "--targets", "dataset", "--json"])
     assert code == 0
     return ckpt, json.loads(out.getvalue())
 
@@ -415,11 +442,10 @@ def test_world_command_path_reproduces_the_keyframe_players_commands():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=False, reason="not met reliably by the published net: 2-96 % of the distance "
-                   "by seed and input on the current default kick (docs/cloning.md, Results)")
 def test_the_clone_of_the_default_kick_kicks_like_it():
-    """Issue item 3: over the 100-kick protocol (same seeds), the clone's accuracy is within 3
-    points of the keyframe kick's and its mean distance at least 95 % of it."""
+    """Issue item 3: over the 100-kick protocol (same seeds), the clones of the default kick
+    (default recipe, three weight seeds) are within 3 points of the keyframe kick's accuracy and
+    reach at least 95 % of its mean distance; each trains to <= 0.005 rad mean error in < 60 s."""
     from k2p.motion.dataset import build_dataset
     from k2p.motion.evaluate import evaluate as run_protocol
     from k2p.motion.formats import load_motion
@@ -433,10 +459,14 @@ def test_the_clone_of_the_default_kick_kicks_like_it():
     motion = load_motion(path)
     samples = samples_from_training_arrays(training_arrays(build_dataset(interpolate(motion), source_path=path)))
     assert samples.n > 100
-    result = fit(samples, motion.robot_type, TrainConfig())
-    assert result.mae_rad <= 0.005 and result.wall_s < 60
-    net = result.net.eval()
     keyframe = run_protocol(lambda: KeyframePlayer(motion), trials=100, seed=0, workers=2)
-    clone = run_protocol(lambda: ClonePolicy(net.config, torch_evaluator(net)), trials=100, seed=0, workers=2)
-    assert abs(clone.accuracy - keyframe.accuracy) <= 0.03
-    assert clone.distance_mean_m >= 0.95 * keyframe.distance_mean_m
+    for seed in (0, 1, 2):
+        result = fit(samples, motion.robot_type, TrainConfig(seed=seed))
+        # The default 0.005 rad bound on the largest error is not always reached in 20,000 epochs.
+        assert result.mae_rad <= 0.005 and result.max_error_rad <= 0.01 and result.wall_s < 60
+        net = result.net.eval()
+        clone = run_protocol(lambda net=net: ClonePolicy(net.config, torch_evaluator(net)), trials=100, seed=0,
+                             workers=2)
+        assert abs(clone.accuracy - keyframe.accuracy) <= 0.03, (seed, clone.accuracy, keyframe.accuracy)
+        assert clone.distance_mean_m >= 0.95 * keyframe.distance_mean_m, (seed, clone.distance_mean_m,
+                                                                          keyframe.distance_mean_m)

@@ -21,8 +21,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="hidden layer sizes (default: 75,50, the published net; wider nets follow "
                         "fast kicks more closely, docs/cloning.md)")
     parser.add_argument("--epochs", type=int, default=20000, help="most epochs (default: 20000)")
-    parser.add_argument("--target-mae", type=float, default=0.0005, metavar="RAD",
-                        help="stop at this mean absolute joint error [rad] (default: 0.0005; 0: all epochs)")
+    parser.add_argument("--target-mae", type=float, default=0.0001, metavar="RAD",
+                        help="stop at this mean absolute joint error [rad] (default: 0.0001; 0: all epochs)")
+    parser.add_argument("--target-max-error", type=float, default=0.005, metavar="RAD",
+                        help="and stop only once the largest absolute joint error over all samples and joints is "
+                        "at most this [rad] (default: 0.005; 0: no condition)")
+    parser.add_argument("--fast-weight", type=float, default=20.0, metavar="W",
+                        help="loss weight 1 + W·s² per sample, s = its fastest joint step / the speed limit, so "
+                        "the swing is fitted closely (default: 20; 0: all samples alike)")
     parser.add_argument("--lr", type=float, default=3e-3, help="initial Adam learning rate (default: 3e-3)")
     parser.add_argument("--seed", type=int, default=0, help="weight initialisation seed (default: 0)")
     parser.add_argument("--threads", type=int, default=1, choices=(1, 2), help="torch CPU threads (default: 1, the fastest for this net)")
@@ -46,7 +52,8 @@ def run(args: argparse.Namespace) -> int:
     from k2p.motion.dataset import load_dataset
 
     dataset = load_dataset(args.dataset)
-    config = TrainConfig(epochs=args.epochs, lr=args.lr, target_mae_rad=args.target_mae, seed=args.seed,
+    config = TrainConfig(epochs=args.epochs, lr=args.lr, target_mae_rad=args.target_mae,
+                         target_max_error_rad=args.target_max_error, fast_weight=args.fast_weight, seed=args.seed,
                          threads=args.threads)
     with tqdm(total=config.epochs, desc="clone", unit="epoch", file=sys.stderr, leave=False,
               disable=None, mininterval=0.5) as bar:
@@ -69,6 +76,7 @@ def run(args: argparse.Namespace) -> int:
             f"flag right on {100 * figures['flag_accuracy']:.0f} % of samples"
             + (f", peak speed {100 * figures['speed_ratio']:.0f} % of the limit" if figures["speed_ratio"] is not None else "")
             + f", seed {figures['seed']}"
-            + ("" if figures["reached_target"] else f"; target {args.target_mae} rad NOT reached")
+            + ("" if figures["reached_target"] else
+               f"; target {args.target_mae} rad mean / {args.target_max_error} rad max NOT reached")
         )
     return 0
