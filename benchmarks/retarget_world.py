@@ -1,6 +1,6 @@
 """Item 3 of issue [C]: a type-0 kick retargeted to types 1-4, each evaluated in the kick world.
 
-    .venv/bin/python benchmarks/retarget_world.py KICK [--trials 100] [--out DIR] [--interp executed]
+    .venv/bin/python benchmarks/retarget_world.py KICK [--trials 100] [--out DIR (default runs/retarget_world)] [--interp executed]
 
 For each target type T: ``k2p dataset KICK --retarget-to T --keyframes-out DIR/kick_tT.kf.toml``,
 then ``k2p eval`` (``--json``) on the original kick (type 0) and on every retargeted file.
@@ -33,7 +33,7 @@ def main() -> int:
     parser.add_argument("--types", type=int, nargs="*", default=[0, 1, 2, 3, 4],
                         help="target types (0: the kick through the same pipeline, beside the original)")
     parser.add_argument("--interp", default="executed")
-    parser.add_argument("--out", type=Path, default=Path("retarget_world"))
+    parser.add_argument("--out", type=Path, default=Path("runs/retarget_world"))
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     common = ["--trials", str(args.trials), "--seed", str(args.seed), "--workers", str(args.workers), "--json"]
