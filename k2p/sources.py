@@ -28,10 +28,12 @@ def load_source(
     *,
     params: tuple[str | Path, ...] = (),
     skill: str | None = None,
+    strict: bool = False,
 ) -> tuple[str, PolicyFactory, int]:
     """(name, make_policy, robot_type) for a kick source file. Keyframe files of every format
     ``k2p.motion.formats`` reads are played by the KeyframePlayer (``params``/``skill``: UT
-    parameter files and skill name, as in ``load_motion``)."""
+    parameter files and skill name, ``strict``: out-of-range targets are an error, as in
+    ``load_motion``)."""
     path = Path(path)
     if not path.exists():
         raise FormatError(path, None, "no such file", "a keyframe file")
@@ -41,5 +43,5 @@ def load_source(
         return clone_source(path, robot_type)
     from k2p.motion.formats import load_motion
 
-    motion = load_motion(path, robot_type=robot_type, params=tuple(params), skill=skill)
+    motion = load_motion(path, robot_type=robot_type, params=tuple(params), skill=skill, strict=strict)
     return (motion.name or path.name), keyframe_source(motion), motion.robot_type

@@ -35,6 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="scale of the kicking foot's path when retargeting (default: the leg-length ratio)")
     parser.add_argument("--keyframes-out", type=Path, default=None, metavar="PATH",
                         help="also write the (retargeted) trajectory as a keyframe file, one reach frame per sample")
+    parser.add_argument("--strict", action="store_true", help="targets outside a joint range are an error, not clipped with a warning")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -47,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
 
     motion, caught = call_collecting(
         lambda: load_motion(args.input, fmt=args.fmt, robot_type=args.robot_type, params=args.params,
-                            skill=args.skill)
+                            skill=args.skill, strict=args.strict)
     )
     print_warnings("dataset", caught)
     notes = [str(w.message) for w in caught]

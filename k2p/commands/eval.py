@@ -28,12 +28,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--ball-offset", type=float, default=None,
                         help="random ball offset range ± metres in x and y (default 0.02)")
     parser.add_argument("--trials-out", action="store_true", help="include every trial in the JSON")
+    parser.add_argument("--strict", action="store_true", help="targets outside a joint range are an error, not clipped with a warning")
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
 
 
 def run(args: argparse.Namespace) -> int:
     (name, make_policy, robot_type), record = call_collecting(lambda: load_source(
-        args.source, args.robot_type, params=tuple(args.params), skill=args.skill))
+        args.source, args.robot_type, params=tuple(args.params), skill=args.skill, strict=args.strict))
     print_warnings("eval", record)
     kw = {"robot_type": robot_type}
     if args.ball_offset is not None:

@@ -29,6 +29,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--params", nargs="+", type=Path, default=[], help="UT parameter files, applied in order")
     parser.add_argument("--robot-type", type=int, choices=range(5), help="body type 0-4")
     parser.add_argument("--skill", help="UT skill to describe (default: the first in the file)")
+    parser.add_argument("--strict", action="store_true", help="targets outside a joint range are an error, not clipped with a warning")
 
 
 def kind_of(path: Path) -> str:
@@ -55,7 +56,8 @@ def describe_keyframes(path: Path, args: argparse.Namespace) -> dict:
     spec = get_format(args.fmt) if getattr(args, "fmt", None) else detect_format(path, data)
     motion, record = call_collecting(
         lambda: load_motion(path, fmt=spec.name, robot_type=getattr(args, "robot_type", None),
-                            params=tuple(getattr(args, "params", ()) or ()), skill=getattr(args, "skill", None))
+                            params=tuple(getattr(args, "params", ()) or ()), skill=getattr(args, "skill", None),
+                            strict=getattr(args, "strict", False))
     )
     from k2p.motion.world.stand import standing_pose_rad
 
