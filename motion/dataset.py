@@ -15,7 +15,6 @@ say "done".
 from __future__ import annotations
 
 import hashlib
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,8 +22,8 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ConfigError, FormatError
-from .fileio import write_with
 from .joints import check_robot_type, joint_names as canonical_joint_names
+from .npz_file import read_npz, write_npz
 from .trajectory import Trajectory
 
 DATASET_SCHEMA_VERSION = 1
@@ -185,9 +184,7 @@ def build_dataset(
 
 def save_dataset(dataset: Dataset, path: str | Path) -> None:
     """Write ``dataset`` to ``path`` (.npz) atomically."""
-    arrays = {name: getattr(dataset, name) for name in ARRAYS}
-    header = np.array(json.dumps(dataset.header()))
-    write_with(path, lambda f: np.savez_compressed(f, header=header, **arrays))
+    write_npz(path, dataset.header(), {name: getattr(dataset, name) for name in ARRAYS})
 
 
 def load_dataset(path: str | Path, *, check_source: bool = False) -> Dataset:
@@ -199,25 +196,7 @@ def load_dataset(path: str | Path, *, check_source: bool = False) -> Dataset:
     recorded sha256.
     """
     path = Path(path)
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            if "header" not in data.files:
-                raise FormatError(path, None, "no header array", "a dataset .npz written by k2p")
-            header = json.loads(str(data["header"]))
-            missing = [n for n in ARRAYS if n not in data.files]
-            if missing:
-                raise FormatError(path, None, f"missing array(s) {', '.join(missing)}", f"arrays {', '.join(ARRAYS)}")
-            arrays = {n: np.array(data[n]) for n in ARRAYS}
-    except FileNotFoundError:
-        raise FormatError(path, None, "no such file") from None
-    except (ValueError, OSError, json.JSONDecodeError, EOFError) as exc:
-        raise FormatError(path, None, f"not a k2p dataset ({exc})", "a dataset .npz written by k2p") from None
-    if not isinstance(header, dict) or header.get("kind") != "dataset":
-        kind = header.get("kind") if isinstance(header, dict) else None
-        raise FormatError(path, None, f"kind is {kind!r}", "kind 'dataset'")
-    if header.get("schema_version") != DATASET_SCHEMA_VERSION:
-        raise FormatError(path, None, f"schema version {header.get('schema_version')!r}",
-                          f"version {DATASET_SCHEMA_VERSION}")
+    header, arrays = read_npz(path, kind="dataset", schema_version=DATASET_SCHEMA_VERSION, arrays=ARRAYS)
     for key in ("robot_type", "joint_names", "dt_s", "interpolation", "arrays_sha256"):
         if key not in header:
             raise FormatError(path, None, f"header has no {key!r}", "a complete dataset header")

@@ -7,14 +7,13 @@ robot type, joint order, units, dt, the source and the seed. The viewer replays 
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
 
 from .errors import FormatError
-from .fileio import write_with
+from .npz_file import read_npz, write_npz
 
 ROLLOUT_SCHEMA_VERSION = 1
 
@@ -84,27 +83,11 @@ class Rollout:
         }
 
     def save(self, path: str | Path) -> None:
-        arrays = {name: getattr(self, name) for name in _ARRAYS}
-        header = np.array(json.dumps(self.header()))
-        write_with(path, lambda f: np.savez_compressed(f, header=header, **arrays))
+        write_npz(path, self.header(), {name: getattr(self, name) for name in _ARRAYS})
 
     @classmethod
     def load(cls, path: str | Path) -> Rollout:
-        path = Path(path)
-        try:
-            with np.load(path, allow_pickle=False) as data:
-                header = json.loads(str(data["header"]))
-                arrays = {name: data[name] for name in _ARRAYS}
-        except FileNotFoundError:
-            raise FormatError(path, None, "no such file") from None
-        except (KeyError, ValueError, OSError, json.JSONDecodeError) as exc:
-            raise FormatError(path, None, f"not a k2p rollout ({exc})", "an .npz written by k2p") from None
-        if header.get("kind") != "rollout":
-            raise FormatError(path, None, f"kind is {header.get('kind')!r}", "kind 'rollout'")
-        if header.get("schema_version") != ROLLOUT_SCHEMA_VERSION:
-            raise FormatError(
-                path, None, f"schema version {header.get('schema_version')!r}", f"version {ROLLOUT_SCHEMA_VERSION}"
-            )
+        header, arrays = read_npz(path, kind="rollout", schema_version=ROLLOUT_SCHEMA_VERSION, arrays=tuple(_ARRAYS))
         try:
             return cls(
                 **arrays,

@@ -120,3 +120,22 @@ def test_atomic_write_gives_ordinary_permissions(tmp_path):
     os.umask(umask)
     assert (tmp_path / "a.txt").stat().st_mode & 0o777 == 0o666 & ~umask
     assert (tmp_path / "a.txt").read_text() == "x"
+
+
+def test_npz_reader_checks_kind_version_and_arrays(tmp_path):
+    from k2p.motion.npz_file import read_header, read_npz, write_npz
+
+    path = tmp_path / "x.npz"
+    write_npz(path, {"kind": "dataset", "schema_version": 1}, {"a": np.arange(3)})
+    assert read_header(path)["kind"] == "dataset"
+    header, arrays = read_npz(path, kind="dataset", schema_version=1, arrays=("a",))
+    assert np.array_equal(arrays["a"], np.arange(3))
+    with pytest.raises(FormatError, match="x.npz: kind is 'dataset'; expected kind 'rollout'"):
+        Rollout.load(path)
+    with pytest.raises(FormatError, match="schema version 1; expected version 2"):
+        read_npz(path, kind="dataset", schema_version=2, arrays=("a",))
+    with pytest.raises(FormatError, match=r"missing array\(s\) b"):
+        read_npz(path, kind="dataset", schema_version=1, arrays=("a", "b"))
+    np.savez(tmp_path / "plain.npz", a=np.arange(2))
+    with pytest.raises(FormatError, match="plain.npz: no header array"):
+        read_header(tmp_path / "plain.npz")

@@ -12,11 +12,10 @@ import math
 from collections.abc import Callable
 from pathlib import Path
 
-import numpy as np
-
 from k2p.motion.errors import FormatError
 from k2p.motion.formats import ClipWarning, FormatWarning, detect_format, get_format, load_motion, read_bytes
 from k2p.motion.joints import max_speed_rad_s
+from k2p.motion.npz_file import read_header
 
 from ._warnings import call_collecting
 from .dataset import describe_file as describe_dataset
@@ -36,14 +35,10 @@ def kind_of(path: Path) -> str:
     """'rollout'/'dataset' for a k2p .npz (its header says), 'checkpoint' for .pt, else 'keyframes'."""
     suffix = path.suffix.lower()
     if suffix == ".npz":
-        try:
-            with np.load(path, allow_pickle=False) as data:
-                header = json.loads(str(data["header"]))
-            return str(header["kind"])
-        except FileNotFoundError:
-            raise FormatError(path, None, "no such file") from None
-        except (KeyError, ValueError, OSError, TypeError) as exc:
-            raise FormatError(path, None, f"not a k2p .npz ({exc})", "a rollout or dataset written by k2p") from None
+        header = read_header(path)
+        if "kind" not in header:
+            raise FormatError(path, None, "the header has no kind", "a rollout or dataset written by k2p")
+        return str(header["kind"])
     if suffix == ".pt":
         return "checkpoint"
     return "keyframes"

@@ -1,0 +1,60 @@
+"""k2p's ``.npz`` files (datasets, rollouts): named arrays plus ``header``, a JSON string whose
+``kind`` and ``schema_version`` say what the file is. One writer and one reader for all kinds."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+from .errors import FormatError
+from .fileio import write_with
+
+
+def write_npz(path: str | Path, header: dict, arrays: Mapping[str, np.ndarray]) -> None:
+    """Write ``arrays`` and the JSON ``header`` to ``path`` atomically (compressed)."""
+    text = np.array(json.dumps(header))
+    write_with(path, lambda f: np.savez_compressed(f, header=text, **arrays))
+
+
+def read_header(path: str | Path) -> dict:
+    """The JSON header of a k2p ``.npz``, without reading its arrays."""
+    header, _ = _read(Path(path), "a k2p .npz", "a rollout or dataset written by k2p")
+    return header
+
+
+def read_npz(
+    path: str | Path, *, kind: str, schema_version: int, arrays: tuple[str, ...]
+) -> tuple[dict, dict[str, np.ndarray]]:
+    """(header, arrays) of a k2p ``.npz`` of ``kind``; FormatError names the file and what is
+    wrong: not an .npz, no header, another kind or schema version, an array missing."""
+    return _read(Path(path), f"a k2p {kind}", f"a {kind} .npz written by k2p", (kind, schema_version, arrays))
+
+
+def _read(
+    path: Path, what: str, expected: str, check: tuple[str, int, tuple[str, ...]] | None = None
+) -> tuple[dict, dict[str, np.ndarray]]:
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            if "header" not in data.files:
+                raise FormatError(path, None, "no header array", expected)
+            header = json.loads(str(data["header"]))
+            if not isinstance(header, dict):
+                raise FormatError(path, None, "the header is not a JSON object", expected)
+            if check is None:
+                return header, {}
+            kind, version, names = check
+            if header.get("kind") != kind:
+                raise FormatError(path, None, f"kind is {header.get('kind')!r}", f"kind {kind!r}")
+            if header.get("schema_version") != version:
+                raise FormatError(path, None, f"schema version {header.get('schema_version')!r}", f"version {version}")
+            missing = [n for n in names if n not in data.files]
+            if missing:
+                raise FormatError(path, None, f"missing array(s) {', '.join(missing)}", f"arrays {', '.join(names)}")
+            return header, {n: np.array(data[n]) for n in names}
+    except FileNotFoundError:
+        raise FormatError(path, None, "no such file") from None
+    except (ValueError, OSError, json.JSONDecodeError, EOFError) as exc:
+        raise FormatError(path, None, f"not {what} ({exc})", expected) from None
