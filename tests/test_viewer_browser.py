@@ -57,7 +57,8 @@ def test_viewer_in_headless_chromium():
     unused = PALETTE[4]  # cyan: no source has it, so the count must stay near zero
     with KickViewer(sources, port=0) as viewer, HeadlessChromium(1280, 720) as browser:
         browser.open(viewer.url)
-        first = browser.wait_for(lambda image: scene_drawn(image, viewer), timeout_s=45)
+        browser.wait_for(lambda image: scene_drawn(image, viewer), timeout_s=45)
+        first = _settled(browser)  # the reference picture, once the page has stopped changing
         counts = source_pixels(first, colors)
         assert min(counts) >= 150, counts
         assert int(color_mask(scene_region(first), unused).sum()) < 20
@@ -81,6 +82,17 @@ def test_viewer_in_headless_chromium():
 
         rate = update_rate(viewer, 200)  # with a real client connected
         assert rate > 0
+
+
+def _settled(browser: HeadlessChromium, timeout_s: float = 30.0) -> np.ndarray:
+    """A screenshot equal (to 0.1 % of the scene pixels) to the one taken just before it."""
+    shots = [browser.screenshot()]
+
+    def unchanged(image: np.ndarray) -> bool:
+        shots.append(image)
+        return _changed(shots[-2], image) < 0.001
+
+    return browser.wait_for(unchanged, timeout_s)
 
 
 def _changed(a: np.ndarray, b: np.ndarray) -> float:
