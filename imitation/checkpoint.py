@@ -17,7 +17,7 @@ from pathlib import Path
 
 import torch
 
-from k2p.motion.errors import ConfigError, FormatError
+from k2p.motion.errors import ConfigError, FormatError, exception_reason
 from k2p.motion.fileio import write_with
 
 from .network import CloneConfig, CloneNet
@@ -59,8 +59,7 @@ def load_checkpoint(path: str | Path) -> Clone:
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as exc:  # torch raises RuntimeError, UnpicklingError, EOFError, zip errors...
-        reason = " ".join(str(exc).split())[:160] or type(exc).__name__
-        raise FormatError(path, None, f"not a readable torch checkpoint ({reason})", _EXPECTED) from None
+        raise FormatError(path, None, f"not a readable torch checkpoint ({exception_reason(exc)})", _EXPECTED) from None
     if not isinstance(payload, dict) or payload.get("kind") != CHECKPOINT_KIND:
         kind = payload.get("kind") if isinstance(payload, dict) else type(payload).__name__
         raise FormatError(path, None, f"checkpoint kind is {kind!r}", f"kind {CHECKPOINT_KIND!r} ({_EXPECTED})")

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import torch
 
-from k2p.motion.errors import FormatError
+from k2p.motion.errors import FormatError, exception_reason
 from k2p.motion.fileio import atomic_path
 
 from .network import CloneConfig, CloneNet
@@ -95,7 +95,7 @@ def onnx_config(path: str | Path) -> CloneConfig:
     try:
         model = onnx.load_model(str(path), load_external_data=False)
     except Exception as exc:
-        raise FormatError(path, None, f"not a readable ONNX file ({type(exc).__name__})", "an ONNX file from `k2p export`") from None
+        raise FormatError(path, None, f"not a readable ONNX file ({exception_reason(exc)})", "an ONNX file from `k2p export`") from None
     props = {p.key: p.value for p in model.metadata_props}
     if CONFIG_KEY not in props:
         raise FormatError(path, None, f"no {CONFIG_KEY} metadata", "an ONNX file from `k2p export`")

@@ -9,10 +9,11 @@ the command already in flight has acted:
 
 With ideal servos this reproduces the cloned path exactly; in the world, a clone of the
 world-command path (targets.py) sends the keyframe player's own commands; and a clone exported
-as 20 ms ``reach`` keyframes (keyframe_export.py) plays identically to the network. ``COMMAND_LAWS`` lists the alternatives measured in docs/cloning.md. The
-motion ends when the net's flag for the next cycle exceeds 0.5 (or that cycle lies beyond the
-trained time range); from then on the policy holds its last target with UT's
-P-controller, exactly as the keyframe player does after a motion's last frame.
+as 20 ms ``reach`` keyframes (keyframe_export.py) plays identically to the network. Both laws
+(reach, and UT's P-controller for the hold) are the keyframe player's own, from
+``k2p.motion.command``. The motion ends when the net's flag for the next cycle exceeds 0.5 (or
+that cycle lies beyond the trained time range); from then on the policy holds its last target
+with UT's P-controller, exactly as the keyframe player does after a motion's last frame.
 
 The net is evaluated by a small callable (rows of inputs -> rows of outputs), so one class
 serves a torch checkpoint and an ONNX file alike.
@@ -25,23 +26,12 @@ from pathlib import Path
 
 import numpy as np
 
-from k2p.motion.errors import ConfigError, FormatError
+from k2p.motion.errors import ConfigError, FormatError, exception_reason
+from k2p.motion.command import UTHold, reach_velocity
 from k2p.motion.joints import limits_rad, max_speed_rad_s
-from k2p.motion.player import UT_D, UT_P
 from k2p.motion.policy import Action, Observation
 
-from .network import STATE_LOOKAHEAD_CYCLES, CloneConfig
-
-_DEG = 180.0 / np.pi
-
-COMMAND_LAWS: tuple[str, ...] = ("reach", "naive", "feedforward")
-"""How the net's path becomes a velocity command at observation time t (dt = one cycle):
-
-* ``reach`` (default): v = (q_net(t + 2dt) − (q_measured + v_previous·dt)) / dt, the player's
-  reach law for one-cycle frames, compensating the one-cycle delay;
-* ``naive``: v = (q_net(t + dt) − q_measured) / dt, ignoring the delay;
-* ``feedforward``: v = (q_net(t + 2dt) − q_net(t + dt)) / dt, open loop.
-"""
+from .network import CloneConfig
 
 Evaluator = Callable[[np.ndarray], np.ndarray]
 
@@ -49,26 +39,23 @@ Evaluator = Callable[[np.ndarray], np.ndarray]
 class ClonePolicy:
     """A clone network as a kick source (``k2p.motion.policy.Policy``)."""
 
-    def __init__(self, config: CloneConfig, evaluate: Evaluator, command: str = "reach", name: str = "clone") -> None:
-        if command not in COMMAND_LAWS:
-            raise ConfigError(f"command law {command!r} is not known; valid: {', '.join(COMMAND_LAWS)}")
+    def __init__(self, config: CloneConfig, evaluate: Evaluator, name: str = "clone") -> None:
         self.config = config
         self.robot_type = config.robot_type
         self.joint_names = config.joint_names
         self.name = name
-        self.command = command
         self._evaluate = evaluate
         self._max_speed = max_speed_rad_s(config.robot_type)
         self._lower, self._upper = limits_rad(config.robot_type)
         self._previous = np.zeros(config.n_joints)
         self._last_target: np.ndarray | None = None
-        self._e_prev_deg: np.ndarray | None = None
+        self._hold = UTHold()
         self._done = False
 
     def reset(self, obs: Observation) -> None:
         self._previous = np.zeros(self.config.n_joints)
         self._last_target = None
-        self._e_prev_deg = None
+        self._hold.reset()
         self._done = False
 
     def _input(self, time_s: float, obs: Observation) -> np.ndarray:
@@ -91,34 +78,21 @@ class ClonePolicy:
             if c.input == "state":
                 # The state net's output already is the pose STATE_LOOKAHEAD_CYCLES ahead.
                 y = self._query([t], obs)
-                ahead, next_, flag = y[0, :j], None, y[0, j]
+                ahead, flag = y[0, :j], y[0, j]
             else:
                 y = self._query([t + 2 * dt, t + dt], obs)
-                ahead, next_, flag = y[0, :j], y[1, :j], y[1, j]
+                ahead, flag = y[0, :j], y[1, j]
             # Ended once the pose one cycle ahead is flagged: the last command aimed at it.
             self._done = bool(flag > 0.5) or t + dt > c.duration_s + 1e-9
         if self._done:
             # Hold the last target with UT's P-controller, as the keyframe player does.
             target = q.copy() if self._last_target is None else self._last_target
-            e_deg = (target - q) * _DEG
-            de = np.zeros_like(e_deg) if self._e_prev_deg is None else e_deg - self._e_prev_deg
-            v = UT_P * e_deg + UT_D * de
-            self._e_prev_deg = e_deg
+            v = self._hold.velocity(target, q)
         else:
-            ahead = np.clip(ahead, self._lower, self._upper)
-            if next_ is not None:
-                next_ = np.clip(next_, self._lower, self._upper)
-            if self.command == "reach":
-                target = ahead
-                v = (ahead - (q + self._previous * dt)) / dt
-            elif self.command == "naive" or next_ is None:
-                target = ahead if next_ is None else next_
-                v = (target - q) / (dt if next_ is not None else STATE_LOOKAHEAD_CYCLES * dt)
-            else:
-                target = ahead
-                v = (ahead - next_) / dt
+            target = np.clip(ahead, self._lower, self._upper)
+            v = reach_velocity(target, q, self._previous, 1, dt)
             self._last_target = target
-            self._e_prev_deg = (target - q) * _DEG
+            self._hold.track(target, q)
         v = np.clip(v, -self._max_speed, self._max_speed)
         self._previous = v
         return Action(joint_velocity_rad_s=v, q_target_rad=np.array(target), done=self._done)
@@ -147,7 +121,7 @@ def onnx_evaluator(path: str | Path) -> Evaluator:
     try:
         session = ort.InferenceSession(str(path), options, providers=["CPUExecutionProvider"])
     except Exception as exc:
-        raise FormatError(path, None, f"onnxruntime cannot load it ({type(exc).__name__})", "an ONNX file from `k2p export`") from None
+        raise FormatError(path, None, f"onnxruntime cannot load it ({exception_reason(exc)})", "an ONNX file from `k2p export`") from None
 
     def evaluate(rows: np.ndarray) -> np.ndarray:
         return session.run(None, {INPUT_NAME: rows})[0]
@@ -155,18 +129,18 @@ def onnx_evaluator(path: str | Path) -> Evaluator:
     return evaluate
 
 
-def load_clone_policy(path: str | Path, command: str = "reach") -> ClonePolicy:
+def load_clone_policy(path: str | Path) -> ClonePolicy:
     """A ``.pt`` checkpoint or an exported ``.onnx`` file as a policy."""
     path = Path(path)
     if path.suffix == ".onnx":
         from .onnx_export import onnx_config
 
         config = onnx_config(path)
-        return ClonePolicy(config, onnx_evaluator(path), command, name=path.name)
+        return ClonePolicy(config, onnx_evaluator(path), name=path.name)
     from .checkpoint import load_checkpoint
 
     clone = load_checkpoint(path)
-    return ClonePolicy(clone.config, torch_evaluator(clone.net), command, name=path.name)
+    return ClonePolicy(clone.config, torch_evaluator(clone.net), name=path.name)
 
 
 def clone_source(path: str | Path, robot_type: int | None = None):

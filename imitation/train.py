@@ -57,8 +57,6 @@ class TrainConfig:
     batch_size: int = 0
     """0: full batch."""
     seed: int = 0
-    threads: int = 1
-    """torch CPU threads; 1 is fastest for a net this small (docs/cloning.md)."""
     check_every: int = 25
     """Epochs between error checks (and progress updates)."""
     time_limit_s: float = 0.0
@@ -71,12 +69,12 @@ class TrainConfig:
             raise ConfigError(f"need 0 < lr_final <= lr, got lr {self.lr}, lr_final {self.lr_final}")
         if self.schedule not in SCHEDULES:
             raise ConfigError(f"schedule {self.schedule!r} is not known; valid: {', '.join(SCHEDULES)}")
-        if self.target_max_error_rad < 0 or self.fast_weight < 0:
-            raise ConfigError("target_max_error_rad and fast_weight must be >= 0")
-        if self.target_mae_rad < 0 or self.end_weight < 0 or self.speed_weight < 0 or self.batch_size < 0 or self.time_limit_s < 0:
-            raise ConfigError("target_mae_rad, end_weight, speed_weight, batch_size and time_limit_s must be >= 0")
-        if self.threads < 1 or self.check_every < 1:
-            raise ConfigError("threads and check_every must be at least 1")
+        for name in ("target_mae_rad", "target_max_error_rad", "fast_weight", "end_weight", "speed_weight",
+                     "speed_tolerance", "batch_size", "time_limit_s"):
+            if getattr(self, name) < 0:
+                raise ConfigError(f"{name} must be >= 0, got {getattr(self, name)}")
+        if self.check_every < 1:
+            raise ConfigError(f"check_every must be at least 1, got {self.check_every}")
 
 
 @dataclass(frozen=True)
@@ -192,14 +190,10 @@ def train(
     eval_samples: CloneSamples | None = None,
 ) -> TrainResult:
     """Train ``net`` in place on ``samples``; ``progress(epoch, loss, mae_rad)`` at every check.
-    Errors are measured on ``eval_samples`` (default: ``samples``)."""
+    Errors are measured on ``eval_samples`` (default: ``samples``). Runs on torch's present thread
+    count: the caller owns that process-wide setting (`k2p clone --threads` sets it)."""
     config = config or TrainConfig()
-    threads = torch.get_num_threads()
-    torch.set_num_threads(config.threads)
-    try:
-        return _train(net, samples, eval_samples or samples, config, progress)
-    finally:
-        torch.set_num_threads(threads)
+    return _train(net, samples, eval_samples or samples, config, progress)
 
 
 def _train(net, samples, eval_samples, config, progress) -> TrainResult:
@@ -325,7 +319,7 @@ def clone_dataset(
         "reached_target": result.reached_target,
         "wall_s": result.wall_s,
         "first_below_0.005_rad": _first_below(result.history, 0.005),
-        "threads": config.threads,
+        "threads": torch.get_num_threads(),
         "lr": config.lr,
         "schedule": config.schedule,
         "seed": config.seed,

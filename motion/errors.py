@@ -36,3 +36,12 @@ class FormatError(K2PError):
 
 class ConfigError(K2PError, ValueError):
     """A bad configuration value; the message names the valid choices."""
+
+
+def exception_reason(exc: BaseException, limit: int = 160) -> str:
+    """A third-party exception as one short line for an error message: its text (whitespace
+    folded, at most ``limit`` characters), prefixed by its type, so the user learns what went wrong."""
+    text = " ".join(str(exc).split())
+    if len(text) > limit:
+        text = text[: limit - 3] + "..."
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__

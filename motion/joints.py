@@ -8,7 +8,9 @@ radians everywhere else (nao-model-facts.md §1.2, §2.1).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 
 import numpy as np
 
@@ -55,7 +57,11 @@ _RANGES_DEG: dict[str, tuple[float, float]] = {
 
 JOINTS_22: tuple[str, ...] = tuple(j for j in _RANGES_DEG if not j.endswith("7"))
 JOINTS_24: tuple[str, ...] = JOINTS_22 + ("llj7", "rlj7")
-ALL_JOINTS: tuple[str, ...] = JOINTS_24
+
+UT_ARMS_DEG: Mapping[str, float] = MappingProxyType({"laj1": -50.0, "laj2": 30.0, "laj3": 0.0, "laj4": -50.0,
+                                                     "raj1": -50.0, "raj2": -30.0, "raj3": 0.0, "raj4": 50.0})
+"""UT Austin Villa's default arms, raw SimSpark angles [deg] (nao-model-facts.md §6.1): its
+`reset` pose for the arms and our standing start's."""
 
 # Type 2's ankle exceptions [rad/s] (nao-model-facts.md §2.1).
 _TYPE2_SPEED_RAD_S = {"llj5": 8.80667, "rlj5": 8.80667, "llj6": 3.47234, "rlj6": 3.47234}
@@ -69,9 +75,6 @@ class JointInfo:
     min_rad: float
     max_rad: float
     max_speed_rad_s: float
-
-    def clip(self, q_rad: float) -> float:
-        return min(max(q_rad, self.min_rad), self.max_rad)
 
 
 def check_robot_type(robot_type: int) -> int:

@@ -13,8 +13,9 @@ Each cycle the player turns the frame targets into one velocity command per join
 * ``linear`` (RoboNewbie): a frame lasts int(ms/20) cycles; with c cycles left the command is
   (target − q_pred) / ((c − 1)·0.02), and 0 in the frame's last cycle.
 
-After the last frame the player holds the last targets with the P-controller (scale 1: UT
-resets the scales when a skill ends) and reports ``done``. ``execute_kinematic`` runs the
+The laws themselves live in ``motion/command.py`` (the cloned policy uses the same ones). After
+the last frame the player holds the last targets with the P-controller (scale 1: UT resets the
+scales when a skill ends) and reports ``done``. ``execute_kinematic`` runs the
 player without physics: q += motor velocity · 0.02 with the world's one-cycle lag, clamp and
 stop rule, the joint ranges as hard stops.
 """
@@ -25,15 +26,12 @@ import math
 
 import numpy as np
 
+from .command import UTHold, reach_velocity
 from .joints import CYCLE_S, limits_rad, max_speed_rad_s
 from .keyframe import Execution, KeyframeMotion
 from .policy import Action, Observation
 from .trajectory import Trajectory
 from .world.actuation import Actuation
-
-UT_P: float = 0.15
-UT_D: float = 0.01
-_DEG = 180.0 / math.pi
 
 
 def frame_cycles(duration_s: float, execution: Execution) -> int:
@@ -65,7 +63,7 @@ class KeyframePlayer:
         self.total_cycles = int(self._starts[-1])
         self._targets: np.ndarray | None = None
         self._n = 0
-        self._e_prev_deg: np.ndarray | None = None
+        self._hold = UTHold()
         self._v_prev = np.zeros(len(self.joint_names))
 
     def reset(self, obs: Observation) -> None:
@@ -73,7 +71,7 @@ class KeyframePlayer:
         table = self.motion.target_table_rad(np.asarray(obs.q_rad, dtype=float))
         self._targets = np.clip(table, self._lower, self._upper)
         self._n = 0
-        self._e_prev_deg = None
+        self._hold.reset()
         self._v_prev = np.zeros(len(self.joint_names))
 
     def act(self, obs: Observation) -> Action:
@@ -83,32 +81,25 @@ class KeyframePlayer:
         n = self._n
         if n >= self.total_cycles:
             target = self._targets[-1]
-            v = self._pcontrol(target, q, np.ones_like(q))
+            v = self._hold.velocity(target, q)
             done = True
         else:
             f = int(np.searchsorted(self._starts, n, side="right") - 1)
             target = self._targets[f]
             left = int(self._starts[f + 1] - n)  # cycles left in the frame, this one included
             if self.execution is Execution.PCONTROL:
-                v = self._pcontrol(target, q, self._scale_table[f])
+                v = self._hold.velocity(target, q, self._scale_table[f])
             else:
-                q_pred = q + self._v_prev * CYCLE_S
                 if self.execution is Execution.REACH:
-                    v = (target - q_pred) / (left * CYCLE_S)
-                else:
-                    v = (target - q_pred) / ((left - 1) * CYCLE_S) if left > 1 else np.zeros_like(q)
-                self._e_prev_deg = (target - q) * _DEG
+                    v = reach_velocity(target, q, self._v_prev, left)
+                else:  # linear: the frame's last cycle commands 0
+                    v = reach_velocity(target, q, self._v_prev, left - 1) if left > 1 else np.zeros_like(q)
+                self._hold.track(target, q)
             done = False
         v = np.clip(v, -self._max_speed, self._max_speed)
         self._v_prev = v
         self._n += 1
         return Action(joint_velocity_rad_s=v, q_target_rad=target.copy(), done=done)
-
-    def _pcontrol(self, target: np.ndarray, q: np.ndarray, scale: np.ndarray) -> np.ndarray:
-        e = (target - q) * _DEG
-        de = np.zeros_like(e) if self._e_prev_deg is None else e - self._e_prev_deg
-        self._e_prev_deg = e
-        return scale * (UT_P * e + UT_D * de)
 
 
 def _kinematic_obs(step: int, q: np.ndarray, qd: np.ndarray) -> Observation:

@@ -7,6 +7,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from .errors import ConfigError
+
 
 @dataclass(frozen=True)
 class TrialResult:
@@ -50,7 +52,7 @@ class KickReport:
     @classmethod
     def from_results(cls, source: str, robot_type: int, seed: int, results: list[TrialResult]) -> KickReport:
         if not results:
-            raise ValueError("a report needs at least one trial")
+            raise ConfigError(f"a report needs at least one trial; {source!r} has none")
         d = np.array([r.distance_m for r in results])
         lat = np.array([r.lateral_m for r in results])
         counted = np.array([r.counted for r in results])

@@ -7,12 +7,12 @@ robot type, joint order, units, dt, the source and the seed. The viewer replays 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from .errors import FormatError
+from .errors import ConfigError, FormatError
 from .npz_file import read_npz, write_npz
 
 ROLLOUT_SCHEMA_VERSION = 1
@@ -59,7 +59,7 @@ class Rollout:
         for name in _ARRAYS:
             arr = np.asarray(getattr(self, name))
             if arr.shape[:1] != (n,):
-                raise ValueError(f"rollout array {name} has {arr.shape[:1]} steps, time_s has {n}")
+                raise ConfigError(f"rollout array {name} has {arr.shape[:1]} steps, time_s has {n}")
             arr = arr.copy()
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
@@ -100,6 +100,3 @@ class Rollout:
             )
         except (KeyError, ValueError) as exc:
             raise FormatError(path, None, f"inconsistent rollout ({exc})") from None
-
-
-ROLLOUT_FIELDS = tuple(f.name for f in fields(Rollout))

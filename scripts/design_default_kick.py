@@ -36,7 +36,7 @@ from k2p.motion.keyframe import Execution, Keyframe, KeyframeMotion
 from k2p.motion.player import KeyframePlayer
 from k2p.motion.policy import Action, Observation
 from k2p.motion.world import WorldConfig
-from k2p.motion.world.kick_world import KickWorld
+from k2p.motion.world.kick_world import KickWorld, tilt_rad
 from k2p.sources import keyframe_source
 
 REPO = Path(__file__).resolve().parents[1]
@@ -196,9 +196,7 @@ class TiltWatch:
         self.policy.reset(obs)
 
     def act(self, obs: Observation) -> Action:
-        w, x, y, z = obs.torso_quat_wxyz
-        cos_tilt = 1.0 - 2.0 * (x * x + y * y) / (w * w + x * x + y * y + z * z)
-        self.max_tilt_deg = max(self.max_tilt_deg, math.degrees(math.acos(max(-1.0, min(1.0, cos_tilt)))))
+        self.max_tilt_deg = max(self.max_tilt_deg, math.degrees(tilt_rad(np.asarray(obs.torso_quat_wxyz))))
         return self.policy.act(obs)
 
 

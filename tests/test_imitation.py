@@ -8,6 +8,8 @@ import numpy as np
 import pytest
 import torch
 
+torch.set_num_threads(1)  # the test process owns its thread count (the library never sets it); 1 is fastest here
+
 from k2p.imitation.checkpoint import load_checkpoint, save_checkpoint
 from k2p.imitation.data import samples_from_arrays
 from k2p.imitation.network import CloneConfig, CloneNet

@@ -8,6 +8,8 @@ import sys
 import tomllib
 from pathlib import Path
 
+import pytest
+
 import k2p.motion
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -27,6 +29,42 @@ def test_every_subpackage_is_listed_in_pyproject():
 def test_public_names_resolve():
     for name in k2p.motion.__all__:
         assert getattr(k2p.motion, name) is not None
+
+
+LAZY_PACKAGES = ("k2p.motion.robot", "k2p.motion.world", "k2p.motion.retarget", "k2p.motion.viewer")
+
+
+@pytest.mark.parametrize("package", LAZY_PACKAGES)
+def test_lazy_reexports_resolve_to_the_objects_of_their_modules(package):
+    # In a fresh interpreter: every name of __all__ resolves, is the object of the module that
+    # defines it, and stays so after the module is imported directly (a submodule named like an
+    # export, robot.pinocchio_model, must not replace the function on the package).
+    code = (
+        "import importlib, inspect\n"
+        f"pkg = importlib.import_module({package!r})\n"
+        "for sub in {v for v in pkg._EXPORTS.values()}: importlib.import_module(sub, pkg.__name__)\n"
+        "for name in pkg.__all__:\n"
+        "    obj = getattr(pkg, name)\n"
+        "    assert not inspect.ismodule(obj), name\n"
+        "    assert obj is getattr(importlib.import_module(pkg._EXPORTS[name], pkg.__name__), name), name\n"
+        "assert set(pkg.__all__) <= set(dir(pkg))\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+HEAVY = ("mujoco", "pinocchio", "torch", "viser", "trimesh")
+
+
+@pytest.mark.parametrize(
+    "module",
+    ["k2p.motion", "k2p.motion.formats", "k2p.motion.player", "k2p.motion.world.actuation", "k2p.motion.world.config",
+     "k2p.motion.robot.spec", "k2p.motion.dataset", "k2p.motion.rollout", "k2p.motion.command", *LAZY_PACKAGES],
+)
+def test_light_modules_load_no_engine(module):
+    """Numpy-only modules (and the packages' re-exports) load neither MuJoCo nor Pinocchio."""
+    code = f"import sys, {module}\nprint(' '.join(h for h in {HEAVY!r} if h in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "", f"importing {module} loads {out.strip()}"
 
 
 def test_motion_never_imports_torch():

@@ -111,15 +111,28 @@ def test_motion_pickles_for_process_pools():
 
 
 def test_atomic_write_gives_ordinary_permissions(tmp_path):
-    import os
-
     from k2p.motion.fileio import write_atomic
 
     write_atomic(tmp_path / "a.txt", "x")
-    umask = os.umask(0)
-    os.umask(umask)
-    assert (tmp_path / "a.txt").stat().st_mode & 0o777 == 0o666 & ~umask
+    (tmp_path / "b.txt").write_text("y")  # what open() gives under the present umask
+    assert (tmp_path / "a.txt").stat().st_mode & 0o777 == (tmp_path / "b.txt").stat().st_mode & 0o777
     assert (tmp_path / "a.txt").read_text() == "x"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt", "b.txt"]  # no temporary left
+
+
+def test_atomic_write_leaves_the_umask_alone(tmp_path):
+    import subprocess
+    import sys
+
+    # In a child with umask 027 where os.umask may not be called at all (a library must not flip
+    # process-wide state, even briefly: another thread would create files under umask 0).
+    code = ("import os; os.umask(0o027)\n"
+            "def refuse(mask): raise AssertionError('os.umask called')\n"
+            "os.umask = refuse\n"
+            "from k2p.motion.fileio import write_atomic\n"
+            f"write_atomic({str(tmp_path / 'c.txt')!r}, 'z')\n")
+    subprocess.run([sys.executable, "-c", code], check=True)
+    assert (tmp_path / "c.txt").stat().st_mode & 0o777 == 0o640
 
 
 def test_npz_reader_checks_kind_version_and_arrays(tmp_path):

@@ -46,6 +46,7 @@ def _sizes(text: str) -> tuple[int, ...]:
 
 
 def run(args: argparse.Namespace) -> int:
+    import torch
     from tqdm import tqdm
 
     from k2p.imitation.train import TrainConfig, clone_dataset
@@ -53,8 +54,8 @@ def run(args: argparse.Namespace) -> int:
 
     dataset = load_dataset(args.dataset)
     config = TrainConfig(epochs=args.epochs, lr=args.lr, target_mae_rad=args.target_mae,
-                         target_max_error_rad=args.target_max_error, fast_weight=args.fast_weight, seed=args.seed,
-                         threads=args.threads)
+                         target_max_error_rad=args.target_max_error, fast_weight=args.fast_weight, seed=args.seed)
+    torch.set_num_threads(args.threads)  # the command owns its process; the library never sets it
     with tqdm(total=config.epochs, desc="clone", unit="epoch", file=sys.stderr, leave=False,
               disable=None, mininterval=0.5) as bar:
 

@@ -21,7 +21,7 @@ from pathlib import Path
 from types import MappingProxyType
 
 from ..errors import FormatError
-from ..joints import joint_names, mirror_name
+from ..joints import UT_ARMS_DEG, joint_names, mirror_name
 from ..keyframe import Execution, Keyframe, KeyframeMotion
 from .aliases import UT_EFFECTORS, UT_NAME_OF
 from .common import (
@@ -46,8 +46,8 @@ from .ut_params import load_params, substitute
 UT_RESET_DEG: MappingProxyType[str, MappingProxyType[str, float]] = MappingProxyType(
     {
         "HEAD": MappingProxyType({"hj1": 0.0, "hj2": -45.0}),
-        "ARM_LEFT": MappingProxyType({"laj1": -50.0, "laj2": 30.0, "laj3": 0.0, "laj4": -50.0}),
-        "ARM_RIGHT": MappingProxyType({"raj1": -50.0, "raj2": -30.0, "raj3": 0.0, "raj4": 50.0}),
+        "ARM_LEFT": MappingProxyType({j: a for j, a in UT_ARMS_DEG.items() if j.startswith("l")}),
+        "ARM_RIGHT": MappingProxyType({j: a for j, a in UT_ARMS_DEG.items() if j.startswith("r")}),
         "LEG_LEFT": MappingProxyType(
             {"llj1": 0.0, "llj2": 6.0, "llj3": 18.0, "llj4": -30.0, "llj5": 18.0, "llj6": -6.0, "llj7": 0.0}
         ),

@@ -53,11 +53,6 @@ class Scanner:
         self.skip()
         return self.pos >= len(self.text)
 
-    def peek_id(self) -> str | None:
-        self.skip()
-        m = _ID.match(self.text, self.pos)
-        return m.group(0) if m else None
-
     def ident(self, expected: str) -> str:
         self.skip()
         m = _ID.match(self.text, self.pos)

@@ -59,7 +59,3 @@ def substitute(text: str, params: Mapping[str, str], path: Path, param_files: Se
         return value
 
     return _PARAM.sub(repl, text)
-
-
-def used_params(text: str) -> list[str]:
-    return sorted(set(_PARAM.findall(text)))

@@ -59,8 +59,3 @@ def _nao_adapter_cached(robot_type: int) -> RobotModelAdapter:
 def nao_adapter(robot_type: int) -> RobotModelAdapter:
     """The adapter of Nao body type 0-4 (cached; the adapter is immutable)."""
     return _nao_adapter_cached(check_robot_type(robot_type))
-
-
-def nao_leg_length_m(robot_type: int) -> float:
-    return nao_adapter(robot_type).leg_length_m
-

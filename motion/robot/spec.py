@@ -105,13 +105,6 @@ class RobotSpec:
     def total_mass_kg(self) -> float:
         return float(sum(b.mass_kg for b in self.bodies))
 
-    @property
-    def com_in_torso_m(self) -> np.ndarray:
-        """Whole-robot CoM at the zero pose, torso frame."""
-        m = np.array([b.mass_kg for b in self.bodies])
-        p = np.array([b.pos_in_torso_m for b in self.bodies])
-        return (m[:, None] * p).sum(axis=0) / m.sum()
-
     def body(self, name: str) -> BodySpec:
         for b in self.bodies:
             if b.name == name:

@@ -23,6 +23,7 @@ import viser
 
 from ..errors import ConfigError, K2PError
 from ..joints import CYCLE_S
+from ..ports import free_port
 from ..report import KickReport
 from ..world.scene import build_model
 from .geometry import (
@@ -177,7 +178,7 @@ class KickViewer:
         if joint not in names:
             raise ConfigError(f"joint {joint!r}; valid: {' '.join(names)}")
         if port == 0:
-            port = _free_port(host)
+            port = free_port(host)
         with contextlib.redirect_stdout(io.StringIO()):  # viser prints a banner; the command prints the URL
             self.server = viser.ViserServer(host=host, port=port, label="k2p view", verbose=False)
         try:
@@ -488,15 +489,6 @@ def _report_markdown(r: KickReport) -> str:
         f"lateral {r.lateral_mean_m:+.2f} m (|{r.lateral_abs_mean_m:.2f}|) · height {r.height_max_mean_m:.2f} m · "
         f"falls {100 * r.fall_rate:.0f} %"
     )
-
-
-def _free_port(host: str) -> int:
-    import socket
-
-    family = socket.AF_INET6 if ":" in host else socket.AF_INET
-    with socket.socket(family, socket.SOCK_STREAM) as s:
-        s.bind((host, 0))
-        return int(s.getsockname()[1])
 
 
 def update_rate(viewer: KickViewer, updates: int = 300) -> float:

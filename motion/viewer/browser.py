@@ -27,6 +27,7 @@ import numpy as np
 import websockets
 
 from ..errors import K2PError
+from ..ports import free_port
 
 CHROMIUM_NAMES: tuple[str, ...] = ("chromium", "chromium-browser", "google-chrome", "chrome")
 _HIDE_NOTIFICATIONS = (
@@ -46,12 +47,6 @@ def find_chromium() -> str | None:
         if path:
             return path
     return None
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
 
 
 class HeadlessChromium:
@@ -74,7 +69,7 @@ class HeadlessChromium:
 
     def __enter__(self) -> HeadlessChromium:
         self._profile = tempfile.mkdtemp(prefix="k2p-chromium-")
-        port = _free_port()
+        port = free_port()
         self._proc = subprocess.Popen(
             [
                 self.executable, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",

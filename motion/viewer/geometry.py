@@ -15,6 +15,8 @@ import mujoco
 import numpy as np
 import trimesh
 
+from ..errors import ConfigError
+
 BOX = int(mujoco.mjtGeom.mjGEOM_BOX)
 SPHERE = int(mujoco.mjtGeom.mjGEOM_SPHERE)
 CAPSULE = int(mujoco.mjtGeom.mjGEOM_CAPSULE)
@@ -50,10 +52,10 @@ def robot_shapes(model: mujoco.MjModel, ball_body: str = "ball", torso_body: str
     robot = np.flatnonzero(roots == torso)
     bad = [model.geom(g).name for g in robot if model.geom_type[g] not in DRAWN_TYPES]
     if bad:
-        raise ValueError(f"robot geoms of a type the viewer cannot draw: {bad}; valid: box, sphere, capsule")
+        raise ConfigError(f"robot geoms of a type the viewer cannot draw: {bad}; valid: box, sphere, capsule")
     ball_geoms = np.flatnonzero(model.geom_bodyid == ball)
     if len(ball_geoms) != 1 or model.geom_type[ball_geoms[0]] != SPHERE:
-        raise ValueError(f"body {ball_body!r} must carry exactly one sphere geom")
+        raise ConfigError(f"body {ball_body!r} must carry exactly one sphere geom")
     g = int(ball_geoms[0])
     return Shapes(
         robot=robot,
@@ -85,7 +87,7 @@ def track_geoms(model: mujoco.MjModel, shapes: Shapes, qpos: np.ndarray) -> Geom
     """Forward kinematics of every step of ``qpos`` (T, nq): geom poses for drawing."""
     qpos = np.asarray(qpos, dtype=float)
     if qpos.ndim != 2 or qpos.shape[1] != model.nq:
-        raise ValueError(f"qpos has shape {qpos.shape}, the model needs (steps, {model.nq})")
+        raise ConfigError(f"qpos has shape {qpos.shape}, the model needs (steps, {model.nq})")
     data = mujoco.MjData(model)
     n, g = len(qpos), len(shapes.robot)
     pos = np.empty((n, g, 3))

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ..episode import run_episode
+from ..errors import ConfigError
 from ..evaluate import Protocol, evaluate, run_trial, trial_ball_offset
 from ..joints import CYCLE_S
 from ..policy import Action, Observation, Policy
@@ -48,7 +49,7 @@ class ViewerSource:
 
     def __post_init__(self) -> None:
         if self.rollout.steps < 1:
-            raise ValueError(f"source {self.name!r}: the rollout has no steps")
+            raise ConfigError(f"source {self.name!r}: the rollout has no steps")
 
 
 @dataclass(frozen=True)

@@ -25,7 +25,7 @@ from .actuation import Actuation
 from .ball import BALL_RADIUS_M, drag_coefficient
 from .config import WorldConfig
 from .scene import BALL_BODY, BALL_FLOOR_PAIR, FLOOR_GEOM, TORSO_BODY, build_model
-from .stand import hold_velocity_rad_s, place_on_ground, standing_pose_rad
+from .stand import box_corners_world, hold_velocity_rad_s, place_on_ground, standing_pose_rad
 
 BALL_AIRBORNE_M: float = 0.001
 """Ball bottom this far above the field counts as in the air (the resting ball sinks 0.02 mm)."""
@@ -241,9 +241,7 @@ class KickWorld:
 
     def torso_tilt_rad(self) -> float:
         """Angle between the torso's z axis and the world's."""
-        w, x, y, _z = self.data.qpos[3:7]
-        cos_tilt = 1.0 - 2.0 * (x * x + y * y) / float(self.data.qpos[3:7] @ self.data.qpos[3:7])
-        return float(math.acos(max(-1.0, min(1.0, cos_tilt))))
+        return tilt_rad(self.data.qpos[3:7])
 
     def foot_contacts(self) -> np.ndarray:
         """(left, right): does a sole geom touch the field?"""
@@ -258,6 +256,13 @@ class KickWorld:
             )
             out[side] = bool(hit.any())
         return out
+
+
+def tilt_rad(quat_wxyz: np.ndarray) -> float:
+    """Angle between a body's z axis and the world's, for its orientation ``quat_wxyz`` (any norm)."""
+    _w, x, y, _z = quat_wxyz
+    cos_tilt = 1.0 - 2.0 * (x * x + y * y) / float(np.dot(quat_wxyz, quat_wxyz))
+    return float(math.acos(max(-1.0, min(1.0, cos_tilt))))
 
 
 def _as_slice(index: np.ndarray) -> slice | np.ndarray:
@@ -277,10 +282,7 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def _front_x(model: mujoco.MjModel, data: mujoco.MjData, geom_id: int) -> float:
     """Largest world x of a box geom's corners (its front edge for a foot)."""
-    half = model.geom_size[geom_id]
-    rot = data.geom_xmat[geom_id].reshape(3, 3)
-    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
-    return float((data.geom_xpos[geom_id][0] + corners @ rot[0]).max())
+    return float(box_corners_world(model, data, geom_id)[:, 0].max())
 
 
 def _has_geom(model: mujoco.MjModel, name: str) -> bool:

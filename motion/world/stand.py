@@ -15,21 +15,19 @@ import math
 import mujoco
 import numpy as np
 
-from ..joints import joint_names
+from ..command import UT_P
+from ..joints import UT_ARMS_DEG, joint_names
 
 CROUCH_DEG: float = 20.0
-HOLD_GAIN_PER_S: float = 0.15 * 180.0 / math.pi
+HOLD_GAIN_PER_S: float = UT_P * 180.0 / math.pi
 """UT's P = 0.15 (rad/s per degree of error) in rad/s per rad: 8.59 /s."""
-
-_ARMS_DEG = {"laj1": -50.0, "laj2": 30.0, "laj3": 0.0, "laj4": -50.0,
-             "raj1": -50.0, "raj2": -30.0, "raj3": 0.0, "raj4": 50.0}
 
 
 def standing_pose_rad(robot_type: int) -> np.ndarray:
     """The standing start pose, canonical order [rad]."""
     names = joint_names(robot_type)
     pose_deg = dict.fromkeys(names, 0.0)
-    pose_deg.update(_ARMS_DEG)
+    pose_deg.update(UT_ARMS_DEG)
     for side in "lr":
         pose_deg[f"{side}lj3"] = CROUCH_DEG
         pose_deg[f"{side}lj4"] = -2.0 * CROUCH_DEG
@@ -56,15 +54,22 @@ def place_on_ground(
     data.qpos[joint_qpos_adr] = q_rad
     data.qpos[0:7] = [0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0]
     mujoco.mj_kinematics(model, data)
-    lowest = min(_lowest_point_z(model, data, g) for g in sole_geom_ids)
+    lowest = min(lowest_point_z(model, data, g) for g in sole_geom_ids)
     data.qpos[2] += clearance_m - lowest
     mujoco.mj_forward(model, data)
 
 
-def _lowest_point_z(model: mujoco.MjModel, data: mujoco.MjData, geom_id: int) -> float:
-    half = model.geom_size[geom_id]
+_UNIT_CORNERS = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+
+
+def box_corners_world(model: mujoco.MjModel, data: mujoco.MjData, geom_id: int) -> np.ndarray:
+    """The 8 corners of a box geom in the world frame, (8, 3) [m], from the current kinematics."""
     rot = data.geom_xmat[geom_id].reshape(3, 3)
+    return data.geom_xpos[geom_id] + (_UNIT_CORNERS * model.geom_size[geom_id]) @ rot.T
+
+
+def lowest_point_z(model: mujoco.MjModel, data: mujoco.MjData, geom_id: int) -> float:
+    """Lowest world z of a geom: its lowest corner for a box, its bounding sphere otherwise."""
     if model.geom_type[geom_id] == mujoco.mjtGeom.mjGEOM_BOX:
-        corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
-        return float((data.geom_xpos[geom_id] + corners @ rot.T)[:, 2].min())
+        return float(box_corners_world(model, data, geom_id)[:, 2].min())
     return float(data.geom_xpos[geom_id][2] - model.geom_rbound[geom_id])
