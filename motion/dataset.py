@@ -7,6 +7,10 @@ so a damaged or edited file is caught). FK features come from Pinocchio and are 
 frame** (x forward, y left, z up, origin at the torso centre): the sole centres of both feet
 and the whole-robot CoM.
 
+Schema 2 (written now) names the FK arrays with their frame and unit (``lfoot_pos_torso_m``,
+``rfoot_pos_torso_m``, ``com_pos_torso_m``); schema 1 files (``lfoot_pos``, ``rfoot_pos``,
+``com_pos``, otherwise identical) are still read.
+
 After the motion's last sample the dataset holds the final pose for ``hold_s`` more (zero
 velocity, same target); ``end_flag`` is 1 from the motion's end on, so a policy can learn to
 say "done".
@@ -26,7 +30,7 @@ from .joints import check_robot_type, joint_names as canonical_joint_names
 from .npz_file import read_npz, write_npz
 from .trajectory import Trajectory
 
-DATASET_SCHEMA_VERSION = 1
+DATASET_SCHEMA_VERSION = 2
 FK_FRAME = "torso"
 
 ARRAYS: dict[str, tuple[str, str]] = {
@@ -37,10 +41,21 @@ ARRAYS: dict[str, tuple[str, str]] = {
     "qd_rad_s": ("rad/s", "TJ"),
     "q_target_rad": ("rad", "TJ"),
     "end_flag": ("1 (0 or 1)", "T"),
-    "lfoot_pos": ("m, torso frame, left sole centre", "T3"),
-    "rfoot_pos": ("m, torso frame, right sole centre", "T3"),
-    "com_pos": ("m, torso frame, whole-robot CoM", "T3"),
+    "lfoot_pos_torso_m": ("m, torso frame, left sole centre", "T3"),
+    "rfoot_pos_torso_m": ("m, torso frame, right sole centre", "T3"),
+    "com_pos_torso_m": ("m, torso frame, whole-robot CoM", "T3"),
 }
+
+SCHEMA_1_NAMES: dict[str, str] = {
+    "lfoot_pos_torso_m": "lfoot_pos", "rfoot_pos_torso_m": "rfoot_pos", "com_pos_torso_m": "com_pos",
+}
+"""Schema 1's names of the arrays renamed in schema 2 (the others kept theirs)."""
+
+
+def _file_names(schema_version: int) -> tuple[str, ...]:
+    """The array names in a file of ``schema_version``, in `ARRAYS` order."""
+    renamed = SCHEMA_1_NAMES if schema_version == 1 else {}
+    return tuple(renamed.get(name, name) for name in ARRAYS)
 
 
 @dataclass(frozen=True)
@@ -53,9 +68,9 @@ class Dataset:
     qd_rad_s: np.ndarray
     q_target_rad: np.ndarray
     end_flag: np.ndarray
-    lfoot_pos: np.ndarray
-    rfoot_pos: np.ndarray
-    com_pos: np.ndarray
+    lfoot_pos_torso_m: np.ndarray
+    rfoot_pos_torso_m: np.ndarray
+    com_pos_torso_m: np.ndarray
     joint_names: tuple[str, ...]
     robot_type: int
     dt_s: float
@@ -107,12 +122,13 @@ def file_sha256(path: str | Path) -> str:
     return h.hexdigest()
 
 
-def arrays_sha256(arrays: dict[str, np.ndarray]) -> str:
-    """sha256 over the arrays in `ARRAYS` order: name, shape and float64 little-endian bytes."""
+def arrays_sha256(arrays: dict[str, np.ndarray], schema_version: int = DATASET_SCHEMA_VERSION) -> str:
+    """sha256 over the arrays in `ARRAYS` order: name (as the file of ``schema_version`` spells
+    it), shape and float64 little-endian bytes."""
     h = hashlib.sha256()
-    for name in ARRAYS:
+    for name, file_name in zip(ARRAYS, _file_names(schema_version)):
         arr = np.ascontiguousarray(arrays[name], dtype="<f8")
-        h.update(name.encode())
+        h.update(file_name.encode())
         h.update(str(arr.shape).encode())
         h.update(arr.tobytes())
     return h.hexdigest()
@@ -173,7 +189,7 @@ def build_dataset(
         info.setdefault("unreached", list(trajectory.unreached))
     return Dataset(
         time_s=t, phase=phase, q_rad=q, qd_rad_s=qd, q_target_rad=qt, end_flag=end_flag,
-        lfoot_pos=left, rfoot_pos=right, com_pos=com,
+        lfoot_pos_torso_m=left, rfoot_pos_torso_m=right, com_pos_torso_m=com,
         joint_names=trajectory.joint_names, robot_type=trajectory.robot_type, dt_s=float(dt),
         interpolation=trajectory.interpolation,
         source=str(path) if path is not None else trajectory.source,
@@ -190,13 +206,17 @@ def save_dataset(dataset: Dataset, path: str | Path) -> None:
 def load_dataset(path: str | Path, *, check_source: bool = False) -> Dataset:
     """Read and validate a dataset file; FormatError names the file and what is wrong.
 
-    Checks: kind and schema version, the header's keys, every array's presence, shape and
+    Reads schema 2 and schema 1 (whose FK arrays are renamed on reading). Checks: kind and
+    schema version, the header's keys, every array's presence, shape and
     finiteness, the joint order for the robot type, time, phase and end flag, and the arrays'
     sha256. With ``check_source``, also that the source file (if it still exists) has the
     recorded sha256.
     """
     path = Path(path)
-    header, arrays = read_npz(path, kind="dataset", schema_version=DATASET_SCHEMA_VERSION, arrays=ARRAYS)
+    header, arrays = read_npz(path, kind="dataset", schema_version=DATASET_SCHEMA_VERSION, arrays=tuple(ARRAYS),
+                              older={1: _file_names(1)})
+    version = int(header["schema_version"])
+    arrays = {name: arrays[file_name] for name, file_name in zip(ARRAYS, _file_names(version))}
     for key in ("robot_type", "joint_names", "dt_s", "interpolation", "arrays_sha256"):
         if key not in header:
             raise FormatError(path, None, f"header has no {key!r}", "a complete dataset header")
@@ -211,7 +231,7 @@ def load_dataset(path: str | Path, *, check_source: bool = False) -> Dataset:
     problem = _shape_problem(arrays, len(names)) or _value_problem(arrays, float(header["dt_s"]))
     if problem:
         raise FormatError(path, None, problem)
-    if arrays_sha256(arrays) != header["arrays_sha256"]:
+    if arrays_sha256(arrays, version) != header["arrays_sha256"]:
         raise FormatError(path, None, "the arrays do not match the header's arrays_sha256 (file damaged or edited)")
     source = header.get("source", "")
     if check_source and header.get("source_sha256") and Path(source).is_file():
@@ -242,9 +262,9 @@ def describe_dataset(dataset: Dataset) -> dict:
         "fk_frame": FK_FRAME,
         "q_range_deg": [round(float(np.degrees(v)), 3) for v in (dataset.q_rad.min(), dataset.q_rad.max())],
         "qd_abs_max_rad_s": round(float(np.abs(dataset.qd_rad_s).max()), 5),
-        "lfoot_pos_range_m": _ranges(dataset.lfoot_pos),
-        "rfoot_pos_range_m": _ranges(dataset.rfoot_pos),
-        "com_pos_range_m": _ranges(dataset.com_pos),
+        "lfoot_pos_range_m": _ranges(dataset.lfoot_pos_torso_m),
+        "rfoot_pos_range_m": _ranges(dataset.rfoot_pos_torso_m),
+        "com_pos_range_m": _ranges(dataset.com_pos_torso_m),
         "arrays": {n: list(getattr(dataset, n).shape) for n in ARRAYS},
         "extra": dataset.extra,
     }

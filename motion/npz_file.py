@@ -26,15 +26,24 @@ def read_header(path: str | Path) -> dict:
 
 
 def read_npz(
-    path: str | Path, *, kind: str, schema_version: int, arrays: tuple[str, ...]
+    path: str | Path,
+    *,
+    kind: str,
+    schema_version: int,
+    arrays: tuple[str, ...],
+    older: Mapping[int, tuple[str, ...]] | None = None,
 ) -> tuple[dict, dict[str, np.ndarray]]:
     """(header, arrays) of a k2p ``.npz`` of ``kind``; FormatError names the file and what is
-    wrong: not an .npz, no header, another kind or schema version, an array missing."""
-    return _read(Path(path), f"a k2p {kind}", f"a {kind} .npz written by k2p", (kind, schema_version, arrays))
+    wrong: not an .npz, no header, another kind or schema version, an array missing.
+
+    ``older`` maps the older schema versions still read to their array names; the caller reads
+    ``header["schema_version"]`` to tell which it got."""
+    versions = {schema_version: arrays, **(older or {})}
+    return _read(Path(path), f"a k2p {kind}", f"a {kind} .npz written by k2p", (kind, versions))
 
 
 def _read(
-    path: Path, what: str, expected: str, check: tuple[str, int, tuple[str, ...]] | None = None
+    path: Path, what: str, expected: str, check: tuple[str, Mapping[int, tuple[str, ...]]] | None = None
 ) -> tuple[dict, dict[str, np.ndarray]]:
     try:
         with np.load(path, allow_pickle=False) as data:
@@ -45,11 +54,14 @@ def _read(
                 raise FormatError(path, None, "the header is not a JSON object", expected)
             if check is None:
                 return header, {}
-            kind, version, names = check
+            kind, versions = check
             if header.get("kind") != kind:
                 raise FormatError(path, None, f"kind is {header.get('kind')!r}", f"kind {kind!r}")
-            if header.get("schema_version") != version:
-                raise FormatError(path, None, f"schema version {header.get('schema_version')!r}", f"version {version}")
+            version = header.get("schema_version")
+            if type(version) is not int or version not in versions:
+                raise FormatError(path, None, f"schema version {version!r}",
+                                  "version " + " or ".join(str(v) for v in sorted(versions, reverse=True)))
+            names = versions[version]
             missing = [n for n in names if n not in data.files]
             if missing:
                 raise FormatError(path, None, f"missing array(s) {', '.join(missing)}", f"arrays {', '.join(names)}")

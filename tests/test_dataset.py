@@ -45,7 +45,7 @@ def dataset(source_file) -> Dataset:
 
 def test_contents(dataset, source_file):
     n = dataset.samples
-    assert dataset.q_rad.shape == (n, 22) and dataset.lfoot_pos.shape == (n, 3)
+    assert dataset.q_rad.shape == (n, 22) and dataset.lfoot_pos_torso_m.shape == (n, 3)
     assert dataset.source_sha256 == file_sha256(source_file)
     assert dataset.interpolation == "executed:reach" and dataset.robot_type == 0
     # the hold: 5 samples of 20 ms after the motion's last sample, flag 1 from that sample on
@@ -67,14 +67,14 @@ def test_fk_features_are_pinocchio_in_the_torso_frame(dataset):
     robot = nao_adapter(0)
     for i in (0, 10, dataset.samples - 1):
         q = robot.configuration(dataset.q_rad[i])  # torso at the origin
-        np.testing.assert_allclose(dataset.com_pos[i], com_pin(model, q), atol=1e-12)
+        np.testing.assert_allclose(dataset.com_pos_torso_m[i], com_pin(model, q), atol=1e-12)
         foot = body_positions_pin(model, q)["rfoot"]
         # the sole centre is 1 cm below the foot box centre, in the foot's own axes
-        assert np.linalg.norm(dataset.rfoot_pos[i] - foot) == pytest.approx(0.01, abs=1e-9)
-    assert dataset.lfoot_pos[0, 1] > 0 > dataset.rfoot_pos[0, 1]
+        assert np.linalg.norm(dataset.rfoot_pos_torso_m[i] - foot) == pytest.approx(0.01, abs=1e-9)
+    assert dataset.lfoot_pos_torso_m[0, 1] > 0 > dataset.rfoot_pos_torso_m[0, 1]
     # the right leg lifts: its sole rises towards the torso, the left one stays
-    assert dataset.rfoot_pos[:, 2].max() - dataset.rfoot_pos[0, 2] > 0.03
-    assert np.ptp(dataset.lfoot_pos[:, 2]) < 1e-12
+    assert dataset.rfoot_pos_torso_m[:, 2].max() - dataset.rfoot_pos_torso_m[0, 2] > 0.03
+    assert np.ptp(dataset.lfoot_pos_torso_m[:, 2]) < 1e-12
 
 
 def test_round_trip(dataset, tmp_path):
@@ -87,6 +87,41 @@ def test_round_trip(dataset, tmp_path):
     assert back.dt_s == dataset.dt_s and back.motion_duration_s == dataset.motion_duration_s
     assert describe_dataset(back)["hold_samples"] == 5
     assert list(tmp_path.iterdir()) == [path]  # no temporary files left
+
+
+def test_schema_2_names_carry_units_and_schema_1_files_still_load(dataset, tmp_path):
+    import hashlib
+
+    path = tmp_path / "d2.npz"
+    save_dataset(dataset, path)
+    with np.load(path) as data:
+        header = json.loads(str(data["header"]))
+        assert header["schema_version"] == 2
+        assert {"lfoot_pos_torso_m", "rfoot_pos_torso_m", "com_pos_torso_m"} <= set(data.files)
+        assert not {"lfoot_pos", "rfoot_pos", "com_pos"} & set(data.files)
+    # A schema-1 file as the schema-1 writer made it: the FK arrays without frame and unit in
+    # their names, the arrays' sha256 over those names (computed here independently).
+    old_names = {"lfoot_pos_torso_m": "lfoot_pos", "rfoot_pos_torso_m": "rfoot_pos", "com_pos_torso_m": "com_pos"}
+    arrays = {old_names.get(n, n): np.asarray(getattr(dataset, n)) for n in ARRAYS}
+    h = hashlib.sha256()
+    for name, arr in arrays.items():
+        arr = np.ascontiguousarray(arr, dtype="<f8")
+        h.update(name.encode() + str(arr.shape).encode() + arr.tobytes())
+    header.update(schema_version=1, arrays_sha256=h.hexdigest(),
+                  units={old_names.get(k, k): u for k, u in header["units"].items()})
+    old = tmp_path / "d1.npz"
+    np.savez_compressed(old, header=np.array(json.dumps(header)), **arrays)
+    back = load_dataset(old)
+    for name in ARRAYS:
+        np.testing.assert_array_equal(getattr(back, name), getattr(dataset, name))
+    # The schema-1 hash still guards a schema-1 file; a schema-1 file with schema-2 names is refused.
+    arrays["com_pos"] = arrays["com_pos"] + 1e-3
+    np.savez_compressed(tmp_path / "edited.npz", header=np.array(json.dumps(header)), **arrays)
+    with pytest.raises(FormatError, match="arrays_sha256"):
+        load_dataset(tmp_path / "edited.npz")
+    _rewrite(path, tmp_path / "mixed.npz", header={"schema_version": 1})
+    with pytest.raises(FormatError, match=r"missing array\(s\) lfoot_pos, rfoot_pos, com_pos"):
+        load_dataset(tmp_path / "mixed.npz")
 
 
 def test_atomic_write_keeps_the_old_file(dataset, tmp_path, monkeypatch):
@@ -125,8 +160,8 @@ def test_loader_says_what_is_wrong(dataset, source_file, tmp_path):
     q[3, 2] += 0.1
     cases = {
         "kind": ({"header": {"kind": "rollout"}}, "kind 'dataset'"),
-        "version": ({"header": {"schema_version": 99}}, "schema version 99"),
-        "missing": ({"drop": "com_pos"}, "missing array"),
+        "version": ({"header": {"schema_version": 99}}, "schema version 99; expected version 2 or 1"),
+        "missing": ({"drop": "com_pos_torso_m"}, "missing array"),
         "shape": ({"replace": {"q_rad": dataset.q_rad[:, :20]}}, "q_rad has shape"),
         "joints": ({"header": {"joint_names": list(reversed(dataset.joint_names))}}, "joint order"),
         "hash": ({"replace": {"q_rad": q}}, "arrays_sha256"),
