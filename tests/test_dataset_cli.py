@@ -16,10 +16,7 @@ EXTERNAL = Path(__file__).resolve().parents[1].parent / "shared" / "external-key
 FCP_KICK = EXTERNAL / "fcportugal" / "slot" / "r0" / "Kick_Motion.xml"
 UT = EXTERNAL / "utaustinvilla"
 
-needs_external = pytest.mark.skipif(not FCP_KICK.exists(), reason="external keyframes not available")
 
-
-@needs_external
 def test_dataset_from_an_fcp_kick_retargeted_to_type_4(tmp_path, capsys):
     out, kf = tmp_path / "kick4.npz", tmp_path / "kick4.kf.toml"
     code = main(["dataset", str(FCP_KICK), "-o", str(out), "--retarget-to", "4", "--keyframes-out", str(kf), "--json"])
@@ -47,7 +44,6 @@ def test_dataset_from_an_fcp_kick_retargeted_to_type_4(tmp_path, capsys):
     assert info["kind"] == "dataset" and info["robot_type"] == 4 and info["fk_frame"] == "torso"
 
 
-@needs_external
 def test_dataset_from_a_ut_skill_with_parameters(tmp_path, capsys):
     out = tmp_path / "ut.npz"
     code = main(["dataset", str(UT / "skills" / "kick.skl"), "-o", str(out), "--interp", "pchip", "--dt", "0.04",

@@ -79,7 +79,6 @@ def test_full_100_trial_protocol_is_reproducible():
 EXTERNAL = __import__("pathlib").Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes"
 
 
-@pytest.mark.skipif(not (EXTERNAL / "utaustinvilla").exists(), reason="external keyframes not available")
 def test_ut_austin_villa_kick_end_to_end():
     """UT Austin Villa's own keyframe kick (right leg) kicks in our world: 5.8 ± 0.3 m over 100
     trials (docs/simulation.md); published SimSpark figure for a keyframe kick 6.27 ± 5.03 m."""

@@ -180,8 +180,9 @@ def onnx_file(tmp_path_factory, trained):
 
 
 def test_onnx_matches_torch_on_1000_inputs_with_a_dynamic_batch(onnx_file, trained):
-    onnx = pytest.importorskip("onnx")
-    ort = pytest.importorskip("onnxruntime")
+    import onnx
+    import onnxruntime as ort
+
     from k2p.imitation.onnx_export import INPUT_NAME, onnx_config
 
     assert [p.name for p in onnx_file.parent.iterdir()] == ["kick.onnx"]  # no side file with the weights

@@ -13,7 +13,7 @@ import pytest
 KICK = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right.kf.toml"
 TRIALS = 100
 
-pytestmark = [pytest.mark.slow, pytest.mark.skipif(not KICK.exists(), reason="no default kick yet")]
+pytestmark = pytest.mark.slow
 
 
 @pytest.fixture(scope="module")

@@ -12,7 +12,6 @@ from k2p.motion.viewer import KickViewer, simulate_source, update_rate
 from k2p.motion.viewer.browser import (
     HeadlessChromium,
     color_mask,
-    find_chromium,
     scene_drawn,
     scene_region,
     source_pixels,
@@ -28,10 +27,7 @@ KICKS = (
     EXTERNAL / "robonewbie" / "kick_Rijeka2013.txt",
 )
 
-pytestmark = [
-    pytest.mark.browser,
-    pytest.mark.skipif(find_chromium() is None, reason="needs Chromium (.ci/run installs Debian's chromium)"),
-]
+pytestmark = pytest.mark.browser  # skipped without Chromium, a failure under CI=true (conftest.py)
 
 
 def test_color_mask_counts_shaded_colours_only():

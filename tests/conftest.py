@@ -1,0 +1,37 @@
+"""Test tiers and the CI rule: under ``CI=true`` every collected test runs; a skip fails.
+
+Tiers (markers registered in pyproject, ``--strict-markers``): ``slow`` (run by ``.ci/run`` after
+the fast suite), ``browser`` (needs headless Chromium: skipped on a machine without it, a
+failure in CI), ``simspark`` (needs the real server).
+"""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+
+
+def in_ci() -> bool:
+    return os.environ.get("CI", "").lower() in ("1", "true", "yes")
+
+
+def pytest_runtest_setup(item: pytest.Item) -> None:
+    if item.get_closest_marker("browser") is not None:
+        from k2p.motion.viewer.browser import find_chromium
+
+        if find_chromium() is None:
+            message = "needs headless Chromium (apt-get install chromium, or K2P_CHROMIUM=/path/to/chrome)"
+            if in_ci():
+                pytest.fail(f"CI=true: {message}", pytrace=False)
+            pytest.skip(message)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo):
+    outcome = yield
+    report = outcome.get_result()
+    if in_ci() and report.skipped and not hasattr(report, "wasxfail"):
+        reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else str(report.longrepr)
+        report.outcome = "failed"
+        report.longrepr = f"CI=true: a test may not skip in CI ({reason})"
