@@ -83,3 +83,26 @@ def test_ci_runs_the_readme_test_command():
     assert "pytest" in blocks[1] and "k2p" in blocks[0]
     assert "torch==2.13.0" in blocks[0] and "torch==2.13.0" in blocks[1]
     assert "awk" in (ROOT / ".ci" / "run").read_text()
+
+
+def test_ci_fails_a_skip_and_a_missing_chromium(tmp_path):
+    """tests/conftest.py: without Chromium a browser test skips; under CI=true it fails, and so
+    does any other skip (a missing tool or file is not a reason to skip in CI)."""
+    import os
+    import shutil
+
+    shutil.copy(ROOT / "tests" / "conftest.py", tmp_path / "conftest.py")
+    (tmp_path / "test_tiers.py").write_text(
+        "import pytest\n\n"
+        "@pytest.mark.browser\ndef test_in_browser():\n    pass\n\n"
+        "def test_skips():\n    pytest.skip('the tool is missing')\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k not in ("CI", "K2P_CHROMIUM")}
+    env["PATH"] = str(tmp_path)  # no chromium on it
+    cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--strict-markers", "-m", "browser or not browser",
+           "-o", "markers=browser: test", str(tmp_path)]
+    local = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=tmp_path)
+    assert local.returncode == 0 and "2 skipped" in local.stdout, local.stdout
+    ci = subprocess.run(cmd, capture_output=True, text=True, env={**env, "CI": "true"}, cwd=tmp_path)
+    assert ci.returncode == 1 and "1 failed, 1 error" in ci.stdout, ci.stdout  # the browser test fails in setup
+    assert "CI=true: needs headless Chromium" in ci.stdout and "may not skip in CI (the tool is missing)" in ci.stdout
