@@ -5,6 +5,7 @@ scene state as the timeline moves, the evaluate button, recorded rollouts, the u
 from __future__ import annotations
 
 import math
+import threading
 import time
 from pathlib import Path
 
@@ -262,16 +263,65 @@ def test_timeline_moves_every_source_and_short_rollouts_hold(sources):
         for preset in ("side", "behind", "top"):
             viewer.set_camera(preset)
             np.testing.assert_allclose(viewer.server.initial_camera.position, camera_pose(preset, np.zeros((2, 3)))[0])
-        # playback: at 2x the timeline advances about 100 steps per second of wall time
-        viewer.show_step(0)
-        viewer.set_speed(2.0)
-        viewer.play()
-        time.sleep(0.5)
-        viewer.pause()
-        assert 30 <= viewer.step <= 70
         with pytest.raises(ConfigError, match="0.1..2.0"):
             viewer.set_speed(3.0)
         assert update_rate(viewer, 50) > 0
+
+
+class _Clock:
+    """``time`` for the viewer's playback thread: its clock moves only when the test says, so the
+    playback law is checked exactly, with no wall-clock window."""
+
+    def __init__(self) -> None:
+        self.now, self.until, self.waiting = 0.0, 0.0, False
+        self._cond = threading.Condition()
+
+    def perf_counter(self) -> float:
+        return self.now
+
+    def sleep(self, seconds: float) -> None:
+        with self._cond:
+            target = self.now + seconds
+            while target > self.until + 1e-12:
+                self.waiting = True
+                self._cond.notify_all()
+                self._cond.wait()
+            self.waiting, self.now = False, target
+
+    def run(self, seconds: float) -> None:
+        """Let the playback run ``seconds`` of its clock; return once it waits for more."""
+        with self._cond:
+            self.until += seconds
+            self.waiting = False
+            self._cond.notify_all()
+            assert self._cond.wait_for(lambda: self.waiting, timeout=30)
+
+
+def test_playback_advances_speed_times_the_clock(sources, monkeypatch):
+    import k2p.motion.viewer.app as app
+
+    clock = _Clock()
+    monkeypatch.setattr(app, "time", clock)
+    with KickViewer(sources[:1], port=0) as viewer:
+        clock.run(0.0)
+        viewer.show_step(0)
+        viewer.set_speed(2.0)
+        viewer.play()
+        clock.run(0.5)  # 0.5 s at 2x = 1.0 s of motion = 50 cycles
+        assert viewer.step in (49, 50)  # 50 ticks of 10 ms summed in floating point
+        viewer.pause()
+        clock.run(0.5)
+        assert viewer.step in (49, 50)  # paused: no step
+        viewer.set_speed(0.5)
+        viewer.play()
+        clock.run(0.4)  # 0.2 s of motion: 10 more cycles
+        assert viewer.step in (59, 60)
+        viewer.pause()
+        viewer.show_step(viewer.steps - 2)
+        clock.run(0.01)  # one tick paused: the playback takes the shown step
+        viewer.play()
+        clock.run(0.1)  # 2.5 cycles: past the end, the timeline loops to the start
+        assert viewer.step == 0
 
 
 def test_evaluate_button_runs_the_protocol(sources):
