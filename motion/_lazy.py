@@ -40,6 +40,7 @@ def lazy_exports(
     package = namespace["__name__"]
     module = sys.modules[package]
     module.__class__ = _LazyPackage
+    assert isinstance(module, _LazyPackage)  # for the type checker: the class was just set
     module._k2p_exports = dict(exports)
 
     def __getattr__(name: str) -> Any:

@@ -178,6 +178,7 @@ def _executed(motion: KeyframeMotion, start_q_rad: np.ndarray, dt_s: float):
     end_s = (cycles + 1) * CYCLE_S
     times = FrameTimes(np.concatenate([[0.0], end_s[:-1]]), end_s)
     index = [run.joint_names.index(n) for n in motion.joint_names]
+    assert run.q_target_rad is not None  # execute_kinematic records the targets
     q_run, qt_run = run.q_rad[:, index], run.q_target_rad[:, index]
     if abs(dt_s - CYCLE_S) < 1e-12:
         return run.time_s, q_run, qt_run, times

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -15,8 +16,8 @@ from .fileio import write_with
 
 def write_npz(path: str | Path, header: dict, arrays: Mapping[str, np.ndarray]) -> None:
     """Write ``arrays`` and the JSON ``header`` to ``path`` atomically (compressed)."""
-    text = np.array(json.dumps(header))
-    write_with(path, lambda f: np.savez_compressed(f, header=text, **arrays))
+    named: dict[str, Any] = {"header": np.array(json.dumps(header)), **arrays}  # Any: savez has a bool keyword
+    write_with(path, lambda f: np.savez_compressed(f, **named))
 
 
 def read_header(path: str | Path) -> dict:

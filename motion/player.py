@@ -77,6 +77,7 @@ class KeyframePlayer:
     def act(self, obs: Observation) -> Action:
         if self._targets is None:
             self.reset(obs)
+        assert self._targets is not None  # set by reset
         q = np.asarray(obs.q_rad, dtype=float)
         n = self._n
         if n >= self.total_cycles:

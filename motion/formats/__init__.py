@@ -67,7 +67,7 @@ def load_motion(
     path = Path(path)
     data = read_bytes(path)
     spec = get_format(fmt) if fmt is not None else detect_format(path, data)
-    opts = ReadOptions(robot_type=robot_type, params=tuple(params), skill=skill, strict=strict)
+    opts = ReadOptions(robot_type=robot_type, params=tuple(Path(p) for p in params), skill=skill, strict=strict)
     if not spec.uses_params and (opts.params or opts.skill):
         raise FormatError(path, None, f"parameter files and skills apply to UT .skl files, not to {spec.name}",
                           "no --params/--skill for this format")
@@ -87,6 +87,7 @@ def save_motion(
     path = Path(path)
     spec = format_for_output(path, fmt)
     opts = WriteOptions(angle_unit=angle_unit, params_path=Path(params_path) if params_path else None)
+    assert spec.write is not None  # format_for_output only returns formats with a writer
     files = spec.write(motion, path, opts)
     for out, text in files.items():
         write_atomic(out, text)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import re
 import warnings
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -192,14 +192,15 @@ def pick_robot_type(opts: ReadOptions, *guesses: int | None) -> int:
     return 0
 
 
-def drop_warning(path: Path, dropped: Mapping[str, list[int]], why: str) -> None:
-    """One warning listing dropped joints and the lines they appeared on."""
+def drop_warning(path: Path, dropped: Mapping[str, Sequence[int | None]], why: str) -> None:
+    """One warning listing dropped joints and the lines they appeared on (where known)."""
     if not dropped:
         return
     parts = []
     for name, lines in dropped.items():
-        shown = ",".join(str(n) for n in sorted(set(lines))[:5])
-        parts.append(f"{name} (line {shown}{'…' if len(set(lines)) > 5 else ''})")
+        known = sorted({n for n in lines if n is not None})
+        shown = ",".join(str(n) for n in known[:5]) or "?"
+        parts.append(f"{name} (line {shown}{'…' if len(known) > 5 else ''})")
     warnings.warn(FormatWarning(path, None, f"dropped {', '.join(parts)}: {why}"), stacklevel=3)
 
 

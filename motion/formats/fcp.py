@@ -16,6 +16,7 @@ from pathlib import Path
 from xml.sax import SAXParseException
 from xml.sax.handler import ContentHandler
 from xml.sax.saxutils import quoteattr
+from xml.sax.xmlreader import Locator
 
 import defusedxml.sax
 from defusedxml import DefusedXmlException
@@ -46,11 +47,15 @@ class _Handler(ContentHandler):
         self.depth = 0
         self.frames: list[Keyframe] = []
         self.slot: dict | None = None
-        self.dropped: dict[str, list[int]] = {}
+        self.dropped: dict[str, list[int | None]] = {}
         self.root_seen = False
+        self._where: Locator | None = None
+
+    def setDocumentLocator(self, locator: Locator) -> None:  # noqa: N802 (SAX API)
+        self._where = locator
 
     def _line(self) -> int | None:
-        return self._locator.getLineNumber() if self._locator is not None else None
+        return self._where.getLineNumber() if self._where is not None else None
 
     def _fail(self, message: str, expected: str) -> None:
         raise FormatError(self.path, self._line(), message, expected)
@@ -80,6 +85,7 @@ class _Handler(ContentHandler):
             if not re.fullmatch(r"\d{1,2}", ident) or int(ident) >= len(FCP_INDEX):
                 self._fail(f"move id {ident[:20]!r} is not a joint index", "an id 0..23")
             joint = FCP_INDEX[int(ident)]
+            assert self.slot is not None  # depth 3 lies inside a <slot>, which set it
             value = parse_number(attrs["angle"], self.path, line, f"angle of id {ident}")
             if not has_joint(self.robot_type, joint):
                 self.dropped.setdefault(f"id {ident} ({joint})", []).append(line)

@@ -100,7 +100,7 @@ def _joint(sc: Scanner) -> str | None:
 
 
 def _pairs(sc: Scanner, kind: str, line: int) -> Macro:
-    items = []
+    items: list[tuple[str, float, int]] = []
     while True:
         pos = sc.mark()
         joint = _joint(sc)

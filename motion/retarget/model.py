@@ -102,7 +102,8 @@ class RobotModelAdapter:
         if model.njoints < 2 or model.joints[1].shortname() != "JointModelFreeFlyer":
             raise ConfigError(f"robot {name}: the model's root joint must be a free flyer")
         model_joint = dict(model_joint or {})
-        q_idx, v_idx = [], []
+        q_list: list[int] = []
+        v_list: list[int] = []
         for j in joint_names:
             mj = model_joint.get(j, j)
             jid = model.getJointId(mj)
@@ -111,9 +112,9 @@ class RobotModelAdapter:
                 raise ConfigError(f"robot {name}: no joint {mj!r} in the model; valid: {valid}")
             if model.joints[jid].nq != 1:
                 raise ConfigError(f"robot {name}: joint {mj!r} is not a 1-dof joint")
-            q_idx.append(model.idx_qs[jid])
-            v_idx.append(model.idx_vs[jid])
-        q_idx, v_idx = np.array(q_idx), np.array(v_idx)
+            q_list.append(model.idx_qs[jid])
+            v_list.append(model.idx_vs[jid])
+        q_idx, v_idx = np.array(q_list), np.array(v_list)
 
         data = model.createData()
         q0 = _zero_q(model)

@@ -280,25 +280,25 @@ def _report(source: RobotModelAdapter, target: RobotModelAdapter, src_world: Sup
         torso_err.append(np.linalg.norm(pin.log3(src_world.torso[k].rotation.T @ f.torso_pose.rotation)))
         support_pts.append(f.contact_points_m[side])
         all_pts.append(np.vstack([f.contact_points_m[s] for s in SIDES]))
-    path_err = np.array(path_err) * 1000
-    support_pts = np.array(support_pts)
-    slide = np.linalg.norm(support_pts[:, :, :2] - support_pts[:1, :, :2], axis=-1)
-    all_pts = np.array(all_pts)
+    path_mm = np.array(path_err) * 1000
+    support = np.array(support_pts)
+    slide = np.linalg.norm(support[:, :, :2] - support[:1, :, :2], axis=-1)
+    every_pt = np.array(all_pts)
     src_pts = np.concatenate([src_world.contact_points_m[s] for s in SIDES], axis=1)
     lo, hi = target.lower_rad, target.upper_rad
     limit_viol = int(np.sum((q_out < lo - 1e-9) | (q_out > hi + 1e-9)))
     speed_viol = 0
     if dt_s is not None and len(q_out) > 1:
         speed_viol = int(np.sum(np.abs(np.diff(q_out, axis=0)) > target.max_speed_rad_s * dt_s + 1e-9))
-    free = path_err[~limited.any(axis=1)]
+    free = path_mm[~limited.any(axis=1)]
     return RetargetReport(
         source=source.name,
         target=target.name,
         samples=len(q_out),
         support_foot=side,
         scale=float(scale),
-        path_error_max_mm=float(path_err.max()),
-        path_error_rms_mm=float(np.sqrt(np.mean(path_err**2))),
+        path_error_max_mm=float(path_mm.max()),
+        path_error_rms_mm=float(np.sqrt(np.mean(path_mm**2))),
         path_error_reachable_max_mm=float(free.max()) if len(free) else None,
         limited_samples=int(limited.any(axis=1).sum()),
         speed_limited_samples=int(limited[:, 0].sum()),
@@ -307,8 +307,8 @@ def _report(source: RobotModelAdapter, target: RobotModelAdapter, src_world: Sup
         kick_orientation_error_max_deg=float(np.degrees(max(rot_err))),
         torso_orientation_error_max_deg=float(np.degrees(max(torso_err))),
         support_slide_max_mm=float(slide.max() * 1000),
-        support_lift_max_mm=float(max(0.0, support_pts[..., 2].max()) * 1000),
-        penetration_max_mm=float(max(0.0, -all_pts[..., 2].min()) * 1000),
+        support_lift_max_mm=float(max(0.0, support[..., 2].max()) * 1000),
+        penetration_max_mm=float(max(0.0, -every_pt[..., 2].min()) * 1000),
         source_penetration_max_mm=float(max(0.0, -src_pts[..., 2].min()) * 1000),
         limit_violations=limit_viol,
         speed_violations=speed_viol,

@@ -169,16 +169,16 @@ def _expand(rows_b: tuple[BodyRow, ...], rows_j: tuple[JointRow, ...]):
             bodies.append((name, parent, pos, row))
     sided = {r.base for r in rows_b if r.sided}
     joints = []
-    for row in rows_j:
-        for side in SIDES if row.sided else ("",):
-            name = (side + row.base) if row.sided else row.base
-            parent = side + row.parent if row.parent in sided else row.parent
-            child = side + row.child if row.child in sided else row.child
+    for jrow in rows_j:
+        for side in SIDES if jrow.sided else ("",):
+            name = (side + jrow.base) if jrow.sided else jrow.base
+            parent = side + jrow.parent if jrow.parent in sided else jrow.parent
+            child = side + jrow.child if jrow.child in sided else jrow.child
             if side == "l":
-                axis = row.axis_left_ss if row.axis_left_ss is not None else row.axis_ss
-                anchor = _mirror_ss(row.anchor_ss)
+                axis = jrow.axis_left_ss if jrow.axis_left_ss is not None else jrow.axis_ss
+                anchor = _mirror_ss(jrow.anchor_ss)
             else:
-                axis, anchor = row.axis_ss, row.anchor_ss
+                axis, anchor = jrow.axis_ss, jrow.anchor_ss
             joints.append((name, parent, child, axis, anchor))
     return bodies, joints
 

@@ -145,7 +145,7 @@ class _Lane:
         self.step = t
 
     def set_offset(self, offset_m: np.ndarray, ghost: bool) -> None:
-        self.root.position = tuple(float(x) for x in offset_m)
+        self.root.position = (float(offset_m[0]), float(offset_m[1]), float(offset_m[2]))
         opacity = GHOST_OPACITY if ghost else None
         if opacity != self.opacity:
             # viser 1.1.1's client loses a batched mesh whose opacity changes after creation:
@@ -306,7 +306,7 @@ class KickViewer:
     def _field(self) -> None:
         model = build_model(world_config_for(self.sources[0].rollout))
         for i, (pos, wxyz, size, rgba) in enumerate(field_boxes(model)):
-            color = tuple(int(255 * c) for c in rgba[:3])
+            color = (int(255 * rgba[0]), int(255 * rgba[1]), int(255 * rgba[2]))
             self.server.scene.add_box(
                 f"/field/geom_{i}", color=color, dimensions=size, position=pos, wxyz=wxyz,
                 cast_shadow=False, receive_shadow=0.4 if i == 0 else False,

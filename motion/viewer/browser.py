@@ -21,6 +21,7 @@ import time
 import urllib.request
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import imageio.v3 as iio
 import numpy as np
@@ -58,13 +59,14 @@ class HeadlessChromium:
 
     def __init__(self, width: int = 1280, height: int = 720, executable: str | None = None) -> None:
         self.width, self.height = width, height
-        self.executable = executable or find_chromium()
-        if self.executable is None:
+        found = executable or find_chromium()
+        if found is None:
             raise K2PError("no Chromium found (install Debian's chromium, or set K2P_CHROMIUM)")
+        self.executable: str = found
         self._proc: subprocess.Popen | None = None
         self._profile: str | None = None
         self._loop = asyncio.new_event_loop()
-        self._ws = None
+        self._ws: Any = None  # the DevTools websocket (a websockets ClientConnection) once open
         self._id = 0
 
     def __enter__(self) -> HeadlessChromium:

@@ -18,6 +18,7 @@ import math
 
 import mujoco
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..joints import CYCLE_S, joint_names
 from ..policy import Action, Observation
@@ -136,7 +137,10 @@ class KickWorld:
         self.ball_offset_m = (float(offset_m[0]), float(offset_m[1]))
 
     def set_ball(
-        self, pos_world: np.ndarray, vel_world: np.ndarray = (0.0, 0.0, 0.0), angvel_rad_s: np.ndarray = (0.0, 0.0, 0.0)
+        self,
+        pos_world: ArrayLike,
+        vel_world: ArrayLike = (0.0, 0.0, 0.0),
+        angvel_rad_s: ArrayLike = (0.0, 0.0, 0.0),
     ) -> None:
         """Put the ball somewhere with a given velocity and spin (world frame): for tests, tuning
         and approach scenarios. Rolling without slipping along +x at v: angvel (0, v/r, 0)."""

@@ -106,7 +106,7 @@ def build_spec(config: WorldConfig) -> mujoco.MjSpec:
 def _add_field_lines(world: mujoco.MjsBody) -> None:
     """White lines (visual only): touch lines, goal lines, halfway line, centre circle."""
     half_l, half_w, w = FIELD_LENGTH_M / 2, FIELD_WIDTH_M / 2, 0.025
-    boxes = [
+    boxes: list[tuple[tuple[float, float], tuple[float, ...]]] = [
         ((0.0, half_w), (half_l, w)),
         ((0.0, -half_w), (half_l, w)),
         ((half_l, 0.0), (w, half_w)),
