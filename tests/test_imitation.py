@@ -8,8 +8,6 @@ import numpy as np
 import pytest
 import torch
 
-torch.set_num_threads(1)  # the test process owns its thread count (the library never sets it); 1 is fastest here
-
 from k2p.imitation.checkpoint import load_checkpoint, save_checkpoint
 from k2p.imitation.data import samples_from_arrays
 from k2p.imitation.network import CloneConfig, CloneNet
@@ -20,6 +18,8 @@ from k2p.motion.errors import FormatError
 from k2p.motion.joints import CYCLE_S, limits_rad, max_speed_rad_s
 from k2p.motion.keyframe import KeyframeMotion
 from k2p.motion.policy import Observation
+
+torch.set_num_threads(1)  # the test process owns its thread count (the library never sets it); 1 is fastest here
 
 SHARED = Path(__file__).resolve().parents[1].parent / "shared"
 APOLLO = SHARED / "external-keyframes" / "dreamwing3d" / "Apollo_Open_Motion" / "Kick_15M_t0_Right.txt"

@@ -309,10 +309,11 @@ def test_ankle_pitch_positive_lifts_the_toes():
         for robot_type in (0, 4):
             zero_p, zero_r = _pose(robot_type)
             p, r = _pose(robot_type, **{f"{side}lj5": 0.4})
-            tip = lambda pos, rot: pos[f"{side}foot"] + rot[f"{side}foot"] @ [0.06, 0, 0]  # noqa: E731
-            heel = lambda pos, rot: pos[f"{side}foot"] + rot[f"{side}foot"] @ [-0.06, 0, 0]  # noqa: E731
-            assert tip(p, r)[2] > tip(zero_p, zero_r)[2] + 0.02
-            assert heel(p, r)[2] < heel(zero_p, zero_r)[2]
+            foot = f"{side}foot"
+            tip = [0.06, 0, 0]
+            heel = [-0.06, 0, 0]
+            assert (p[foot] + r[foot] @ tip)[2] > (zero_p[foot] + zero_r[foot] @ tip)[2] + 0.02
+            assert (p[foot] + r[foot] @ heel)[2] < (zero_p[foot] + zero_r[foot] @ heel)[2]
 
 
 def test_toe_pitch_positive_lifts_the_toe():

@@ -92,7 +92,7 @@ def test_rollout_load_errors_name_the_file(tmp_path):
 
 
 def test_report_statistics():
-    res = [TrialResult(d, l, 0.1, 3.0, d > 1, False) for d, l in [(4.0, 0.5), (2.0, -0.5), (0.0, 0.0)]]
+    res = [TrialResult(d, lat, 0.1, 3.0, d > 1, False) for d, lat in [(4.0, 0.5), (2.0, -0.5), (0.0, 0.0)]]
     rep = KickReport.from_results("x", 0, 1, res)
     assert rep.accuracy == pytest.approx(2 / 3)
     assert rep.distance_mean_m == pytest.approx(2.0)

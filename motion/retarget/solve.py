@@ -99,7 +99,8 @@ def solve_pose(robot: RobotModelAdapter, q_start: np.ndarray, tasks: Sequence, b
     cost = np.inf
     held: dict[int, np.ndarray] = {}
     it = 0
-    for it in range(1, max_iterations + 1):
+    for _ in range(max_iterations):
+        it += 1
         dv, cost, held = ik_step(robot, q, tasks, box, damping, data, held)
         q = pin.integrate(robot.model, q, dv)
         # integrate is exact on the 1-dof joints; clip off rounding so q stays in the box

@@ -88,9 +88,11 @@ def simulate_source(
     world_config: WorldConfig | None = None,
     *,
     seed: int = 0,
-    protocol: Protocol = Protocol(),
+    protocol: Protocol | None = None,
 ) -> ViewerSource:
-    """Run trial 0 of the protocol under ``seed`` with a fresh policy and record it."""
+    """Run trial 0 of the protocol (default: ``Protocol()``) under ``seed`` with a fresh policy and
+    record it."""
+    protocol = protocol or Protocol()
     config = world_config or WorldConfig()
     world = KickWorld(config)
     policy = make_policy()
