@@ -75,3 +75,11 @@ def test_fcp_flip_makes_mirror_a_pure_swap():
             continue
         flips = (j in aliases.FCP_FLIPPED) != (mirror_name(j) in aliases.FCP_FLIPPED)
         assert flips == (j in MIRROR_NEGATED), j
+
+
+def test_every_alias_table_covers_the_24_joints_once():
+    from k2p.motion.joints import JOINTS_24
+
+    assert sorted(aliases.FCP_INDEX) == sorted(JOINTS_24)
+    assert len(aliases.UT_EFFECTORS) == 24 and set(aliases.UT_EFFECTORS.values()) == set(JOINTS_24)
+    assert len(aliases.MAGMA_NAMES) == 24 and set(aliases.MAGMA_NAMES.values()) == set(JOINTS_24)

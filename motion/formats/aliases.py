@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from types import MappingProxyType
 
-from ..joints import JOINTS_24
 
 # UT Austin Villa effector enum names.
 UT_EFFECTORS: MappingProxyType[str, str] = MappingProxyType(
@@ -93,7 +92,3 @@ ALDEBARAN_SHORT: MappingProxyType[str, str] = MappingProxyType(
         "RAP": "RAnklePitch", "RAR": "RAnkleRoll",
     }
 )  # fmt: skip
-
-assert set(FCP_INDEX) == set(JOINTS_24) and len(FCP_INDEX) == 24
-assert set(UT_EFFECTORS.values()) == set(JOINTS_24)
-assert set(MAGMA_NAMES.values()) == set(JOINTS_24)
