@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from types import MappingProxyType
 
-
 # UT Austin Villa effector enum names.
 UT_EFFECTORS: MappingProxyType[str, str] = MappingProxyType(
     {
