@@ -24,7 +24,9 @@ from scipy.interpolate import PchipInterpolator
 from .errors import ConfigError
 from .joints import CYCLE_S, limits_rad, max_speed_rad_s
 from .keyframe import KeyframeMotion
+from .player import execute_kinematic, frame_cycles
 from .trajectory import Trajectory
+from .world.stand import standing_pose_rad
 
 METHODS: tuple[str, ...] = ("executed", "pchip", "linear")
 
@@ -60,8 +62,6 @@ def sample_times(duration_s: float, dt_s: float) -> np.ndarray:
 
 def default_start_pose(robot_type: int) -> np.ndarray:
     """The kick world's standing pose (motion/world/stand.py), canonical joint order [rad]."""
-    from .world.stand import standing_pose_rad
-
     return np.asarray(standing_pose_rad(robot_type), dtype=float)
 
 
@@ -170,8 +170,6 @@ def _clamp_notes(motion: KeyframeMotion, raw: np.ndarray, clamped: np.ndarray) -
 def _executed(motion: KeyframeMotion, start_q_rad: np.ndarray, dt_s: float):
     """The player's kinematic execution (its own cycle grid, plus the one cycle the last
     command takes to act), resampled every ``dt_s`` when that is not the cycle."""
-    from .player import execute_kinematic, frame_cycles
-
     run = execute_kinematic(motion, start_q_rad, hold_s=CYCLE_S)
     cycles = np.cumsum([frame_cycles(f.duration_s, motion.execution) for f in motion.frames])
     # the command of cycle n acts during cycle n + 1: a frame's effect ends one cycle late

@@ -58,7 +58,8 @@ HEAVY = ("mujoco", "pinocchio", "torch", "viser", "trimesh")
 @pytest.mark.parametrize(
     "module",
     ["k2p.motion", "k2p.motion.formats", "k2p.motion.player", "k2p.motion.world.actuation", "k2p.motion.world.config",
-     "k2p.motion.robot.spec", "k2p.motion.dataset", "k2p.motion.rollout", "k2p.motion.command", *LAZY_PACKAGES],
+     "k2p.motion.robot.spec", "k2p.motion.dataset", "k2p.motion.rollout", "k2p.motion.command", "k2p.motion.world.stand",
+     "k2p.motion.interpolate", *LAZY_PACKAGES],
 )
 def test_light_modules_load_no_engine(module):
     """Numpy-only modules (and the packages' re-exports) load neither MuJoCo nor Pinocchio."""

@@ -23,6 +23,7 @@ from types import MappingProxyType
 from ..errors import FormatError
 from ..joints import UT_ARMS_DEG, joint_names, mirror_name
 from ..keyframe import Execution, Keyframe, KeyframeMotion
+from ..world.stand import standing_pose_rad
 from .aliases import UT_EFFECTORS, UT_NAME_OF
 from .common import (
     FormatSpec,
@@ -65,8 +66,6 @@ def inctar_base_deg(robot_type: int) -> dict[str, float]:
     """The targets assumed before a skill starts, for ``inctar`` on joints the skill has not set
     yet: the kick world's standing start pose (``motion.world.stand.standing_pose_rad``), the
     pose every motion starts from in our world. This is the only place that assumption lives."""
-    from ..world.stand import standing_pose_rad  # lazy: the world imports MuJoCo
-
     names = joint_names(robot_type)
     return {n: round(math.degrees(q), 9) for n, q in zip(names, standing_pose_rad(robot_type))}
 

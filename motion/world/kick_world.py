@@ -26,7 +26,8 @@ from .actuation import Actuation
 from .ball import BALL_RADIUS_M, drag_coefficient
 from .config import WorldConfig
 from .scene import BALL_BODY, BALL_FLOOR_PAIR, FLOOR_GEOM, TORSO_BODY, build_model
-from .stand import box_corners_world, hold_velocity_rad_s, place_on_ground, standing_pose_rad
+from .placement import box_corners_world, place_on_ground
+from .stand import hold_velocity_rad_s, standing_pose_rad
 
 BALL_AIRBORNE_M: float = 0.001
 """Ball bottom this far above the field counts as in the air (the resting ball sinks 0.02 mm)."""
