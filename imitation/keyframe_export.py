@@ -31,6 +31,6 @@ def clone_to_motion(net: CloneNet, name: str = "clone", source: str = "") -> Key
     lower, upper = limits_rad(config.robot_type)
     targets = np.clip(grid.q_rad[2:], lower, upper)  # poses at t_2 .. t_end
     frames = tuple(
-        Keyframe(config.cycle_s, dict(zip(config.joint_names, (float(v) for v in row)))) for row in targets
+        Keyframe(config.cycle_s, dict(zip(config.joint_names, (float(v) for v in row), strict=True))) for row in targets
     )
     return KeyframeMotion(frames, robot_type=config.robot_type, execution=Execution.REACH, name=name, source=source)

@@ -109,7 +109,7 @@ class CloneNet(nn.Module):
         self.config = config
         sizes = (config.n_inputs, *config.hidden)
         layers: list[nn.Module] = []
-        for a, b in zip(sizes[:-1], sizes[1:]):
+        for a, b in zip(sizes[:-1], sizes[1:], strict=True):
             layers += [nn.Linear(a, b), nn.LeakyReLU(config.negative_slope)]
         layers.append(nn.Linear(sizes[-1], config.n_outputs))
         self.mlp = nn.Sequential(*layers)

@@ -126,7 +126,7 @@ def arrays_sha256(arrays: dict[str, np.ndarray], schema_version: int = DATASET_S
     """sha256 over the arrays in `ARRAYS` order: name (as the file of ``schema_version`` spells
     it), shape and float64 little-endian bytes."""
     h = hashlib.sha256()
-    for name, file_name in zip(ARRAYS, _file_names(schema_version)):
+    for name, file_name in zip(ARRAYS, _file_names(schema_version), strict=True):
         arr = np.ascontiguousarray(arrays[name], dtype="<f8")
         h.update(file_name.encode())
         h.update(str(arr.shape).encode())
@@ -216,7 +216,7 @@ def load_dataset(path: str | Path, *, check_source: bool = False) -> Dataset:
     header, arrays = read_npz(path, kind="dataset", schema_version=DATASET_SCHEMA_VERSION, arrays=tuple(ARRAYS),
                               older={1: _file_names(1)})
     version = int(header["schema_version"])
-    arrays = {name: arrays[file_name] for name, file_name in zip(ARRAYS, _file_names(version))}
+    arrays = {name: arrays[file_name] for name, file_name in zip(ARRAYS, _file_names(version), strict=True)}
     for key in ("robot_type", "joint_names", "dt_s", "interpolation", "arrays_sha256"):
         if key not in header:
             raise FormatError(path, None, f"header has no {key!r}", "a complete dataset header")

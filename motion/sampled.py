@@ -45,9 +45,9 @@ def keyframes_from_trajectory(
     if start_q_rad is not None:
         lead = lead_in_s(start_q_rad, q[0], trajectory.robot_type)
         if lead > 0:
-            frames.append(Keyframe(lead, dict(zip(names, q[0]))))
+            frames.append(Keyframe(lead, dict(zip(names, q[0], strict=True))))
     for k in range(1, len(t)):
-        frames.append(Keyframe(float(t[k] - t[k - 1]), dict(zip(names, q[k]))))
+        frames.append(Keyframe(float(t[k] - t[k - 1]), dict(zip(names, q[k], strict=True))))
     return KeyframeMotion(
         tuple(frames), robot_type=trajectory.robot_type, execution=Execution.REACH,
         name=name or "sampled", source=trajectory.source,

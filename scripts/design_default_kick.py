@@ -101,7 +101,7 @@ class Space:
 
     def values(self, u: np.ndarray) -> dict[str, float]:
         """Parameter values for a point of the unit box."""
-        return dict(zip(self.names, self.low + np.clip(u, 0.0, 1.0) * (self.high - self.low)))
+        return dict(zip(self.names, self.low + np.clip(u, 0.0, 1.0) * (self.high - self.low), strict=True))
 
     def unit(self, values: dict[str, float]) -> np.ndarray:
         return (np.array([values[n] for n in self.names]) - self.low) / (self.high - self.low)
@@ -311,7 +311,7 @@ def main(argv: list[str] | None = None) -> int:
         args.generations, args.popsize, args.random_offsets, args.final_trials = 3, 6, 1, 10
         args.validate_top, args.validation_offsets = 2, 2
     space = Space(args.design)
-    x0 = dict(zip(space.names, space.start))
+    x0 = dict(zip(space.names, space.start, strict=True))
     for item in filter(None, args.start.split(",")):
         key, value = item.split("=")
         if key.strip() not in x0:
@@ -357,7 +357,7 @@ def main(argv: list[str] | None = None) -> int:
     checked = list(pool.map(_fitness_job, jobs)) if pool else [_fitness_job(j) for j in jobs]
     if pool:
         pool.shutdown()
-    for (f, g, _), (fv, info) in zip(top, checked):
+    for (f, g, _), (fv, info) in zip(top, checked, strict=True):
         print(f"validation: generation {g + 1} search fitness {f:.3f} validation fitness {fv:.3f} {info}", file=sys.stderr)
     pick = int(np.argmax([c[0] for c in checked]))
     f_search, g_pick, u_pick = top[pick]

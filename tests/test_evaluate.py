@@ -100,6 +100,6 @@ def test_ut_austin_villa_kick_end_to_end():
     # finishing the roll with the drag law gives the simulated rest point (measured: 2.6 mm)
     simulated = evaluate(make, WorldConfig(robot_type=robot_type), trials=2, seed=0, source=name,
                          protocol=Protocol(extrapolate_roll=False))
-    for a, b in zip(report.results, simulated.results):
+    for a, b in zip(report.results, simulated.results, strict=True):
         assert a.distance_m == pytest.approx(b.distance_m, abs=0.01)
         assert a.lateral_m == pytest.approx(b.lateral_m, abs=0.01)

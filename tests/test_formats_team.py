@@ -105,7 +105,7 @@ def test_robonewbie_min_max_columns_are_the_joint_limits():
 
     m = load_motion(external("robonewbie/min max.txt"))
     lower, upper = limits_rad(0)
-    for row, limit in zip(m.frames, (lower, upper)):
+    for row, limit in zip(m.frames, (lower, upper), strict=False):
         assert [row.targets_rad[j] for j in m.joint_names] == pytest.approx(list(limit), abs=1e-12)
 
 

@@ -119,7 +119,7 @@ def test_durations_follow_ut_state_timing(tmp_path):
 
 def test_inctar_on_unset_joint_starts_from_the_world_stand(tmp_path):
     m = _skill(tmp_path, "STARTSTATE\ninctar EFF_LL3 5 EFF_LA1 -10 end\nwait 0.1 end\nENDSTATE")
-    stand = dict(zip(m.joint_names, standing_pose_rad(0)))
+    stand = dict(zip(m.joint_names, standing_pose_rad(0), strict=True))
     assert m.frames[0].targets_rad["llj3"] == pytest.approx(stand["llj3"] + R(5), abs=1e-12)
     assert m.frames[0].targets_rad["laj1"] == pytest.approx(stand["laj1"] - R(10), abs=1e-12)
 

@@ -292,7 +292,7 @@ def test_keyframe_export_replays_the_network(tmp_path, trained, kick_samples):
     q0 = kick_samples.q_rad[0]
     from_net = _commands(ClonePolicy(trained.net.config, torch_evaluator(trained.net)), q0, steps)
     from_file = _commands(KeyframePlayer(loaded), q0, steps)
-    for (v_net, done_net), (v_file, done_file) in zip(from_net, from_file):
+    for (v_net, done_net), (v_file, done_file) in zip(from_net, from_file, strict=True):
         assert done_net == done_file
         np.testing.assert_allclose(v_net, v_file, atol=1e-4)  # float32 net: ~1e-7 rad / 0.02 s
     assert from_net[len(motion.frames)][1] and not from_net[len(motion.frames) - 1][1]
@@ -422,7 +422,7 @@ def test_world_command_path_reproduces_the_keyframe_players_commands():
     arrays = world_command_arrays(motion)
     end = int(np.flatnonzero(arrays.end_flag > 0.5)[0])
     assert end == KeyframePlayer(motion).total_cycles + 1 and arrays.targets == "world"
-    frames = tuple(Keyframe(CYCLE_S, dict(zip(motion.joint_names, row))) for row in arrays.q_rad[2 : end + 1])
+    frames = tuple(Keyframe(CYCLE_S, dict(zip(motion.joint_names, row, strict=True))) for row in arrays.q_rad[2 : end + 1])
     replay = KeyframeMotion(frames, robot_type=0, execution=Execution.REACH)
     world = KickWorld()
     steps = (end + 10) * CYCLE_S
@@ -439,7 +439,7 @@ def test_world_command_path_reproduces_the_keyframe_players_commands():
 
     dataset = build_dataset(interpolate(motion))
     kin = training_arrays(dataset, "dataset").q_rad
-    frames = tuple(Keyframe(CYCLE_S, dict(zip(motion.joint_names, row))) for row in kin[2 : end + 1])
+    frames = tuple(Keyframe(CYCLE_S, dict(zip(motion.joint_names, row, strict=True))) for row in kin[2 : end + 1])
     c = run_episode(world, KeyframePlayer(KeyframeMotion(frames, robot_type=0, execution=Execution.REACH)),
                     max_time_s=steps, ball_offset_m=(0.0, 0.0))
     assert np.abs(c.q_rad[: active + 1] - a.q_rad[: active + 1]).max() > 0.01

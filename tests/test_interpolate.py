@@ -61,7 +61,7 @@ def test_pchip_preserves_shape():
     j = J.index("rlj3")
     knots_t = np.concatenate([[0.0], FrameTimes.of(SLOW).end_s])
     knots = [0.0, D(30), D(10), D(40)]
-    for a, b, qa, qb in zip(knots_t[:-1], knots_t[1:], knots[:-1], knots[1:]):
+    for a, b, qa, qb in zip(knots_t[:-1], knots_t[1:], knots[:-1], knots[1:], strict=True):
         seg = traj.q_rad[(traj.time_s >= a - 1e-9) & (traj.time_s <= b + 1e-9), j]
         assert seg.min() >= min(qa, qb) - 1e-12 and seg.max() <= max(qa, qb) + 1e-12
         assert np.all(np.diff(seg) * np.sign(qb - qa) >= -1e-12)  # monotone on the segment

@@ -496,7 +496,7 @@ def test_bad_type_is_a_config_error():
 
 def test_speed_tables_agree():
     for t in TYPES:
-        speeds = dict(zip(J.joint_names(t), J.max_speed_rad_s(t)))
+        speeds = dict(zip(J.joint_names(t), J.max_speed_rad_s(t), strict=True))
         assert speeds["llj5"] == pytest.approx(HETERO[t].lj5_max_abs_speed_rad_s, abs=1e-4)
         assert speeds["rlj6"] == pytest.approx(HETERO[t].lj6_max_abs_speed_rad_s, abs=1e-4)
         assert robot_spec(t).joint("llj5").max_speed_rad_s == speeds["llj5"]

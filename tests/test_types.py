@@ -16,7 +16,7 @@ def test_joint_tables():
     lo, hi = limits_rad(0)
     i = joint_names(0).index("raj2")
     assert math.degrees(lo[i]) == pytest.approx(-95) and math.degrees(hi[i]) == pytest.approx(1)
-    s2 = dict(zip(joint_names(2), max_speed_rad_s(2)))
+    s2 = dict(zip(joint_names(2), max_speed_rad_s(2), strict=True))
     assert s2["llj5"] == pytest.approx(8.80667) and s2["rlj6"] == pytest.approx(3.47234)
     assert s2["llj3"] == pytest.approx(6.1395, abs=1e-4)
     assert all(mirror_name(mirror_name(n)) == n for n in joint_names(4))

@@ -55,7 +55,7 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
                               f"{len(COLUMNS)} angles (or - or *), Int and Dur, or a motion_id/label/transition/"
                               "stiffness line")
         values = {}
-        for short, token in zip(COLUMNS, tokens):
+        for short, token in zip(COLUMNS, tokens, strict=False):
             if token in ("-", "*"):
                 continue
             values[short] = parse_number(token, path, n, f"angle of {short}")

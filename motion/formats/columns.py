@@ -69,7 +69,7 @@ def read_columns(data: bytes, path: Path, opts: ReadOptions, layout: Layout) -> 
         if layout.ut_waits:
             duration = ut_duration_s(duration)
         targets = {}
-        for joint, token in zip(layout.columns, tokens[1:]):
+        for joint, token in zip(layout.columns, tokens[1:], strict=False):
             value = parse_number(token, path, n, f"angle of {joint}")
             if not has_joint(robot_type, joint):
                 if value != 0:

@@ -13,6 +13,7 @@ rule differs from the geometric one; use ``--mirror``).
 from __future__ import annotations
 
 import bisect
+import itertools
 import math
 import re
 from pathlib import Path
@@ -98,7 +99,7 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
         if kind == "linear":
             if not points:
                 raise FormatError(path, n, "linear function without points", "one or more (x y) points")
-            if any(b[0] <= a[0] for a, b in zip(points, points[1:])):
+            if any(b[0] <= a[0] for a, b in itertools.pairwise(points)):
                 raise FormatError(path, n, "point x values do not increase", "strictly increasing x")
             f = _linear(points)
         elif kind == "sine":

@@ -31,7 +31,7 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
         tokens = line[1:].split()
         if len(tokens) != len(COLUMNS) + 1:
             raise FormatError(path, n, f"{len(tokens)} numbers after '!'", f"{len(COLUMNS)} angles and DUR (ms)")
-        values = {s: parse_number(t, path, n, f"angle of {s}") for s, t in zip(COLUMNS, tokens)}
+        values = {s: parse_number(t, path, n, f"angle of {s}") for s, t in zip(COLUMNS, tokens, strict=False)}
         duration = parse_number(tokens[-1], path, n, "DUR") / 1000.0
         if duration <= 0:
             raise FormatError(path, n, f"DUR {tokens[-1]} is not positive", "a duration > 0 ms")

@@ -67,7 +67,7 @@ def inctar_base_deg(robot_type: int) -> dict[str, float]:
     yet: the kick world's standing start pose (``motion.world.stand.standing_pose_rad``), the
     pose every motion starts from in our world. This is the only place that assumption lives."""
     names = joint_names(robot_type)
-    return {n: round(math.degrees(q), 9) for n, q in zip(names, standing_pose_rad(robot_type))}
+    return {n: round(math.degrees(q), 9) for n, q in zip(names, standing_pose_rad(robot_type), strict=True)}
 
 
 _IK = ("setfoot", "STARTCURVE", "stabilize")
@@ -257,7 +257,7 @@ def resolve_skill(skill: Skill, robot_type: int, path: Path, strict: bool, name:
     current = inctar_base_deg(robot_type)
     dropped: dict[str, list[int]] = {}
     frames = []
-    for macros, state_line in zip(skill.states, skill.state_lines):
+    for macros, state_line in zip(skill.states, skill.state_lines, strict=True):
         touched: dict[str, float] = {}
         scales: dict[str, float] = {}
         wait = None

@@ -99,10 +99,10 @@ def support_world(robot: RobotModelAdapter, q_rad: np.ndarray, support: str = "a
         return SupportWorld(
             support=side,
             torso=tuple(inv),
-            kick_rel=tuple(w * f.sole_pose[other] for w, f in zip(inv, feats)),
-            com_m=np.array([w.act(f.com_m) for w, f in zip(inv, feats)]),
+            kick_rel=tuple(w * f.sole_pose[other] for w, f in zip(inv, feats, strict=True)),
+            com_m=np.array([w.act(f.com_m) for w, f in zip(inv, feats, strict=True)]),
             contact_points_m={
-                s: np.array([(w.rotation @ f.contact_points_m[s].T).T + w.translation for w, f in zip(inv, feats)])
+                s: np.array([(w.rotation @ f.contact_points_m[s].T).T + w.translation for w, f in zip(inv, feats, strict=True)])
                 for s in SIDES
             },
         )

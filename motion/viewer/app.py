@@ -137,7 +137,7 @@ class _Lane:
         self.box_mesh.batched_wxyzs = wxyz[self.boxes]
         self.sphere_mesh.batched_positions = pos[self.spheres]
         self.sphere_mesh.batched_wxyzs = wxyz[self.spheres]
-        for mesh, i in zip(self.capsule_meshes, self.capsules):
+        for mesh, i in zip(self.capsule_meshes, self.capsules, strict=True):
             mesh.position = pos[i]
             mesh.wxyz = wxyz[i]
         self.ball.position = self.track.ball_pos_world[t]
