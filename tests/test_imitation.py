@@ -180,6 +180,21 @@ def onnx_file(tmp_path_factory, trained):
     return folder / "kick.onnx"
 
 
+def test_a_broken_onnx_file_is_one_line_that_says_why(tmp_path):
+    from k2p.imitation.onnx_export import onnx_config
+    from k2p.imitation.policy import onnx_evaluator
+
+    bad = tmp_path / "bad.onnx"
+    bad.write_bytes(b"not a protobuf at all")
+    for read in (onnx_config, onnx_evaluator):
+        with pytest.raises(FormatError) as err:
+            read(bad)
+        text = str(err.value)
+        assert text.startswith(f"{bad}: ") and "\n" not in text
+        reason = text.split("(", 1)[1].split(")")[0]
+        assert ": " in reason, text  # the library's own message, not only its exception type
+
+
 def test_onnx_matches_torch_on_1000_inputs_with_a_dynamic_batch(onnx_file, trained):
     import onnx
     import onnxruntime as ort
@@ -448,8 +463,8 @@ def test_world_command_path_reproduces_the_keyframe_players_commands():
 @pytest.mark.slow
 def test_the_clone_of_the_default_kick_kicks_like_it():
     """docs/cloning.md, "The default recipe": over the 100-kick protocol (same seeds), the clones
-    of the default kick (default recipe, weight seeds 0-2, one thread) are within 3 points of the
-    keyframe kick's accuracy and reach at least 95 % of its mean distance. Each run stops at the
+    of the default kick (default recipe, weight seeds 0-2, one thread) kick at 100 % like the
+    keyframes, without a fall, 96-99 % as far (measured: 97.3-97.7 %). Each run stops at the
     default targets (mean <= 0.0001, largest <= 0.005 rad) or trains all 20,000 epochs: seed 1
     stops at 5,875 epochs (largest 0.0048 rad); seeds 0 and 2 end at a largest error of 0.0069 and
     0.0055 rad."""
@@ -478,6 +493,6 @@ def test_the_clone_of_the_default_kick_kicks_like_it():
         net = result.net.eval()
         clone = run_protocol(lambda net=net: ClonePolicy(net.config, torch_evaluator(net)), trials=100, seed=0,
                              workers=2)
-        assert abs(clone.accuracy - keyframe.accuracy) <= 0.03, (seed, clone.accuracy, keyframe.accuracy)
-        assert clone.distance_mean_m >= 0.95 * keyframe.distance_mean_m, (seed, clone.distance_mean_m,
-                                                                          keyframe.distance_mean_m)
+        assert clone.accuracy == keyframe.accuracy == 1.0 and clone.fall_rate == 0.0, (seed, clone.summary_line())
+        share = clone.distance_mean_m / keyframe.distance_mean_m
+        assert 0.96 <= share <= 0.99, (seed, share)  # docs/cloning.md: 97.3-97.7 %

@@ -152,3 +152,12 @@ def test_npz_reader_checks_kind_version_and_arrays(tmp_path):
     np.savez(tmp_path / "plain.npz", a=np.arange(2))
     with pytest.raises(FormatError, match="plain.npz: no header array"):
         read_header(tmp_path / "plain.npz")
+
+
+def test_exception_reason_keeps_the_text_on_one_short_line():
+    from k2p.motion.errors import exception_reason
+
+    assert exception_reason(ValueError("bad\n  magic   number")) == "ValueError: bad magic number"
+    assert exception_reason(EOFError()) == "EOFError"
+    long = exception_reason(RuntimeError("x" * 500))
+    assert len(long) == len("RuntimeError: ") + 160 and long.endswith("...")

@@ -21,7 +21,7 @@ from xml.sax.xmlreader import Locator
 import defusedxml.sax
 from defusedxml import DefusedXmlException
 
-from ..errors import FormatError
+from ..errors import FormatError, exception_reason
 from ..keyframe import Execution, Keyframe, KeyframeMotion
 from .aliases import FCP_FLIPPED, FCP_ID_OF, FCP_INDEX
 from .common import (
@@ -118,7 +118,7 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
     except SAXParseException as exc:
         raise FormatError(path, exc.getLineNumber(), f"bad XML: {exc.getMessage()}", "a well-formed XML file") from None
     except DefusedXmlException as exc:
-        raise FormatError(path, None, f"refused XML ({type(exc).__name__})", "plain XML without DTD or entities") from None
+        raise FormatError(path, None, f"refused XML ({exception_reason(exc)})", "plain XML without DTD or entities") from None
     except (LookupError, UnicodeError) as exc:  # e.g. encoding="utf-nan" in the declaration
         raise FormatError(path, 1, f"bad XML encoding ({exc})", 'encoding="utf-8"') from None
     if not handler.root_seen:
