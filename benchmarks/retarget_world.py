@@ -1,6 +1,7 @@
 """Item 3 of issue [C]: a type-0 kick retargeted to types 1-4, each evaluated in the kick world.
 
-    .venv/bin/python benchmarks/retarget_world.py KICK [--trials 100] [--out DIR (default runs/retarget_world)] [--interp executed]
+    .venv/bin/python benchmarks/retarget_world.py KICK [--trials 100] [--interp executed]
+        [--out DIR (default runs/retarget_world)]
 
 For each target type T: ``k2p dataset KICK --retarget-to T --keyframes-out DIR/kick_tT.kf.toml``,
 then ``k2p eval`` (``--json``) on the original kick (type 0) and on every retargeted file.

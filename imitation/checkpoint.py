@@ -100,7 +100,8 @@ def _check_state(path: Path, net: CloneNet, state: dict) -> None:
             raise FormatError(
                 path,
                 None,
-                f"weight {name} has shape {shape} but the config ({config_summary(net.config)}) needs {tuple(value.shape)}",
+                f"weight {name} has shape {shape} but the config ({config_summary(net.config)}) "
+                f"needs {tuple(value.shape)}",
                 _EXPECTED,
             )
         if not torch.isfinite(got).all() and not name.startswith("in_"):

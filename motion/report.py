@@ -86,7 +86,9 @@ class KickReport:
     def summary_line(self) -> str:
         return (
             f"{self.source}: accuracy {100 * self.accuracy:.0f} %, distance "
-            f"{self.distance_mean_m:.2f} ± {self.distance_std_m:.2f} m (counted {self.distance_counted_mean_m:.2f} m), "
+            f"{self.distance_mean_m:.2f} ± {self.distance_std_m:.2f} m "
+            f"(counted {self.distance_counted_mean_m:.2f} m), "
             f"lateral {self.lateral_mean_m:+.2f} m (|{self.lateral_abs_mean_m:.2f}|), height "
-            f"{self.height_max_mean_m:.2f} m, falls {100 * self.fall_rate:.0f} %, {self.trials} trials, seed {self.seed}"
+            f"{self.height_max_mean_m:.2f} m, falls {100 * self.fall_rate:.0f} %, {self.trials} trials, "
+            f"seed {self.seed}"
         )
