@@ -36,3 +36,8 @@ class FormatError(K2PError):
 
 class ConfigError(K2PError, ValueError):
     """A bad configuration value; the message names the valid choices."""
+
+
+class ServerError(K2PError):
+    """The league's server is missing, died, timed out or sent a message k2p cannot read; the
+    message says what to do."""

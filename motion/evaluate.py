@@ -26,8 +26,9 @@ import numpy as np
 
 from .errors import ConfigError
 from .joints import CYCLE_S
-from .policy import Policy
+from .policy import Action, Observation, Policy
 from .report import KickReport, TrialResult
+from .simulator import KickSimulator, WorldFactory, trial_ball_offset
 from .world.ball import BALL_RADIUS_M, roll_out
 from .world.config import WorldConfig
 from .world.kick_world import KickWorld
@@ -60,19 +61,12 @@ class Protocol:
             raise ConfigError(f"protocol fall_check_s must be >= 0, got {self.fall_check_s!r}")
 
 
-def trial_ball_offset(seed: int, trial: int, range_m: float) -> tuple[float, float]:
-    """The ball offset (x, y) of trial ``trial`` under ``seed`` [m]."""
-    rng = np.random.default_rng([int(seed), int(trial)])
-    dx, dy = rng.uniform(-range_m, range_m, size=2)
-    return float(dx), float(dy)
-
-
-def fell(world: KickWorld, protocol: Protocol) -> bool:
+def fell(world: KickSimulator, protocol: Protocol) -> bool:
     tilt = math.degrees(world.torso_tilt_rad())
-    return bool(tilt > protocol.fall_tilt_deg or world.data.qpos[2] < protocol.fall_torso_height_m)
+    return bool(tilt > protocol.fall_tilt_deg or world.torso_height_m() < protocol.fall_torso_height_m)
 
 
-def _rolls_freely(world: KickWorld, obs, protocol: Protocol) -> bool:
+def _rolls_freely(world: KickSimulator, obs: Observation, protocol: Protocol) -> bool:
     """The ball is on the field, rolls without slipping, and is moving away from the robot at
     least ``free_roll_distance_m`` from the torso: nothing but the drag law acts on it any more."""
     p, v = obs.ball_pos_world, obs.ball_vel_world
@@ -82,14 +76,21 @@ def _rolls_freely(world: KickWorld, obs, protocol: Protocol) -> bool:
     if float(away @ away) < protocol.free_roll_distance_m**2 or float(away @ v[:2]) <= 0:
         return False
     w = world.ball_angvel_world()
+    if w is None:
+        return False
     slip = np.hypot(v[0] - BALL_RADIUS_M * w[1], v[1] + BALL_RADIUS_M * w[0])
     return bool(slip < 0.02 * max(1.0, float(np.hypot(v[0], v[1]))))
 
 
 def run_trial(
-    world: KickWorld, policy: Policy, ball_offset_m: tuple[float, float], protocol: Protocol = Protocol()
+    world: KickSimulator,
+    policy: Policy,
+    ball_offset_m: tuple[float, float],
+    protocol: Protocol = Protocol(),
+    on_cycle: Callable[[Observation, Action], None] | None = None,
 ) -> TrialResult:
-    """One kick under the protocol (see the module docstring)."""
+    """One kick under the protocol (see the module docstring) in any simulator.
+    ``on_cycle(obs, action)`` is called every cycle before the action is applied (to record)."""
     obs = world.reset(ball_offset_m=ball_offset_m)
     policy.reset(obs)
     start = world.ball_start_world.copy()
@@ -103,6 +104,8 @@ def run_trial(
         action = policy.act(obs)
         if action.done and done_at is None:
             done_at = n
+        if on_cycle is not None:
+            on_cycle(obs, action)
         obs = world.step(action)
         speed = float(np.linalg.norm(obs.ball_vel_world))
         launch = max(launch, speed)
@@ -144,10 +147,13 @@ def evaluate(
     workers: int = 1,
     source: str = "",
     protocol: Protocol = Protocol(),
+    make_world: WorldFactory = KickWorld,
 ) -> KickReport:
     """Run the protocol: ``trials`` kicks of fresh ``make_policy()`` policies (one per worker
-    thread, reset every trial). ``progress(1)`` is called after each trial. The numbers depend
-    only on (source, world_config, trials, seed), not on ``workers``."""
+    thread, reset every trial) in simulators made by ``make_world(world_config)`` (one per
+    worker, closed at the end; the MuJoCo kick world by default). ``progress(1)`` is called
+    after each trial. In the kick world the numbers depend only on (source, world_config,
+    trials, seed), not on ``workers``."""
     config = world_config or WorldConfig()
     if trials < 1:
         raise ConfigError(f"trials must be >= 1, got {trials}")
@@ -158,17 +164,20 @@ def evaluate(
     lock = threading.Lock()
 
     def work(indices: list[int]) -> None:
-        world = KickWorld(config)
         policy = make_policy()
         if policy.robot_type != config.robot_type:
             raise ConfigError(
                 f"the kick source is for robot type {policy.robot_type}, the world is type {config.robot_type}"
             )
-        for i in indices:
-            results[i] = run_trial(world, policy, offsets[i], protocol)
-            if progress is not None:
-                with lock:
-                    progress(1)
+        world = make_world(config)
+        try:
+            for i in indices:
+                results[i] = run_trial(world, policy, offsets[i], protocol)
+                if progress is not None:
+                    with lock:
+                        progress(1)
+        finally:
+            world.close()
 
     workers = min(workers, trials)
     chunks = [list(range(w, trials, workers)) for w in range(workers)]

@@ -21,6 +21,7 @@ import numpy as np
 
 from ..joints import CYCLE_S, joint_names
 from ..policy import Action, Observation
+from ..simulator import trial_ball_offset
 from .actuation import Actuation
 from .ball import BALL_RADIUS_M, drag_coefficient
 from .config import WorldConfig
@@ -79,14 +80,10 @@ class KickWorld:
 
     def reset(self, seed: int | None = None, *, ball_offset_m: tuple[float, float] | None = None) -> Observation:
         """Standing start; the ball in front of the right foot, offset by ``ball_offset_m`` or,
-        if not given, by a uniform draw of ± ``ball_offset_range_m`` in x and y from ``seed``
-        (no offset without either). Returns the first observation (time 0)."""
+        if not given, by ``trial_ball_offset(seed, 0, ball_offset_range_m)`` (trial 0 of the
+        protocol under ``seed``; no offset without either). Returns the first observation (time 0)."""
         if ball_offset_m is None:
-            if seed is None:
-                ball_offset_m = (0.0, 0.0)
-            else:
-                r = self.config.ball_offset_range_m
-                ball_offset_m = tuple(np.random.default_rng(seed).uniform(-r, r, size=2))
+            ball_offset_m = (0.0, 0.0) if seed is None else trial_ball_offset(seed, 0, self.config.ball_offset_range_m)
         if self._settled is None:
             self._settled = self._settle()
         settled, motor, pending = self._settled
@@ -238,6 +235,12 @@ class KickWorld:
         rot = np.empty(9)
         mujoco.mju_quat2Mat(rot, self.data.qpos[self._bq + 3 : self._bq + 7])
         return rot.reshape(3, 3) @ self.data.qvel[self._bv + 3 : self._bv + 6]
+
+    def torso_height_m(self) -> float:
+        return float(self.data.qpos[2])
+
+    def close(self) -> None:
+        """Nothing to release (the KickSimulator contract)."""
 
     def torso_tilt_rad(self) -> float:
         """Angle between the torso's z axis and the world's."""

@@ -1,0 +1,340 @@
+"""SimSparkWorld: the league's server behind the kick-world interface (``KickSimulator``).
+
+Every ``reset`` starts a fresh robot, so each trial starts from the same state as in the kick
+world, whatever the previous kick did:
+
+1. the previous robot leaves; the game clock goes back to 0 in PlayOn (the monitor stream
+   and the agent's percepts are paired by game time, which only runs in PlayOn);
+2. a new robot of the body type connects (joints at zero, legs straight), is moved upright to
+   the start spot and bends into the standing pose (``world.stand``) under the hold
+   controller for ``crouch_s`` (the server cannot set joint angles: only joint velocities);
+3. it is moved upright again with its lowest sole corner 0.5 mm above the field (as
+   ``stand.place_on_ground`` does in the kick world) and holds the pose for
+   ``WorldConfig.settle_s``;
+4. the ball is put in front of the right foot as in the kick world (toe edge + ``ball_gap_m``
+   + radius + offset in x, the foot's centre line + ``ball_lateral_m`` + offset in y), read
+   from the server's exact foot transform; the next cycle is time 0.
+
+Each cycle the agent gets the joint commands and ``(syn)``; the monitor sends the full scene
+(requested every cycle: deltas lag up to 5 mm). Observations: q from the HJ perceptors, qd by
+difference, the torso pose and the ball from the full scene (ball velocity by difference of
+exact positions: the server's integrator moves a body by its new velocity times the cycle),
+the gyro from GYR. Frames as in the kick world: x = kick direction, y left, z up, origin at
+the start spot. The ball's spin is not reported, so the protocol simulates every roll to its
+end here.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ConfigError, ServerError
+from ..joints import CYCLE_S, joint_names
+from ..policy import Action, Observation
+from ..robot.nao_tables import nao_table
+from ..simulator import trial_ball_offset
+from ..world.ball import BALL_RADIUS_M
+from ..world.config import WorldConfig
+from ..world.stand import hold_velocity_rad_s, standing_pose_rad
+from .agent import DEFAULT_AGENT_PORT, AgentConnection
+from .frames import body_rotation_ours, box_corners_world, quat_wxyz
+from .monitor import DEFAULT_MONITOR_PORT, MonitorConnection
+from .perceptors import Percept
+from .scene import Snapshot
+from .server import LocalServer
+
+SOLE_CLEARANCE_M: float = 0.0005
+"""As ``stand.place_on_ground``: the lowest sole corner this far above the field."""
+GAME_TIME_MATCH_S: float = 0.006
+"""A percept and a monitor message are of one cycle when their game times agree this well
+(the percept prints two decimals)."""
+
+
+@dataclass(frozen=True)
+class ServerAddress:
+    """Where a running server listens."""
+
+    host: str = "127.0.0.1"
+    agent_port: int = DEFAULT_AGENT_PORT
+    monitor_port: int = DEFAULT_MONITOR_PORT
+
+    @classmethod
+    def parse(cls, text: str, monitor_port: int | None = None) -> ServerAddress:
+        """``HOST[:PORT]`` (the agent port, default 3100); the monitor port defaults to 3200."""
+        host, _, port = text.rpartition(":") if ":" in text else (text, "", "")
+        try:
+            agent = int(port) if port else DEFAULT_AGENT_PORT
+        except ValueError:
+            raise ConfigError(f"server {text!r}: expected HOST[:PORT] with a numeric port") from None
+        for name, p in (("agent port", agent), ("monitor port", monitor_port)):
+            if p is not None and not 0 < p < 65536:
+                raise ConfigError(f"server {text!r}: {name} {p} is not in 1..65535")
+        return cls(host or "127.0.0.1", agent, DEFAULT_MONITOR_PORT if monitor_port is None else monitor_port)
+
+
+class SimSparkWorld:
+    """One robot and the ball in rcssserver3d (a running one, or a local one of its own)."""
+
+    def __init__(
+        self,
+        config: WorldConfig | None = None,
+        server: ServerAddress | None = None,
+        *,
+        timeout_s: float = 10.0,
+        spot_m: tuple[float, float] = (-5.0, 0.0),
+        crouch_s: float = 1.0,
+    ) -> None:
+        self.config = config or WorldConfig()
+        self.robot_type = self.config.robot_type
+        self.joint_names: tuple[str, ...] = joint_names(self.robot_type)
+        self.stand_pose_rad = standing_pose_rad(self.robot_type)
+        self.timeout_s = timeout_s
+        self.spot_field = np.array([spot_m[0], spot_m[1], 0.0])
+        self.crouch_cycles = round(crouch_s / CYCLE_S)
+        self.settle_cycles = max(1, round(self.config.settle_s / CYCLE_S))
+        bodies = {b.base: b.size_ss for b in nao_table(self.robot_type).bodies}
+        self._sole_sizes = {f"{side}{b}": bodies[b] for side in "lr" for b in ("foot", "toe") if b in bodies}
+        self.local: LocalServer | None = None
+        self.agent: AgentConnection | None = None
+        self.monitor: MonitorConnection | None = None
+        self.step_count = 0
+        self.ball_start_world = np.zeros(3)
+        self.ball_offset_m = (0.0, 0.0)
+        self.percept: Percept | None = None
+        self.snapshot: Snapshot | None = None
+        self._q_prev = np.zeros(len(self.joint_names))
+        self._ball_prev = np.zeros(3)
+        try:
+            if server is None:
+                self.local = LocalServer().start()
+                server = ServerAddress("127.0.0.1", self.local.agent_port, self.local.monitor_port)
+            self.server = server
+            with self._guard():
+                self.monitor = MonitorConnection.connect(server.host, server.monitor_port, timeout_s=timeout_s)
+        except BaseException:
+            self.close()
+            raise
+
+    # ---- episode control -------------------------------------------------------------------
+
+    def reset(self, seed: int | None = None, *, ball_offset_m: tuple[float, float] | None = None) -> Observation:
+        if ball_offset_m is None:
+            ball_offset_m = (0.0, 0.0) if seed is None else trial_ball_offset(seed, 0, self.config.ball_offset_range_m)
+        with self._guard():
+            self._new_robot()
+            hold = self._hold
+            for k in range(self.crouch_cycles):
+                lift = [self._move_text(0.41)] if k == 0 else []
+                self._cycle(hold(), lift)
+            self._cycle(hold(), [self._move_text(self._standing_height())])
+            for _ in range(self.settle_cycles - 1):
+                self._cycle(hold())
+            ball = self._ball_spot(ball_offset_m)
+            self._cycle(hold(), [self._ball_text(ball)])
+            self._q_prev = self.percept.q_rad.copy()  # type: ignore[union-attr]
+            self._ball_prev = ball - self.spot_field
+            self._cycle(hold())
+            self.step_count = 0
+            obs = self._observe()
+        self.ball_start_world = obs.ball_pos_world.copy()
+        self.ball_offset_m = (float(ball_offset_m[0]), float(ball_offset_m[1]))
+        return obs
+
+    def step(self, action: Action | np.ndarray) -> Observation:
+        """One 20 ms cycle: ``action``'s command goes in flight, last cycle's reaches the motors."""
+        command = action.joint_velocity_rad_s if isinstance(action, Action) else action
+        if self.agent is None:
+            raise ServerError("step() before reset(): the server has no robot of ours yet")
+        with self._guard():
+            self._q_prev = self.percept.q_rad  # type: ignore[union-attr]
+            self._ball_prev = self._ball_pos()
+            self._cycle(np.asarray(command, dtype=float))
+            self.step_count += 1
+            return self._observe()
+
+    # ---- reading the state -------------------------------------------------------------------
+
+    @property
+    def time_s(self) -> float:
+        return self.step_count * CYCLE_S
+
+    def torso_transform_ss(self) -> np.ndarray:
+        """The torso's 4×4 transform in the server's field frame."""
+        assert self.snapshot is not None
+        return self.snapshot.robot_parts["torso"]
+
+    def torso_tilt_rad(self) -> float:
+        return float(math.acos(max(-1.0, min(1.0, float(self.torso_transform_ss()[2, 2])))))
+
+    def torso_height_m(self) -> float:
+        return float(self.torso_transform_ss()[2, 3])
+
+    def ball_angvel_world(self) -> None:
+        """Not reported by the monitor (see the module docstring)."""
+        return None
+
+    def foot_contacts(self) -> np.ndarray:
+        """(left, right): does the foot (or its toe) touch anything (FRP perceptors)?"""
+        feet = self.percept.foot_forces if self.percept is not None else {}
+        return np.array([any(n in feet for n in ("lf", "lf1")), any(n in feet for n in ("rf", "rf1"))])
+
+    def _observe(self) -> Observation:
+        p = self.percept
+        assert p is not None and self.snapshot is not None
+        torso = self.torso_transform_ss()
+        ball = self._ball_pos()
+        return Observation(
+            time_s=self.step_count * CYCLE_S,
+            step=self.step_count,
+            q_rad=p.q_rad.copy(),
+            qd_rad_s=(p.q_rad - self._q_prev) / CYCLE_S,
+            torso_pos_world=torso[:3, 3] - self.spot_field,
+            torso_quat_wxyz=quat_wxyz(body_rotation_ours(torso)),
+            torso_angvel_local_rad_s=p.gyro_rad_s.copy(),
+            ball_pos_world=ball,
+            ball_vel_world=(ball - self._ball_prev) / CYCLE_S,
+        )
+
+    def _ball_pos(self) -> np.ndarray:
+        assert self.snapshot is not None
+        if self.snapshot.ball_world_ss is None:
+            raise ServerError("the server's scene has no ball (is it the soccer simulation, naosoccersim.rb?)")
+        return self.snapshot.ball_world_ss[:3, 3] - self.spot_field
+
+    # ---- the start ---------------------------------------------------------------------------
+
+    def _hold(self) -> np.ndarray:
+        assert self.percept is not None
+        return hold_velocity_rad_s(self.stand_pose_rad, self.percept.q_rad)
+
+    def _new_robot(self) -> None:
+        """Remove our previous robot, reset the clock in PlayOn, connect a fresh robot."""
+        assert self.monitor is not None
+        if self.agent is not None:
+            self.agent.close()
+            self.agent = None
+        self._monitor_until(lambda s: not s.robot_parts, "the previous robot to leave")
+        self.monitor.sock.send("(time 0)")
+        self.monitor.play_mode("PlayOn")
+        self._monitor_until(lambda s: s.game_time_s is not None and s.game_time_s < 1.0, "the game clock to restart")
+        self.agent = AgentConnection.connect(
+            self.server.host, self.server.agent_port, robot_type=self.robot_type, timeout_s=self.timeout_s
+        )
+        self.percept = self.agent.percept
+        self._pair()
+
+    def _monitor_until(self, done, what: str) -> Snapshot:
+        assert self.monitor is not None
+        deadline = time.monotonic() + self.timeout_s
+        while time.monotonic() < deadline:
+            snap = self.monitor.receive()
+            if self.monitor.scene.play_modes and done(snap):
+                return snap
+        raise ServerError(f"waited {self.timeout_s:g} s for {what}; is another program using this server?")
+
+    def _move_text(self, height_m: float) -> str:
+        x, y, _ = self.spot_field
+        return f"(agent (unum 1)(team Left)(move {x:.6g} {y:.6g} {height_m:.6g} -90))"
+
+    def _ball_text(self, pos_field: np.ndarray) -> str:
+        return "(ball (pos {:.6g} {:.6g} {:.6g})(vel 0 0 0))".format(*pos_field.tolist())
+
+    def _standing_height(self) -> float:
+        """Torso height that puts the lowest sole corner ``SOLE_CLEARANCE_M`` above the field
+        once the robot is turned upright (the move keeps the body relative to the torso)."""
+        parts = self.snapshot.robot_parts  # type: ignore[union-attr]
+        torso = parts["torso"]
+        rel_z = [
+            ((box_corners_world(parts[name], size) - torso[:3, 3]) @ torso[:3, :3])[:, 2].min()
+            for name, size in self._sole_sizes.items()
+        ]
+        return SOLE_CLEARANCE_M - float(min(rel_z))
+
+    def _ball_spot(self, offset_m: tuple[float, float]) -> np.ndarray:
+        """The ball centre in the field frame, as ``KickWorld._place_ball`` puts it."""
+        parts = self.snapshot.robot_parts  # type: ignore[union-attr]
+        toe_x = max(box_corners_world(parts[n], s)[:, 0].max() for n, s in self._sole_sizes.items() if n[0] == "r")
+        foot_y = float(parts["rfoot"][1, 3])
+        return np.array([
+            toe_x + self.config.ball_gap_m + BALL_RADIUS_M + offset_m[0],
+            foot_y + self.config.ball_lateral_m + offset_m[1],
+            BALL_RADIUS_M,
+        ])
+
+    # ---- one cycle -------------------------------------------------------------------------
+
+    def _cycle(self, command_rad_s: np.ndarray | None, trainer: list[str] = ()) -> None:  # type: ignore[assignment]
+        """Trainer commands and a full-scene request, then the joint command and ``(syn)``;
+        the next percept and the monitor message of the same cycle."""
+        assert self.agent is not None and self.monitor is not None
+        self.monitor.sock.send("".join(trainer) + "(reqfullstate)")
+        self.percept = self.agent.step(command_rad_s)
+        self._pair()
+
+    def _pair(self) -> None:
+        """Read monitor messages up to the one of the percept's cycle (same game time)."""
+        assert self.monitor is not None and self.percept is not None
+        want = self.percept.game_time_s
+        if want is None:
+            raise ServerError("malformed perceptor message from the server: no game time (GS t)")
+        while True:
+            snap = self.monitor.receive()
+            t = snap.game_time_s
+            if t is None or t < want - GAME_TIME_MATCH_S:
+                continue
+            if t > want + GAME_TIME_MATCH_S:
+                raise ServerError(
+                    f"the monitor stream is ahead of the robot (game time {t:g} s vs {want:g} s); "
+                    "is another program driving this server?"
+                )
+            if not snap.robot_parts:
+                continue
+            self.snapshot = snap
+            return
+
+    # ---- errors and cleanup ------------------------------------------------------------------
+
+    def _guard(self):
+        return _ServerGuard(self)
+
+    def close(self) -> None:
+        """Disconnect; stop the local server if this world started one."""
+        for conn in (self.agent, self.monitor):
+            if conn is not None:
+                conn.close()
+        self.agent = self.monitor = None
+        if self.local is not None:
+            self.local.stop()
+            self.local = None
+
+    def __enter__(self) -> SimSparkWorld:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+class _ServerGuard:
+    """Turns a lost connection to our own server into the server's own story (exit code, its
+    last output lines), and closes the world on any error."""
+
+    def __init__(self, world: SimSparkWorld) -> None:
+        self.world = world
+
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, kind, exc, tb) -> bool:
+        if exc is None:
+            return False
+        local = self.world.local
+        died = local is not None and not local.alive()
+        story = local.describe_death() if died and local is not None else None
+        if isinstance(exc, ServerError) and story:
+            self.world.close()
+            raise ServerError(f"{exc}; {story}") from None
+        return False
