@@ -5,10 +5,10 @@ source can act again, an ``evaluate(trials, progress)`` callable that runs the e
 protocol. ``simulate_source`` makes both from any ``make_policy`` (keyframe player, clone,
 fine-tuned network, or any later ``Policy`` kind); ``rollout_source`` loads a recorded ``.npz``.
 The shown episode is trial 0 of the protocol under the seed (the ball offset of
-``trial_ball_offset(seed, 0)``), recorded until the ball stops at least ``fall_check_s`` after
-the source says done (or the protocol's time cap). The numbers shown beside it are the
-protocol's own for that trial (``evaluate.run_trial``, run once more unrecorded), so they are
-the numbers ``k2p eval`` counts whatever the protocol's measuring rules become.
+``trial_ball_offset(seed, 0)``), run once by the protocol itself (``evaluate.run_trial``, with
+its own end rule) and recorded, then followed until the ball rests (the protocol may finish a
+free roll by the drag law). The numbers shown beside it are that run's, so they are the numbers
+``k2p eval`` counts whatever the protocol's measuring rules become.
 """
 
 from __future__ import annotations
@@ -20,10 +20,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..episode import run_episode
+from ..episode import Recorder
 from ..evaluate import Protocol, evaluate, run_trial, trial_ball_offset
-from ..joints import CYCLE_S
-from ..policy import Action, Observation, Policy
+from ..policy import Policy
 from ..report import KickReport, TrialResult
 from ..rollout import Rollout
 from ..world.ball import BALL_RADIUS_M
@@ -89,22 +88,15 @@ def simulate_source(
     seed: int = 0,
     protocol: Protocol = Protocol(),
 ) -> ViewerSource:
-    """Run trial 0 of the protocol under ``seed`` with a fresh policy and record it."""
+    """Run trial 0 of the protocol under ``seed`` with a fresh policy, once, recording it."""
     config = world_config or WorldConfig()
     world = KickWorld(config)
     policy = make_policy()
     offset = trial_ball_offset(seed, 0, config.ball_offset_range_m)
-    rollout = run_episode(
-        world,
-        policy,
-        max_time_s=protocol.max_time_s,
-        seed=seed,
-        ball_offset_m=offset,
-        source=name,
-        until=_protocol_end(protocol),
-    )
-    assert rollout is not None
-    trial = run_trial(world, make_policy(), offset, protocol)  # reset restores the settled start
+    recorder = Recorder()
+    trial = run_trial(world, policy, offset, protocol, on_cycle=lambda obs, action: recorder.add(world, obs, action))
+    _follow_ball_to_rest(world, policy, recorder, protocol)
+    rollout = recorder.rollout(world, name, seed, {"ball_offset_m": list(world.ball_offset_m)})
 
     def run_protocol(trials: int, progress: Callable[[int], None]) -> KickReport:
         return evaluate(make_policy, config, trials=trials, seed=seed, progress=progress, source=name,
@@ -113,19 +105,16 @@ def simulate_source(
     return ViewerSource(name=name, rollout=rollout, evaluate=run_protocol, trial=trial)
 
 
-def _protocol_end(protocol: Protocol) -> Callable[[KickWorld, Observation, Action], bool]:
-    """The protocol's end of a kick: the ball has stopped, at least ``fall_check_s`` after done."""
-    check_cycles = round(protocol.fall_check_s / CYCLE_S)
-    done_at: list[int] = []
-
-    def until(world: KickWorld, obs: Observation, action: Action) -> bool:
-        if action.done and not done_at:
-            done_at.append(obs.step)
-        if not done_at or obs.step - done_at[0] < check_cycles:
-            return False
-        return bool(math.sqrt(float(obs.ball_vel_world @ obs.ball_vel_world)) < protocol.stop_speed_m_s)
-
-    return until
+def _follow_ball_to_rest(world: KickWorld, policy: Policy, recorder: Recorder, protocol: Protocol) -> None:
+    """Keep recording after the protocol's end until the ball rests (the protocol may finish a
+    free roll by the drag law instead of simulating it) or the protocol's time cap."""
+    obs = world.observe()
+    while obs.time_s < protocol.max_time_s:
+        action = policy.act(obs)
+        recorder.add(world, obs, action)
+        if math.sqrt(float(obs.ball_vel_world @ obs.ball_vel_world)) < protocol.stop_speed_m_s:
+            break
+        obs = world.step(action)
 
 
 def rollout_source(path: str | Path) -> ViewerSource:
