@@ -1,6 +1,9 @@
 """Throughput of the kick world: control cycles per second with the keyframe player versus the
 bare ``mj_step`` rate of the same model, on one thread and on several (MuJoCo releases the GIL
-inside ``mj_step``, so threads overlap the physics; the per-cycle Python work does not).
+inside ``mj_step``, so threads overlap the physics; the per-cycle Python work does not); and
+the same kick in the league's server in sync mode (one server process per thread): the
+``SimSparkWorld`` rate (agent, monitor with the full scene every cycle, our client's parsing)
+and the bare server rate (one robot that only answers ``(syn)``).
 """
 
 from __future__ import annotations
@@ -50,6 +53,12 @@ class BenchResult:
     """world / bare: the share of the bare physics rate the full world keeps."""
     realtime_factor: float
     """Simulated seconds per wall second (world)."""
+    simspark_cycles_per_s: float | None = None
+    """SimSparkWorld cycles per second with the same player, all threads (None: not measured)."""
+    simspark_bare_cycles_per_s: float | None = None
+    """Sync-mode server cycles per second with a robot that only answers ``(syn)``."""
+    world_over_simspark: float | None = None
+    """world / SimSparkWorld: how many times faster our kick world runs the same kick."""
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -84,6 +93,40 @@ def _bare_rate(config: WorldConfig, seconds: float) -> tuple[int, float]:
     return cycles, time.perf_counter() - t0
 
 
+def _simspark_rate(config: WorldConfig, motion: KeyframeMotion, seconds: float) -> tuple[int, float]:
+    from .simspark import SimSparkWorld
+
+    with SimSparkWorld(config) as world:
+        player = KeyframePlayer(motion)
+        episode = player.total_cycles + 50
+        cycles, busy = 0, 0.0
+        while busy < seconds:
+            obs = world.reset()
+            player.reset(obs)
+            t0 = time.perf_counter()
+            for _ in range(episode):
+                obs = world.step(player.act(obs))
+            busy += time.perf_counter() - t0
+            cycles += episode
+    return cycles, busy
+
+
+def _simspark_bare_rate(config: WorldConfig, seconds: float) -> tuple[int, float]:
+    from .simspark import AgentConnection, LocalServer
+
+    with LocalServer() as server:
+        agent = AgentConnection.connect(port=server.agent_port, robot_type=config.robot_type)
+        try:
+            cycles, t0 = 0, time.perf_counter()
+            while time.perf_counter() - t0 < seconds:
+                for _ in range(100):
+                    agent.step(None)
+                cycles += 100
+            return cycles, time.perf_counter() - t0
+        finally:
+            agent.close()
+
+
 def _parallel(fn, threads: int, *args) -> float:
     if threads == 1:
         n, t = fn(*args)
@@ -99,12 +142,18 @@ def run_bench(
     *,
     threads: int = 1,
     seconds: float = 2.0,
+    simspark: bool = False,
 ) -> BenchResult:
-    """Measure the world with the keyframe player and the bare physics, ``seconds`` each."""
+    """Measure the world with the keyframe player and the bare physics, ``seconds`` each; with
+    ``simspark`` also the same kick in the league's server (``ServerError`` if it is missing)."""
     config = config or WorldConfig()
     motion = motion or bench_motion(config.robot_type)
     world = _parallel(_world_rate, threads, config, motion, seconds)
     bare = _parallel(_bare_rate, threads, config, seconds)
+    server = server_bare = None
+    if simspark:
+        server = _parallel(_simspark_rate, threads, config, motion, seconds)
+        server_bare = _parallel(_simspark_bare_rate, threads, config, seconds)
     return BenchResult(
         threads=threads,
         substeps=config.substeps,
@@ -113,6 +162,9 @@ def run_bench(
         bare_mj_steps_per_s=float(bare * config.substeps),
         ratio=float(world / bare),
         realtime_factor=float(world * 0.02),
+        simspark_cycles_per_s=None if server is None else float(server),
+        simspark_bare_cycles_per_s=None if server_bare is None else float(server_bare),
+        world_over_simspark=None if server is None else float(world / server),
     )
 
 

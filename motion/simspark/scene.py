@@ -17,6 +17,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import re
+
 import numpy as np
 
 from ..errors import ServerError
@@ -34,6 +36,11 @@ PART_NAMES_24: tuple[str, ...] = (
     PART_NAMES_22[:17] + ("rtoe",) + PART_NAMES_22[17:] + ("ltoe",)
 )
 """Type 4: each foot is followed by its toe."""
+
+
+_SLT = re.compile(r"\(SLT ([^()]*)\)")
+_TIME = re.compile(r"\(time ([^()\s]+)\)")
+_PLAY_MODE = re.compile(r"\(play_mode ([^()\s]+)\)")
 
 
 def part_names(robot_type: int) -> tuple[str, ...]:
@@ -71,8 +78,12 @@ class SceneGraph:
         self._local: dict[tuple[int, ...], np.ndarray] = {}
         self._game_time: float | None = None
         self._play_mode: int | None = None
+        self._slt_ordinals: dict[tuple[int, ...], int] = {}
+        self._slt_count = 0
 
     def update(self, text: str) -> Snapshot:
+        if self._slt_ordinals and text.find("(RSG", 0, 4096) >= 0 and self._fast_full(text):
+            return self.snapshot(True)
         exprs = parse_sexp(text, "monitor message")
         if not exprs or not isinstance(exprs[0], list):
             raise ServerError(f"malformed monitor message from the server: no game state list in {text[:60]!r}")
@@ -110,10 +121,34 @@ class SceneGraph:
             elif item[0] == "play_modes":
                 self.play_modes = tuple(str(m) for m in item[1:])
 
+    def _fast_full(self, text: str) -> bool:
+        """A full scene of the tree we know, read without building it: the k-th ``(SLT …)`` in
+        the text is the k-th transform in depth-first order (~10x faster than parsing; it is
+        every cycle's work). False when the number of transforms differs (a robot came or left)."""
+        slts = _SLT.findall(text)
+        if len(slts) != self._slt_count:
+            return False
+        for key, k in self._slt_ordinals.items():
+            values = slts[k].split()
+            if len(values) != 16:
+                return False
+            try:
+                self._local[key] = np.array(values, dtype=float).reshape(4, 4).T
+            except ValueError:
+                raise ServerError(f"malformed monitor message from the server: (SLT {slts[k][:60]}…)") from None
+        time_match = _TIME.search(text)
+        if time_match:
+            self._game_time = number(time_match.group(1), "monitor time")
+        mode_match = _PLAY_MODE.search(text)
+        if mode_match:
+            self._play_mode = int(number(mode_match.group(1), "monitor play mode"))
+        return True
+
     # ---- full scene -------------------------------------------------------------------------
 
     def _full(self, nodes: list[list[Sexp]]) -> None:
         self._local.clear()
+        self._slt_ordinals = {}
         self._ball_index = self._robot_index = None
         self._shape = tuple(_count_nodes(n) for n in nodes)
         for i, node in enumerate(nodes):
@@ -137,6 +172,24 @@ class SceneGraph:
                     if child_slt is None:
                         raise ServerError("malformed monitor message from the server: a robot body without (SLT …)")
                     self._local[(i, k)] = child_slt
+        ordinals: dict[tuple[int, ...], int] = {}
+        counter = 0
+
+        def walk(node: list[Sexp], key: tuple[int, ...]) -> None:
+            """Depth-first, as the server writes the scene; ``key`` = (top-level index, child
+            index) down to the robot's bodies, () below."""
+            nonlocal counter
+            if _slt(node) is not None:
+                if key in self._local:
+                    ordinals[key] = counter
+                counter += 1
+            for k, child in enumerate(_child_nodes(node)):
+                walk(child, key + (k,) if len(key) == 1 else ())
+
+        for i, node in enumerate(nodes):
+            walk(node, (i,))
+        self._slt_ordinals = ordinals if len(ordinals) == len(self._local) else {}
+        self._slt_count = counter
 
     # ---- delta --------------------------------------------------------------------------------
 

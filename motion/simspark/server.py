@@ -137,23 +137,24 @@ def _listening_inodes(port: int) -> set[str]:
     return inodes
 
 
-def _owns_port(pid: int, port: int) -> bool | None:
-    """Does process ``pid`` hold the socket listening on ``port``? None when /proc cannot tell."""
+def _port_owner(pid: int, port: int) -> str:
+    """Who listens on TCP ``port``: "none", "us" (process ``pid``), "other", or "unknown" (no
+    /proc to ask)."""
     inodes = _listening_inodes(port)
     if not inodes:
-        return False
+        return "none"
     try:
         fds = os.listdir(f"/proc/{pid}/fd")
     except OSError:
-        return None
+        return "unknown"
     for fd in fds:
         try:
             target = os.readlink(f"/proc/{pid}/fd/{fd}")
         except OSError:
             continue
         if target.startswith("socket:[") and target[8:-1] in inodes:
-            return True
-    return False
+            return "us"
+    return "other"
 
 
 _LIVE: weakref.WeakSet[LocalServer] = weakref.WeakSet()
@@ -250,13 +251,13 @@ class LocalServer:
                 raise ServerError(
                     f"rcssserver3d exited at start (code {self.process.returncode}); its output: {self._tail()}"
                 )
-            owners = [_owns_port(self.process.pid, p) for p in (self.agent_port, self.monitor_port)]
-            if all(o is True for o in owners):
+            owners = [_port_owner(self.process.pid, p) for p in (self.agent_port, self.monitor_port)]
+            if owners == ["us", "us"]:
                 return True
-            if any(o is None for o in owners) and all(_accepts(self.host, p) for p in (self.agent_port, self.monitor_port)):
+            if "other" in owners:
+                return False  # another process took a port between our check and the server's bind
+            if "unknown" in owners and all(_accepts(self.host, p) for p in (self.agent_port, self.monitor_port)):
                 return True  # no /proc to ask: trust the connection
-            if any(o is False and _listening_inodes(p) for o, p in zip(owners, (self.agent_port, self.monitor_port))):
-                return False  # another process took the port
             time.sleep(0.05)
         return False
 

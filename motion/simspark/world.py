@@ -1,14 +1,15 @@
 """SimSparkWorld: the league's server behind the kick-world interface (``KickSimulator``).
 
-Every ``reset`` starts a fresh robot, so each trial starts from the same state as in the kick
-world, whatever the previous kick did:
+One robot joins the game once per world (the server takes a second or two to build it); every
+``reset`` then brings it to the same start as the kick world's, whatever the last kick did:
 
-1. the previous robot leaves; the game clock goes back to 0 in PlayOn (the monitor stream
-   and the agent's percepts are paired by game time, which only runs in PlayOn);
-2. a new robot of the body type connects (joints at zero, legs straight), is moved upright to
-   the start spot and bends into the standing pose (``world.stand``) under the hold
-   controller for ``crouch_s`` (the server cannot set joint angles: only joint velocities);
-3. it is moved upright again with its lowest sole corner 0.5 mm above the field (as
+1. the game clock goes back to 0 in PlayOn (the monitor stream and the agent's percepts are
+   paired by game time, which only runs in PlayOn);
+2. the robot is held in the air, upright at the start spot (moved there every cycle, all
+   velocities zeroed), while the hold controller (``world.stand``) drives its joints to the
+   standing pose, until every joint is within 0.05° of it (at least ``pose_time_s[0]``, at
+   most ``pose_time_s[1]``; the server cannot set joint angles, only joint velocities);
+3. it is moved upright onto the field with its lowest sole corner 0.5 mm above it (as
    ``stand.place_on_ground`` does in the kick world) and holds the pose for
    ``WorldConfig.settle_s``;
 4. the ball is put in front of the right foot as in the kick world (toe edge + ``ball_gap_m``
@@ -49,6 +50,11 @@ from .server import LocalServer
 
 SOLE_CLEARANCE_M: float = 0.0005
 """As ``stand.place_on_ground``: the lowest sole corner this far above the field."""
+AIR_HEIGHT_M: float = 0.8
+"""Where the robot is held (moved there every cycle, upright, velocities zeroed) while its
+joints go to the standing pose: in the air nothing but the joint motors moves them."""
+POSE_TOLERANCE_RAD: float = math.radians(0.05)
+WAKE_RAD_S: float = 1e-3
 GAME_TIME_MATCH_S: float = 0.006
 """A percept and a monitor message are of one cycle when their game times agree this well
 (the percept prints two decimals)."""
@@ -86,7 +92,7 @@ class SimSparkWorld:
         *,
         timeout_s: float = 10.0,
         spot_m: tuple[float, float] = (-5.0, 0.0),
-        crouch_s: float = 1.0,
+        pose_time_s: tuple[float, float] = (0.2, 3.0),
     ) -> None:
         self.config = config or WorldConfig()
         self.robot_type = self.config.robot_type
@@ -94,7 +100,7 @@ class SimSparkWorld:
         self.stand_pose_rad = standing_pose_rad(self.robot_type)
         self.timeout_s = timeout_s
         self.spot_field = np.array([spot_m[0], spot_m[1], 0.0])
-        self.crouch_cycles = round(crouch_s / CYCLE_S)
+        self.min_air_cycles, self.max_air_cycles = (round(t / CYCLE_S) for t in pose_time_s)
         self.settle_cycles = max(1, round(self.config.settle_s / CYCLE_S))
         bodies = {b.base: b.size_ss for b in nao_table(self.robot_type).bodies}
         self._sole_sizes = {f"{side}{b}": bodies[b] for side in "lr" for b in ("foot", "toe") if b in bodies}
@@ -108,6 +114,7 @@ class SimSparkWorld:
         self.snapshot: Snapshot | None = None
         self._q_prev = np.zeros(len(self.joint_names))
         self._ball_prev = np.zeros(3)
+        self._wake_sign = 1.0
         try:
             if server is None:
                 self.local = LocalServer().start()
@@ -125,11 +132,16 @@ class SimSparkWorld:
         if ball_offset_m is None:
             ball_offset_m = (0.0, 0.0) if seed is None else trial_ball_offset(seed, 0, self.config.ball_offset_range_m)
         with self._guard():
-            self._new_robot()
+            if self.agent is None:
+                self._connect()
             hold = self._hold
-            for k in range(self.crouch_cycles):
-                lift = [self._move_text(0.41)] if k == 0 else []
-                self._cycle(hold(), lift)
+            air = self._move_text(AIR_HEIGHT_M)
+            self._cycle(hold(), ["(playMode PlayOn)", air], restart_clock=True)
+            for n in range(1, self.max_air_cycles):
+                error = np.abs(self.stand_pose_rad - self.percept.q_rad).max()  # type: ignore[union-attr]
+                if n >= self.min_air_cycles and error < POSE_TOLERANCE_RAD:
+                    break
+                self._cycle(hold(), [air])
             self._cycle(hold(), [self._move_text(self._standing_height())])
             for _ in range(self.settle_cycles - 1):
                 self._cycle(hold())
@@ -208,19 +220,21 @@ class SimSparkWorld:
     # ---- the start ---------------------------------------------------------------------------
 
     def _hold(self) -> np.ndarray:
+        """The hold controller's command; never all zero: a zero command would let the
+        server's physics put a still robot to sleep (auto-disable; a nonzero joint command
+        wakes it), so a pose held exactly gets ±1e-3 rad/s on the neck yaw, alternating."""
         assert self.percept is not None
-        return hold_velocity_rad_s(self.stand_pose_rad, self.percept.q_rad)
+        command = hold_velocity_rad_s(self.stand_pose_rad, self.percept.q_rad)
+        if not np.any(command):
+            self._wake_sign = -self._wake_sign
+            command[0] = WAKE_RAD_S * self._wake_sign
+        return command
 
-    def _new_robot(self) -> None:
-        """Remove our previous robot, reset the clock in PlayOn, connect a fresh robot."""
+    def _connect(self) -> None:
+        """Our robot joins the game (connecting takes the server a second or two: once per world)."""
         assert self.monitor is not None
-        if self.agent is not None:
-            self.agent.close()
-            self.agent = None
-        self._monitor_until(lambda s: not s.robot_parts, "the previous robot to leave")
-        self.monitor.sock.send("(time 0)")
+        self._monitor_until(lambda s: not s.robot_parts, "a server without robots (is another program using it?)")
         self.monitor.play_mode("PlayOn")
-        self._monitor_until(lambda s: s.game_time_s is not None and s.game_time_s < 1.0, "the game clock to restart")
         self.agent = AgentConnection.connect(
             self.server.host, self.server.agent_port, robot_type=self.robot_type, timeout_s=self.timeout_s
         )
@@ -234,7 +248,7 @@ class SimSparkWorld:
             snap = self.monitor.receive()
             if self.monitor.scene.play_modes and done(snap):
                 return snap
-        raise ServerError(f"waited {self.timeout_s:g} s for {what}; is another program using this server?")
+        raise ServerError(f"waited {self.timeout_s:g} s for {what}")
 
     def _move_text(self, height_m: float) -> str:
         x, y, _ = self.spot_field
@@ -267,34 +281,36 @@ class SimSparkWorld:
 
     # ---- one cycle -------------------------------------------------------------------------
 
-    def _cycle(self, command_rad_s: np.ndarray | None, trainer: list[str] = ()) -> None:  # type: ignore[assignment]
+    def _cycle(self, command_rad_s: np.ndarray | None, trainer: tuple[str, ...] | list[str] = (), *,
+               restart_clock: bool = False) -> None:
         """Trainer commands and a full-scene request, then the joint command and ``(syn)``;
-        the next percept and the monitor message of the same cycle."""
+        the next percept and the monitor message of the same cycle. ``restart_clock``: set the
+        game clock to 0 in this cycle (the percept of this cycle still shows the old clock)."""
         assert self.agent is not None and self.monitor is not None
-        self.monitor.sock.send("".join(trainer) + "(reqfullstate)")
+        clock = "(time 0)" if restart_clock else ""
+        self.monitor.sock.send(clock + "".join(trainer) + "(reqfullstate)")
         self.percept = self.agent.step(command_rad_s)
+        if restart_clock:
+            self._monitor_until(lambda s: s.game_time_s is not None and s.game_time_s < 0.5, "the game clock to restart")
+            return
         self._pair()
 
     def _pair(self) -> None:
-        """Read monitor messages up to the one of the percept's cycle (same game time)."""
+        """The monitor message of the percept's cycle (the same game time): the last one read,
+        or one that follows (the server sends the scene of a cycle right after its physics)."""
         assert self.monitor is not None and self.percept is not None
         want = self.percept.game_time_s
         if want is None:
             raise ServerError("malformed perceptor message from the server: no game time (GS t)")
-        while True:
+        snap = self.monitor.last
+        while snap is None or snap.game_time_s is None or snap.game_time_s < want - GAME_TIME_MATCH_S:
             snap = self.monitor.receive()
-            t = snap.game_time_s
-            if t is None or t < want - GAME_TIME_MATCH_S:
-                continue
-            if t > want + GAME_TIME_MATCH_S:
-                raise ServerError(
-                    f"the monitor stream is ahead of the robot (game time {t:g} s vs {want:g} s); "
-                    "is another program driving this server?"
-                )
-            if not snap.robot_parts:
-                continue
-            self.snapshot = snap
-            return
+        if snap.game_time_s > want + GAME_TIME_MATCH_S or not snap.robot_parts:  # type: ignore[operator]
+            raise ServerError(
+                f"the monitor stream does not match the robot's percepts (game time {snap.game_time_s:g} s vs "
+                f"{want:g} s); is another program driving this server?"
+            )
+        self.snapshot = snap
 
     # ---- errors and cleanup ------------------------------------------------------------------
 
