@@ -162,6 +162,7 @@ def evaluate(
     offsets = [trial_ball_offset(seed, i, config.ball_offset_range_m) for i in range(trials)]
     results: list[TrialResult | None] = [None] * trials
     lock = threading.Lock()
+    stop = threading.Event()  # set when any worker fails or the run is interrupted
 
     def work(indices: list[int]) -> None:
         policy = make_policy()
@@ -172,6 +173,8 @@ def evaluate(
         world = make_world(config)
         try:
             for i in indices:
+                if stop.is_set():
+                    return
                 results[i] = run_trial(world, policy, offsets[i], protocol)
                 if progress is not None:
                     with lock:
@@ -185,6 +188,11 @@ def evaluate(
         work(chunks[0])
     else:
         with ThreadPoolExecutor(max_workers=workers) as pool:
-            for future in [pool.submit(work, c) for c in chunks]:
-                future.result()
+            futures = [pool.submit(work, c) for c in chunks]
+            try:
+                for future in futures:
+                    future.result()
+            except BaseException:  # the other workers stop after their current trial (and close their worlds)
+                stop.set()
+                raise
     return KickReport.from_results(source, config.robot_type, seed, [r for r in results if r is not None])
