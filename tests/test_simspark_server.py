@@ -201,3 +201,22 @@ def test_ut_kick_with_ball_offsets_as_measured_by_hand(install):
     report = evaluate(_ut_kick(), WorldConfig(), trials=10, seed=0, make_world=SimSparkWorld, workers=2)
     assert report.distance_mean_m == pytest.approx(4.65, rel=0.03)
     assert report.fall_rate == 0.0 and report.accuracy == 1.0
+
+
+def test_bench_measures_the_server(install):
+    from k2p.motion.bench import run_bench
+
+    r = run_bench(seconds=0.3, simspark=True)
+    assert r.simspark_cycles_per_s > 0 and r.simspark_bare_cycles_per_s > 0
+    assert r.world_over_simspark == pytest.approx(r.world_cycles_per_s / r.simspark_cycles_per_s)
+
+
+def test_set_ball_velocity_by_difference_starts_at_the_placement(install):
+    with SimSparkWorld(WorldConfig()) as world:
+        obs = world.reset()
+        zero = np.zeros(len(JOINTS_22))
+        world.set_ball(obs.ball_pos_world + [0.0, 1.0, 0.5], [1.0, 0.0, 0.0])
+        world.step(zero)  # sends it: acts in this cycle
+        obs = world.step(zero)  # one cycle after the placement
+    # one semi-implicit Euler step from the placement: v = v0 + g dt (drag is tiny)
+    np.testing.assert_allclose(obs.ball_vel_world, [1.0, 0.0, -9.81 * CYCLE_S], atol=2e-3)

@@ -115,6 +115,9 @@ class SimSparkWorld:
         self._q_prev = np.zeros(len(self.joint_names))
         self._ball_prev = np.zeros(3)
         self._wake_sign = 1.0
+        self._trainer: list[str] = []
+        self._ball_placing: np.ndarray | None = None
+        self._ball_placed: np.ndarray | None = None
         try:
             if server is None:
                 self.local = LocalServer().start()
@@ -131,6 +134,7 @@ class SimSparkWorld:
     def reset(self, seed: int | None = None, *, ball_offset_m: tuple[float, float] | None = None) -> Observation:
         if ball_offset_m is None:
             ball_offset_m = (0.0, 0.0) if seed is None else trial_ball_offset(seed, 0, self.config.ball_offset_range_m)
+        self._trainer, self._ball_placing, self._ball_placed = [], None, None
         with self._guard():
             if self.agent is None:
                 self._connect()
@@ -163,10 +167,22 @@ class SimSparkWorld:
             raise ServerError("step() before reset(): the server has no robot of ours yet")
         with self._guard():
             self._q_prev = self.percept.q_rad  # type: ignore[union-attr]
-            self._ball_prev = self._ball_pos()
-            self._cycle(np.asarray(command, dtype=float))
+            # the velocity by difference starts from where the trainer put the ball, if it did
+            self._ball_prev = self._ball_pos() if self._ball_placed is None else self._ball_placed
+            self._ball_placed, self._ball_placing = self._ball_placing, None
+            trainer, self._trainer = self._trainer, []
+            self._cycle(np.asarray(command, dtype=float), trainer)
             self.step_count += 1
             return self._observe()
+
+    def set_ball(self, pos_world: np.ndarray, vel_world: np.ndarray = (0.0, 0.0, 0.0)) -> None:
+        """Put the ball at ``pos_world`` with ``vel_world`` (our frame) and no spin (the trainer
+        zeroes it): for ball experiments. It acts in the cycle of the next ``step``, so the
+        observation of the step after that shows it (the kick world's ``set_ball`` acts at once)."""
+        field = np.asarray(pos_world, dtype=float) + self.spot_field
+        vel = np.asarray(vel_world, dtype=float)
+        self._trainer.append("(ball (pos {:.6g} {:.6g} {:.6g})(vel {:.6g} {:.6g} {:.6g}))".format(*field, *vel))
+        self._ball_placing = field - self.spot_field
 
     # ---- reading the state -------------------------------------------------------------------
 
@@ -308,7 +324,8 @@ class SimSparkWorld:
         if snap.game_time_s > want + GAME_TIME_MATCH_S or not snap.robot_parts:  # type: ignore[operator]
             raise ServerError(
                 f"the monitor stream does not match the robot's percepts (game time {snap.game_time_s:g} s vs "
-                f"{want:g} s); is another program driving this server?"
+                f"{want:g} s); k2p needs a server in sync mode with the monitor every cycle ($agentSyncMode = true, "
+                "$monitorStep = 0.02, as the servers k2p starts itself) and nothing else driving it"
             )
         self.snapshot = snap
 
