@@ -2,9 +2,10 @@
 
 ``AgentConnection.connect`` creates the robot (``(scene …)`` with the body type, then
 ``(init …)``) and returns the first percept; every ``step(joint_velocity_rad_s)`` sends one
-command per joint and ``(syn)``, and returns the next percept. The server applies a command
-one cycle after the percept it answers (it reads our message at the start of the next cycle),
-which is the kick world's timing too. ``close`` removes the robot from the server.
+command per joint and ``(syn)``, and returns the next percept. Measured timing: a command sent
+with a cycle's ``(syn)`` acts in that cycle's physics step, and the percept that arrives after
+it shows the state before that step; so a command answering the percept of cycle n acts from
+n + 1 to n + 2, the kick world's one-cycle lag. ``close`` removes the robot from the server.
 """
 
 from __future__ import annotations

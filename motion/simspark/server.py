@@ -170,7 +170,9 @@ class LocalServer:
     """One rcssserver3d child process on free ports of its own.
 
     Use as a context manager, or ``start()`` / ``stop()``; ``stop`` is also called at exit and
-    when the object is collected, so no server outlives k2p."""
+    when the object is collected, and the server is killed when the thread that started it
+    ends (Linux PR_SET_PDEATHSIG), so no server outlives k2p: start it in the thread that uses
+    it. While no robot is connected a sync-mode server runs freely and uses a core."""
 
     def __init__(
         self,
