@@ -45,3 +45,8 @@ def exception_reason(exc: BaseException, limit: int = 160) -> str:
     if len(text) > limit:
         text = text[: limit - 3] + "..."
     return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+
+
+class ServerError(K2PError):
+    """The league's server is missing, died, timed out or sent a message k2p cannot read; the
+    message says what to do."""
