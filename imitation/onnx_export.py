@@ -103,3 +103,20 @@ def onnx_config(path: str | Path) -> CloneConfig:
         return CloneConfig.from_json(props[CONFIG_KEY])
     except Exception as exc:
         raise FormatError(path, None, f"bad {CONFIG_KEY} metadata ({exc})") from None
+
+
+def describe_onnx(path: str | Path) -> dict:
+    """JSON-able summary of an exported ONNX file for ``k2p info``."""
+    from .checkpoint import config_summary
+
+    config = onnx_config(path)
+    return {
+        "file": str(path),
+        "kind": "onnx",
+        "architecture": config_summary(config),
+        "robot_type": config.robot_type,
+        "input": config.input,
+        "duration_s": config.duration_s,
+        "source": config.source,
+        "bytes": Path(path).stat().st_size,
+    }

@@ -157,32 +157,8 @@ def onnx_evaluator(path: str | Path) -> Evaluator:
 
 def load_clone_policy(path: str | Path, command: str = "reach") -> ClonePolicy:
     """A ``.pt`` checkpoint or an exported ``.onnx`` file as a policy."""
+    from .sources import clone_net
+
     path = Path(path)
-    if path.suffix == ".onnx":
-        from .onnx_export import onnx_config
-
-        config = onnx_config(path)
-        return ClonePolicy(config, onnx_evaluator(path), command, name=path.name)
-    from .checkpoint import load_checkpoint
-
-    clone = load_checkpoint(path)
-    return ClonePolicy(clone.config, torch_evaluator(clone.net), command, name=path.name)
-
-
-def clone_source(path: str | Path, robot_type: int | None = None):
-    """(name, make_policy, robot_type) for ``k2p eval`` (k2p.sources): the file is read once,
-    every call of ``make_policy`` gives a fresh policy over the same net."""
-    path = Path(path)
-    if path.suffix.lower() == ".onnx":
-        from .onnx_export import onnx_config
-
-        config = onnx_config(path)
-        evaluate = onnx_evaluator(path)
-    else:
-        from .checkpoint import load_checkpoint
-
-        clone = load_checkpoint(path)
-        config, evaluate = clone.config, torch_evaluator(clone.net)
-    if robot_type is not None and robot_type != config.robot_type:
-        raise ConfigError(f"{path} is a clone for robot type {config.robot_type}, not type {robot_type}")
-    return path.name, (lambda: ClonePolicy(config, evaluate, name=path.name)), config.robot_type
+    config, evaluate = clone_net(path)
+    return ClonePolicy(config, evaluate, command, name=path.name)

@@ -1,10 +1,16 @@
 """THE evaluation protocol (DESIGN.md): one function, used by every command.
 
+Per source, once (``prepare``): the kicking foot (``Protocol.foot``; ``auto``: found from the
+motion, ``kick_foot.kicking_foot`` on the source played kinematically from the start pose) and
+the start pose (``Protocol.start``: the standing pose, or the source's own first target pose).
 Per trial i (seeded by (seed, i), so results do not depend on order or workers): the ball is
 offset uniformly by ± ``ball_offset_range_m`` in x and y from its nominal spot in front of the
-right foot, the robot starts from the settled standing pose, the kick source runs, and the world
-keeps running (the source keeps being asked, holding its last pose) until the ball has stopped
-(speed < 0.01 m/s) at least ``fall_check_s`` after the source said ``done``, or the time cap.
+kicking foot (mirrored for the left foot), the robot starts settled in the start pose, the kick
+source runs, and the world keeps running until the ball has stopped (speed < 0.01 m/s) at least
+``fall_check_s`` after the source said ``done``, or the time cap. After ``done`` the source
+keeps being asked (it holds its last pose: ``Protocol.after = "hold"``), or the robot goes back
+to the standing pose under UT's P-controller (``"stand"``, as a team agent hands over to its
+walk).
 
 Measured: distance = ball travel along +x, lateral = along +y (left), height = highest ball
 bottom above the ground, launch speed = peak ball speed, counted = launch speed > 0.5 m/s, fell
@@ -26,11 +32,19 @@ import numpy as np
 
 from .errors import ConfigError
 from .joints import CYCLE_S
-from .policy import Policy
+from .kick_foot import FootEstimate, check_foot, kicking_foot
+from .policy import Action, Observation, Policy
 from .report import KickReport, TrialResult
 from .world.ball import BALL_RADIUS_M, roll_out
 from .world.config import WorldConfig
 from .world.kick_world import KickWorld
+from .world.stand import hold_velocity_rad_s, standing_pose_rad
+
+STARTS: tuple[str, ...] = ("stand", "first-frame")
+"""``stand``: the standing pose (world.stand); ``first-frame``: the source's first target pose."""
+AFTERS: tuple[str, ...] = ("hold", "stand")
+"""After the source says done: ``hold`` keeps asking it (it holds its last pose); ``stand``
+drives the joints back to the standing pose with UT's P-controller."""
 
 
 @dataclass(frozen=True)
@@ -48,8 +62,20 @@ class Protocol:
     not slipping, 1 m or more from the torso and moving away), finish its roll with the drag
     law instead of simulating it (the world reproduces the law to 0.05 %; 2-3x faster trials)."""
     free_roll_distance_m: float = 1.0
+    foot: str = "auto"
+    """The kicking foot the ball is placed in front of: ``left``, ``right`` or ``auto`` (found
+    from the motion, kick_foot.py)."""
+    start: str = "stand"
+    """The start pose (``STARTS``)."""
+    after: str = "hold"
+    """What the robot does once the source says done (``AFTERS``)."""
 
     def __post_init__(self) -> None:
+        check_foot(self.foot)
+        if self.start not in STARTS:
+            raise ConfigError(f"protocol start {self.start!r}; valid: {', '.join(STARTS)}")
+        if self.after not in AFTERS:
+            raise ConfigError(f"protocol after {self.after!r}; valid: {', '.join(AFTERS)}")
         positive = ("max_time_s", "stop_speed_m_s", "counted_speed_m_s", "fall_tilt_deg", "fall_torso_height_m",
                     "free_roll_distance_m")
         for name in positive:
@@ -58,6 +84,66 @@ class Protocol:
                 raise ConfigError(f"protocol {name} must be a positive number, got {value!r}")
         if not (math.isfinite(self.fall_check_s) and self.fall_check_s >= 0):
             raise ConfigError(f"protocol fall_check_s must be >= 0, got {self.fall_check_s!r}")
+
+
+@dataclass(frozen=True)
+class TrialSetup:
+    """What the protocol decides once per source (``prepare``): the kicking foot, the start
+    pose (None: the standing pose) and, for ``auto``, the evidence for the foot."""
+
+    foot: str = "right"
+    start_pose_rad: np.ndarray | None = None
+    foot_estimate: FootEstimate | None = None
+    after: str = "hold"
+
+
+def prepare(make_policy: Callable[[], Policy], protocol: Protocol = Protocol()) -> TrialSetup:
+    """Resolve ``protocol.foot`` and ``protocol.start`` for one source (see the module docstring)."""
+    from .player import execute_policy_kinematic
+
+    if protocol.foot != "auto" and protocol.start == "stand":
+        return TrialSetup(protocol.foot, None, None, protocol.after)
+    policy = make_policy()
+    stand = standing_pose_rad(policy.robot_type)
+    start = None
+    if protocol.start == "first-frame":
+        _, targets = execute_policy_kinematic(policy, stand, max_s=CYCLE_S)
+        start = np.asarray(targets[0], dtype=float)
+    if protocol.foot != "auto":
+        return TrialSetup(protocol.foot, start, None, protocol.after)
+    q, _ = execute_policy_kinematic(policy, stand if start is None else start, max_s=protocol.max_time_s)
+    estimate = kicking_foot(policy.robot_type, q)
+    return TrialSetup(estimate.foot, start, estimate, protocol.after)
+
+
+class _BackToStand:
+    """A policy that, once the wrapped one says done, drives the joints to the standing pose
+    with UT's P-controller (``Protocol.after = "stand"``)."""
+
+    def __init__(self, policy: Policy) -> None:
+        self.policy = policy
+        self.robot_type = policy.robot_type
+        self.joint_names = policy.joint_names
+        self._stand = standing_pose_rad(policy.robot_type)
+        self._done = False
+
+    def reset(self, obs: Observation) -> None:
+        self._done = False
+        self.policy.reset(obs)
+
+    def act(self, obs: Observation) -> Action:
+        if not self._done:
+            action = self.policy.act(obs)
+            if not action.done:
+                return action
+            self._done = True
+        v = hold_velocity_rad_s(self._stand, np.asarray(obs.q_rad, dtype=float))
+        return Action(joint_velocity_rad_s=v, q_target_rad=self._stand.copy(), done=True)
+
+
+def trial_policy(policy: Policy, setup: TrialSetup) -> Policy:
+    """The policy as the protocol runs it (after ``done``: see ``Protocol.after``)."""
+    return _BackToStand(policy) if setup.after == "stand" else policy
 
 
 def trial_ball_offset(seed: int, trial: int, range_m: float) -> tuple[float, float]:
@@ -87,10 +173,17 @@ def _rolls_freely(world: KickWorld, obs, protocol: Protocol) -> bool:
 
 
 def run_trial(
-    world: KickWorld, policy: Policy, ball_offset_m: tuple[float, float], protocol: Protocol = Protocol()
+    world: KickWorld,
+    policy: Policy,
+    ball_offset_m: tuple[float, float],
+    protocol: Protocol = Protocol(),
+    setup: TrialSetup | None = None,
 ) -> TrialResult:
-    """One kick under the protocol (see the module docstring)."""
-    obs = world.reset(ball_offset_m=ball_offset_m)
+    """One kick under the protocol (see the module docstring); ``setup`` from ``prepare``
+    (default: the right foot, the standing start, ``protocol.after``)."""
+    setup = setup or TrialSetup(after=protocol.after)
+    policy = trial_policy(policy, setup)
+    obs = world.reset(ball_offset_m=ball_offset_m, foot=setup.foot, start_pose_rad=setup.start_pose_rad)
     policy.reset(obs)
     start = world.ball_start_world.copy()
     check_cycles = round(protocol.fall_check_s / CYCLE_S)
@@ -154,6 +247,7 @@ def evaluate(
     if workers < 1:
         raise ConfigError(f"workers must be >= 1, got {workers}")
     offsets = [trial_ball_offset(seed, i, config.ball_offset_range_m) for i in range(trials)]
+    setup = prepare(make_policy, protocol)
     results: list[TrialResult | None] = [None] * trials
     lock = threading.Lock()
 
@@ -165,7 +259,7 @@ def evaluate(
                 f"the kick source is for robot type {policy.robot_type}, the world is type {config.robot_type}"
             )
         for i in indices:
-            results[i] = run_trial(world, policy, offsets[i], protocol)
+            results[i] = run_trial(world, policy, offsets[i], protocol, setup)
             if progress is not None:
                 with lock:
                     progress(1)
@@ -178,4 +272,5 @@ def evaluate(
         with ThreadPoolExecutor(max_workers=workers) as pool:
             for future in [pool.submit(work, c) for c in chunks]:
                 future.result()
-    return KickReport.from_results(source, config.robot_type, seed, [r for r in results if r is not None])
+    return KickReport.from_results(source, config.robot_type, seed, [r for r in results if r is not None],
+                                   foot=setup.foot)

@@ -27,7 +27,7 @@ import numpy as np
 
 from .joints import CYCLE_S, limits_rad, max_speed_rad_s
 from .keyframe import Execution, KeyframeMotion
-from .policy import Action, Observation
+from .policy import Action, Observation, Policy
 from .trajectory import Trajectory
 from .world.actuation import Actuation
 
@@ -131,28 +131,45 @@ def execute_kinematic(
     one-cycle lag, the speed clamp and the stop rule of the kick world; joint ranges are hard
     stops. Samples at every cycle start from 0 to the motion's end plus ``hold_s``."""
     player = KeyframePlayer(motion)
-    actuation = Actuation(motion.robot_type, stop_rule)
-    lower, upper = limits_rad(motion.robot_type)
+    n_cycles = player.total_cycles + round(hold_s / CYCLE_S)
+    q, targets = _integrate(player, motion.robot_type, start_q_rad, n_cycles, stop_rule, until_done=False)
+    return Trajectory(
+        time_s=np.arange(len(q)) * CYCLE_S,
+        q_rad=q,
+        joint_names=motion.joint_names,
+        robot_type=motion.robot_type,
+        q_target_rad=targets,
+        interpolation=f"executed:{motion.execution.value}",
+        source=motion.source or motion.name,
+    )
+
+
+def execute_policy_kinematic(
+    policy: Policy, start_q_rad: np.ndarray, *, max_s: float = 12.0, stop_rule: str = "server"
+) -> tuple[np.ndarray, np.ndarray]:
+    """(q_rad, q_target_rad) of any Policy played as ``execute_kinematic`` plays a motion, from
+    ``start_q_rad`` until the policy says done (or ``max_s``), one row per cycle start."""
+    return _integrate(policy, policy.robot_type, start_q_rad, round(max_s / CYCLE_S), stop_rule, until_done=True)
+
+
+def _integrate(
+    policy: Policy, robot_type: int, start_q_rad: np.ndarray, n_cycles: int, stop_rule: str, *, until_done: bool
+) -> tuple[np.ndarray, np.ndarray]:
+    actuation = Actuation(robot_type, stop_rule)
+    lower, upper = limits_rad(robot_type)
     q = np.clip(np.asarray(start_q_rad, dtype=float), lower, upper)
     qd = np.zeros_like(q)
-    n_cycles = player.total_cycles + round(hold_s / CYCLE_S)
     qs, targets = [q.copy()], []
     obs = _kinematic_obs(0, q, qd)
-    player.reset(obs)
+    policy.reset(obs)
     for step in range(n_cycles):
-        action = player.act(obs)
+        action = policy.act(obs)
         targets.append(action.q_target_rad)
+        if until_done and action.done:
+            return np.array(qs), np.array(targets)
         qd = actuation.advance(action.joint_velocity_rad_s, q).copy()
         q = np.clip(q + qd * CYCLE_S, lower, upper)
         qs.append(q.copy())
         obs = _kinematic_obs(step + 1, q, qd)
-    targets.append(player.act(obs).q_target_rad)
-    return Trajectory(
-        time_s=np.arange(n_cycles + 1) * CYCLE_S,
-        q_rad=np.array(qs),
-        joint_names=motion.joint_names,
-        robot_type=motion.robot_type,
-        q_target_rad=np.array(targets),
-        interpolation=f"executed:{motion.execution.value}",
-        source=motion.source or motion.name,
-    )
+    targets.append(policy.act(obs).q_target_rad)
+    return np.array(qs), np.array(targets)

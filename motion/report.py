@@ -46,9 +46,14 @@ class KickReport:
     height_max_mean_m: float
     fall_rate: float
     results: tuple[TrialResult, ...] = ()
+    foot: str = "right"
+    """The kicking foot the ball was placed in front of (``Protocol.foot``, found from the motion
+    when ``auto``)."""
 
     @classmethod
-    def from_results(cls, source: str, robot_type: int, seed: int, results: list[TrialResult]) -> KickReport:
+    def from_results(
+        cls, source: str, robot_type: int, seed: int, results: list[TrialResult], foot: str = "right"
+    ) -> KickReport:
         if not results:
             raise ValueError("a report needs at least one trial")
         d = np.array([r.distance_m for r in results])
@@ -70,6 +75,7 @@ class KickReport:
             height_max_mean_m=float(np.mean([r.height_max_m for r in results])),
             fall_rate=float(np.mean([r.fell for r in results])),
             results=tuple(results),
+            foot=foot,
         )
 
     def to_dict(self, with_trials: bool = False) -> dict:
@@ -83,7 +89,7 @@ class KickReport:
 
     def summary_line(self) -> str:
         return (
-            f"{self.source}: accuracy {100 * self.accuracy:.0f} %, distance "
+            f"{self.source} ({self.foot} foot): accuracy {100 * self.accuracy:.0f} %, distance "
             f"{self.distance_mean_m:.2f} ± {self.distance_std_m:.2f} m (counted {self.distance_counted_mean_m:.2f} m), "
             f"lateral {self.lateral_mean_m:+.2f} m (|{self.lateral_abs_mean_m:.2f}|), height "
             f"{self.height_max_mean_m:.2f} m, falls {100 * self.fall_rate:.0f} %, {self.trials} trials, seed {self.seed}"

@@ -67,9 +67,10 @@ class WorldConfig:
     body_drag_coef: float = 0.01
     """Robot body drag: force −c·v and torque −c·ω on every body [N·s/m, N·m·s]."""
     ball_gap_m: float = 0.03
-    """Nominal gap between the right foot's toe edge and the ball's surface [m]."""
+    """Nominal gap between the kicking foot's toe edge and the ball's surface [m]."""
     ball_lateral_m: float = 0.0
-    """Nominal ball centre offset from the right foot's centre line, + left [m]."""
+    """Nominal ball centre offset from the kicking foot's centre line, + to the left for the right
+    foot, mirrored (+ to the right) for the left foot [m]."""
     ball_offset_range_m: float = 0.02
     """Per-trial uniform random offset of the ball, ± this in x and in y [m]."""
     settle_s: float = 0.5

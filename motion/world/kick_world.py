@@ -1,8 +1,8 @@
 """KickWorld: the MuJoCo kick world, stepped one 20 ms server cycle at a time.
 
-``reset`` puts the robot in its standing start (settled once per world and cached, so every
-trial starts from the identical state) and the ball in front of the right foot with the trial's
-offset; ``step(action)`` advances one cycle with SimSpark actuation (actuation.py), the ball's
+``reset`` puts the robot in its start pose (the standing pose unless told otherwise; settled
+once per world and pose and cached, so every trial starts from the identical state) and the
+ball in front of the kicking foot (right unless told otherwise) with the trial's offset; ``step(action)`` advances one cycle with SimSpark actuation (actuation.py), the ball's
 drag law (ball.py) and body drag. Per-cycle work is a few numpy operations on cached indices
 and views; per substep only the servo command is shaped (a handful of vector operations) before
 ``mj_step``, which releases the GIL (with ``servo="mujoco"`` the substeps run in one call).
@@ -62,7 +62,7 @@ class KickWorld:
             np.array([m.geom(f"{b}_geom").id for b in side if _has_geom(m, f"{b}_geom")]) for side in feet
         ]
         self._sole_geoms = np.concatenate(self._foot_geoms)
-        self._rfoot_geom = m.geom("rfoot_geom").id
+        self._sole_body_geoms = (m.geom("lfoot_geom").id, m.geom("rfoot_geom").id)
         self.stand_pose_rad = standing_pose_rad(self.robot_type)
         self._madr = m.dof_Madr[self._jv]
         self._jv_s = _as_slice(self._jv)  # plain slices where contiguous: cheaper than fancy indexing
@@ -72,45 +72,57 @@ class KickWorld:
         self.step_count = 0
         self.ball_start_world = np.zeros(3)
         self.ball_offset_m = (0.0, 0.0)
-        self._settled: tuple[mujoco.MjData, np.ndarray, np.ndarray] | None = None
+        self._settled: dict[bytes, tuple[mujoco.MjData, np.ndarray, np.ndarray, float]] = {}
         self._ball_rest_z = BALL_RADIUS_M
 
     # ---- episode control -------------------------------------------------------------------
 
-    def reset(self, seed: int | None = None, *, ball_offset_m: tuple[float, float] | None = None) -> Observation:
-        """Standing start; the ball in front of the right foot, offset by ``ball_offset_m`` or,
-        if not given, by a uniform draw of ± ``ball_offset_range_m`` in x and y from ``seed``
-        (no offset without either). Returns the first observation (time 0)."""
+    def reset(
+        self,
+        seed: int | None = None,
+        *,
+        ball_offset_m: tuple[float, float] | None = None,
+        foot: str = "right",
+        start_pose_rad: np.ndarray | None = None,
+    ) -> Observation:
+        """The robot settled in ``start_pose_rad`` (default: the standing pose); the ball in
+        front of ``foot`` ("right" or "left"), offset by ``ball_offset_m`` or, if not given, by a
+        uniform draw of ± ``ball_offset_range_m`` in x and y from ``seed`` (no offset without
+        either). For the left foot the offset's y is mirrored (and so is ``ball_lateral_m``):
+        a left kick meets the mirror image of the right kick's ball. Returns the first
+        observation (time 0)."""
         if ball_offset_m is None:
             if seed is None:
                 ball_offset_m = (0.0, 0.0)
             else:
                 r = self.config.ball_offset_range_m
                 ball_offset_m = tuple(np.random.default_rng(seed).uniform(-r, r, size=2))
-        if self._settled is None:
-            self._settled = self._settle()
-        settled, motor, pending = self._settled
+        pose = self.stand_pose_rad if start_pose_rad is None else np.asarray(start_pose_rad, dtype=float)
+        key = pose.tobytes()
+        if key not in self._settled:
+            self._settled[key] = self._settle(pose)
+        settled, motor, pending, self._ball_rest_z = self._settled[key]
         mujoco.mj_copyData(self.data, self.model, settled)
         self.actuation.motor_velocity_rad_s = motor.copy()
         self.actuation.pending_rad_s = pending.copy()
-        self._place_ball(ball_offset_m)
+        self._place_ball(ball_offset_m, foot)
         self.step_count = 0
         return self.observe()
 
-    def _settle(self) -> tuple[mujoco.MjData, np.ndarray, np.ndarray]:
-        """Place the robot and hold the standing pose for ``settle_s``; the ball waits aside."""
+    def _settle(self, pose_rad: np.ndarray) -> tuple[mujoco.MjData, np.ndarray, np.ndarray, float]:
+        """Place the robot and hold ``pose_rad`` for ``settle_s``; the ball waits aside."""
         mujoco.mj_resetData(self.model, self.data)
         self.model.pair_solref[self._floor_pair] = self._rest_solref
         self._park_ball()
-        place_on_ground(self.model, self.data, self.stand_pose_rad, self._jq, self._sole_geoms)
+        place_on_ground(self.model, self.data, pose_rad, self._jq, self._sole_geoms)
         self.actuation.reset()
         for _ in range(round(self.config.settle_s / CYCLE_S)):
             q = self.data.qpos[self._jq]
-            self._advance(hold_velocity_rad_s(self.stand_pose_rad, q))
-        self._ball_rest_z = float(self.data.qpos[self._bq + 2])
+            self._advance(hold_velocity_rad_s(pose_rad, q))
         snapshot = mujoco.MjData(self.model)
         mujoco.mj_copyData(snapshot, self.model, self.data)
-        return snapshot, self.actuation.motor_velocity_rad_s.copy(), self.actuation.pending_rad_s.copy()
+        motor, pending = self.actuation.motor_velocity_rad_s.copy(), self.actuation.pending_rad_s.copy()
+        return snapshot, motor, pending, float(self.data.qpos[self._bq + 2])
 
     def _park_ball(self) -> None:
         """Put the ball on the field out of the way; it settles into its (soft) contact while
@@ -118,14 +130,18 @@ class KickWorld:
         self.data.qpos[self._bq : self._bq + 7] = [0.0, -5.0, BALL_RADIUS_M, 1.0, 0.0, 0.0, 0.0]
         self.data.qvel[self._bv : self._bv + 6] = 0.0
 
-    def _place_ball(self, offset_m: tuple[float, float]) -> None:
+    def _place_ball(self, offset_m: tuple[float, float], foot: str = "right") -> None:
         m, d = self.model, self.data
-        foot = d.geom_xpos[self._rfoot_geom]
-        # The front of the right foot: on type 4 the toe box continues the shorter foot box.
-        toe_x = max(_front_x(m, d, g) for g in self._foot_geoms[1])
+        if foot not in ("left", "right"):
+            raise ValueError(f"foot {foot!r}; valid: left, right")
+        side = 0 if foot == "left" else 1
+        mirror = -1.0 if foot == "left" else 1.0  # the left foot's ball is the mirror image
+        foot_y = d.geom_xpos[self._sole_body_geoms[side]][1]
+        # The front of the foot: on type 4 the toe box continues the shorter foot box.
+        toe_x = max(_front_x(m, d, g) for g in self._foot_geoms[side])
         pos = np.array([
             toe_x + self.config.ball_gap_m + BALL_RADIUS_M + offset_m[0],
-            foot[1] + self.config.ball_lateral_m + offset_m[1],
+            foot_y + mirror * (self.config.ball_lateral_m + offset_m[1]),
             self._ball_rest_z,
         ])
         d.qpos[self._bq : self._bq + 7] = [*pos, 1.0, 0.0, 0.0, 0.0]

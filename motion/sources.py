@@ -1,0 +1,126 @@
+"""Kick sources: a file -> a ``KickSource`` (name, policy factory, robot type). The one place
+that knows which kinds of file can kick.
+
+Keyframe files of every format ``k2p.motion.formats`` reads are the kind this package owns.
+Other packages register their kinds by file suffix with ``register_kind`` when they are
+imported (``k2p.imitation.sources``: clone checkpoints ``.pt`` and ONNX files). This module
+only lists, in ``PROVIDERS``, the modules that register kinds, and imports them the first time
+a kind is looked up; they import nothing heavy themselves (their loaders import torch when they
+run), so evaluating a keyframe file never imports torch.
+
+A factory makes a fresh Policy each call (evaluation builds one per worker thread).
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .errors import FormatError
+from .keyframe import KeyframeMotion
+from .player import KeyframePlayer
+from .policy import Policy
+
+PolicyFactory = Callable[[], Policy]
+
+
+@dataclass(frozen=True)
+class SourceOptions:
+    """How to read a source file: keyframe format (None: detected), body type (None: the
+    file's), UT parameter files and skill, strict joint ranges (see ``load_motion``)."""
+
+    fmt: str | None = None
+    robot_type: int | None = None
+    params: tuple[Path, ...] = ()
+    skill: str | None = None
+    strict: bool = False
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "params", tuple(Path(p) for p in self.params))
+
+
+@dataclass(frozen=True)
+class KickSource:
+    """Something that can kick, read from a file."""
+
+    name: str
+    make_policy: PolicyFactory
+    robot_type: int
+    kind: str = "keyframes"
+    motion: KeyframeMotion | None = field(default=None, compare=False)
+    """The keyframe motion, for keyframe sources."""
+
+
+Loader = Callable[[Path, SourceOptions], KickSource]
+Describer = Callable[[Path], dict]
+
+
+@dataclass(frozen=True)
+class SourceKind:
+    """A kind of kick-source file: its name, suffixes, loader and (optionally) ``k2p info``."""
+
+    name: str
+    suffixes: tuple[str, ...]
+    load: Loader
+    describe: Describer | None = None
+
+
+_KINDS: dict[str, SourceKind] = {}
+PROVIDERS: tuple[str, ...] = ("k2p.imitation.sources",)
+"""Modules that register kinds when imported (see the module docstring); a missing one (a
+package not installed) is skipped."""
+_providers_loaded: list[bool] = []
+
+
+def register_kind(kind: SourceKind) -> None:
+    """Add a kind; a suffix belongs to one kind only."""
+    for suffix in kind.suffixes:
+        owner = next((k.name for k in _KINDS.values() if suffix in k.suffixes and k.name != kind.name), None)
+        if owner is not None:
+            raise ValueError(f"suffix {suffix} is already the kind {owner!r}")
+    _KINDS[kind.name] = kind
+
+
+def kind_for(path: str | Path) -> SourceKind | None:
+    """The registered kind of a file by its suffix (providers imported on demand); None for a
+    keyframe file."""
+    suffix = Path(path).suffix.lower()
+    return next((k for k in kinds() if suffix in k.suffixes), None)
+
+
+def kinds() -> tuple[SourceKind, ...]:
+    """Every registered kind (the providers imported first)."""
+    if not _providers_loaded:
+        for module in PROVIDERS:
+            try:
+                importlib.import_module(module)
+            except ModuleNotFoundError as exc:
+                if exc.name is None or not module.startswith(exc.name):
+                    raise
+        _providers_loaded.append(True)
+    return tuple(_KINDS.values())
+
+
+def keyframe_source(motion: KeyframeMotion) -> PolicyFactory:
+    """Factory of players for one motion."""
+    return lambda: KeyframePlayer(motion)
+
+
+def load_source(path: str | Path, options: SourceOptions = SourceOptions()) -> KickSource:
+    """The kick source in a file: a registered kind by suffix, else a keyframe file of any
+    format ``load_motion`` reads (played by the KeyframePlayer)."""
+    path = Path(path)
+    if path.is_dir():
+        raise FormatError(path, None, "is a folder", "a kick source file")
+    if not path.exists():
+        raise FormatError(path, None, "no such file", "a kick source file")
+    kind = kind_for(path)
+    if kind is not None:
+        return kind.load(path, options)
+    from .formats import load_motion
+
+    motion = load_motion(path, fmt=options.fmt, robot_type=options.robot_type, params=options.params,
+                         skill=options.skill, strict=options.strict)
+    return KickSource(motion.name or path.name, keyframe_source(motion), motion.robot_type, motion=motion)
