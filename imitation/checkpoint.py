@@ -54,13 +54,14 @@ def save_checkpoint(path: str | Path, net: CloneNet, meta: dict | None = None) -
 def load_checkpoint(path: str | Path) -> Clone:
     """Read a checkpoint with ``weights_only=True``; see the module docstring for the errors."""
     path = Path(path)
+    if path.is_dir():
+        raise FormatError(path, None, "is a folder", _EXPECTED)
     if not path.is_file():
         raise FormatError(path, None, "no such file", _EXPECTED)
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as exc:  # torch raises RuntimeError, UnpicklingError, EOFError, zip errors...
-        reason = " ".join(str(exc).split())[:160] or type(exc).__name__
-        raise FormatError(path, None, f"not a readable torch checkpoint ({reason})", _EXPECTED) from None
+        raise FormatError(path, None, _load_failure(exc), _EXPECTED) from None
     if not isinstance(payload, dict) or payload.get("kind") != CHECKPOINT_KIND:
         kind = payload.get("kind") if isinstance(payload, dict) else type(payload).__name__
         raise FormatError(path, None, f"checkpoint kind is {kind!r}", f"kind {CHECKPOINT_KIND!r} ({_EXPECTED})")
@@ -81,6 +82,20 @@ def load_checkpoint(path: str | Path) -> Clone:
     net.load_state_dict(state)
     net.eval()
     return Clone(net, meta)
+
+
+def _load_failure(exc: Exception) -> str:
+    """What is wrong with a file torch.load refused, in our words (torch's own messages give
+    advice about its internals: weights_only, inline_container.cc)."""
+    import pickle
+
+    text = str(exc)
+    if isinstance(exc, pickle.UnpicklingError) or "weights_only" in text or "Weights only" in text:
+        return ("it holds Python objects other than tensors and plain values, which k2p does not load "
+                "(a k2p checkpoint never does)")
+    if isinstance(exc, EOFError) or "inline_container" in text or "PytorchStreamReader" in text or "zip" in text.lower():
+        return "not a complete torch checkpoint (truncated, or not a torch zip archive)"
+    return f"not a readable torch checkpoint ({type(exc).__name__})"
 
 
 def _check_state(path: Path, net: CloneNet, state: dict) -> None:

@@ -51,11 +51,14 @@ def run_episode(
     ball_offset_m: tuple[float, float] | None = None,
     source: str = "",
     until: Callable[[KickWorld, Observation, Action], bool] | None = None,
+    foot: str = "right",
+    start_pose_rad: np.ndarray | None = None,
 ) -> Rollout | None:
-    """Reset the world (``seed`` / ``ball_offset_m`` as in ``KickWorld.reset``), reset the
-    policy with the first observation, then step until ``max_time_s`` or ``until`` says stop.
-    Row k of the Rollout is the state at the start of cycle k and the action taken there."""
-    obs = world.reset(seed, ball_offset_m=ball_offset_m)
+    """Reset the world (``seed`` / ``ball_offset_m`` / ``foot`` / ``start_pose_rad`` as in
+    ``KickWorld.reset``), reset the policy with the first observation, then step until
+    ``max_time_s`` or ``until`` says stop. Row k of the Rollout is the state at the start of
+    cycle k and the action taken there."""
+    obs = world.reset(seed, ball_offset_m=ball_offset_m, foot=foot, start_pose_rad=start_pose_rad)
     policy.reset(obs)
     recorder = Recorder() if record else None
     for _ in range(round(max_time_s / CYCLE_S)):

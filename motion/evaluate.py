@@ -180,8 +180,8 @@ def run_trial(
     setup: TrialSetup | None = None,
 ) -> TrialResult:
     """One kick under the protocol (see the module docstring); ``setup`` from ``prepare``
-    (default: the right foot, the standing start, ``protocol.after``)."""
-    setup = setup or TrialSetup(after=protocol.after)
+    (computed here for ``policy`` when not given)."""
+    setup = setup or prepare(lambda: policy, protocol)
     policy = trial_policy(policy, setup)
     obs = world.reset(ball_offset_m=ball_offset_m, foot=setup.foot, start_pose_rad=setup.start_pose_rad)
     policy.reset(obs)
@@ -237,17 +237,19 @@ def evaluate(
     workers: int = 1,
     source: str = "",
     protocol: Protocol = Protocol(),
+    setup: TrialSetup | None = None,
 ) -> KickReport:
     """Run the protocol: ``trials`` kicks of fresh ``make_policy()`` policies (one per worker
     thread, reset every trial). ``progress(1)`` is called after each trial. The numbers depend
-    only on (source, world_config, trials, seed), not on ``workers``."""
+    only on (source, world_config, protocol, trials, seed), not on ``workers``. ``setup``: what
+    ``prepare(make_policy, protocol)`` gives (computed here when not given)."""
     config = world_config or WorldConfig()
     if trials < 1:
         raise ConfigError(f"trials must be >= 1, got {trials}")
     if workers < 1:
         raise ConfigError(f"workers must be >= 1, got {workers}")
     offsets = [trial_ball_offset(seed, i, config.ball_offset_range_m) for i in range(trials)]
-    setup = prepare(make_policy, protocol)
+    setup = setup or prepare(make_policy, protocol)
     results: list[TrialResult | None] = [None] * trials
     lock = threading.Lock()
 

@@ -4,6 +4,8 @@
 from __future__ import annotations
 
 import json
+import zipfile
+import zlib
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -56,5 +58,21 @@ def _read(
             return header, {n: np.array(data[n]) for n in names}
     except FileNotFoundError:
         raise FormatError(path, None, "no such file") from None
-    except (ValueError, OSError, json.JSONDecodeError, EOFError) as exc:
-        raise FormatError(path, None, f"not {what} ({exc})", expected) from None
+    except IsADirectoryError:
+        raise FormatError(path, None, "is a folder", expected) from None
+    except json.JSONDecodeError as exc:
+        raise FormatError(path, None, f"the header is not JSON ({exc.msg})", expected) from None
+    except (ValueError, OSError, EOFError, zipfile.BadZipFile, zlib.error, KeyError) as exc:
+        raise FormatError(path, None, f"not {what}: {_npz_failure(exc)}", expected) from None
+
+
+def _npz_failure(exc: Exception) -> str:
+    """What is wrong, in our words (numpy's messages give advice about allow_pickle)."""
+    text = str(exc)
+    if "allow_pickle" in text or "Object arrays" in text:
+        return "it holds Python objects (pickled arrays), which k2p does not load"
+    if isinstance(exc, (zipfile.BadZipFile, EOFError, zlib.error)) or "zip" in text.lower():
+        return "not a complete .npz archive (truncated or corrupt)"
+    if isinstance(exc, PermissionError):
+        return "cannot read it (permission denied)"
+    return f"unreadable ({type(exc).__name__})"

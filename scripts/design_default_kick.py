@@ -37,7 +37,7 @@ from k2p.motion.player import KeyframePlayer
 from k2p.motion.policy import Action, Observation
 from k2p.motion.world import WorldConfig
 from k2p.motion.world.kick_world import KickWorld
-from k2p.sources import keyframe_source
+from k2p.motion.sources import keyframe_source
 
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT_OUT = REPO / "keyframes" / "k2p_kick_right.kf.toml"

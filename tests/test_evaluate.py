@@ -85,16 +85,16 @@ def test_ut_austin_villa_kick_end_to_end():
     trials (docs/simulation.md); published SimSpark figure for a keyframe kick 6.27 ± 5.03 m."""
     import warnings
 
-    from k2p.sources import load_source
+    from k2p.motion.sources import SourceOptions, load_source
 
     ut = EXTERNAL / "utaustinvilla"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        name, make, robot_type = load_source(
-            ut / "skills" / "kick.skl",
+        source = load_source(ut / "skills" / "kick.skl", SourceOptions(
             params=(ut / "paramfiles" / "defaultParams.txt", ut / "paramfiles" / "defaultParams_t0.txt"),
             skill="SKILL_KICK_RIGHT_LEG",
-        )
+        ))
+        name, make, robot_type = source.name, source.make_policy, source.robot_type
     report = evaluate(make, WorldConfig(robot_type=robot_type), trials=2, seed=0, source=name)
     assert report.accuracy == 1.0 and report.fall_rate == 0.0, report.summary_line()
     assert 4.0 < report.distance_mean_m < 8.0, report.summary_line()

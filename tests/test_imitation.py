@@ -372,7 +372,7 @@ def test_checkpoint_onnx_and_keyframes_kick_alike_in_the_world(tmp_path, trained
     from k2p.motion.episode import run_episode
     from k2p.motion.formats import save_motion
     from k2p.motion.world.kick_world import KickWorld
-    from k2p.sources import load_source
+    from k2p.motion.sources import load_source
 
     ckpt = tmp_path / "clone.pt"
     save_checkpoint(ckpt, trained.net)
@@ -380,7 +380,8 @@ def test_checkpoint_onnx_and_keyframes_kick_alike_in_the_world(tmp_path, trained
     world = KickWorld()
     paths = []
     for path in (ckpt, onnx_file, tmp_path / "kick.kf.toml"):
-        name, make_policy, robot_type = load_source(path)
+        source = load_source(path)
+        name, make_policy, robot_type = source.name, source.make_policy, source.robot_type
         assert robot_type == 0
         paths.append(run_episode(world, make_policy(), max_time_s=2.0, ball_offset_m=(0.0, 0.0)).q_rad)
     assert np.abs(paths[0][-1] - paths[0][0]).max() > 0.5  # it moved

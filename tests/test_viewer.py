@@ -43,7 +43,7 @@ from k2p.motion.viewer.geometry import (
 from k2p.motion.viewer.layout import GHOST_OPACITY, LANE_SPACING_M, PALETTE
 from k2p.motion.viewer.sources import world_config_for
 from k2p.motion.world import WorldConfig, build_model
-from k2p.sources import load_source
+from k2p.motion.sources import load_source
 
 EXTERNAL = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes"
 FCP_KICK = EXTERNAL / "fcportugal" / "slot" / "r0" / "Kick_Motion.xml"
@@ -69,7 +69,8 @@ def quat_rotate(wxyz: np.ndarray, v: np.ndarray) -> np.ndarray:
 def sources() -> list[ViewerSource]:
     out = []
     for path in (FCP_KICK, NEWBIE_KICK):
-        name, make_policy, robot_type = load_source(path)
+        s = load_source(path)
+        name, make_policy, robot_type = s.name, s.make_policy, s.robot_type
         out.append(simulate_source(name, make_policy, WorldConfig(robot_type=robot_type), seed=3))
     return out
 
@@ -211,7 +212,8 @@ def test_episode_stats_on_a_known_ball_path():
 def test_shown_kick_is_trial_zero_of_the_protocol(sources):
     """The kick on screen starts where `evaluate`'s trial 0 of the same seed starts, and the
     numbers beside it are that trial's; the recorded roll agrees with the protocol's distance."""
-    name, make_policy, robot_type = load_source(FCP_KICK)
+    s = load_source(FCP_KICK)
+    name, make_policy, robot_type = s.name, s.make_policy, s.robot_type
     config = WorldConfig(robot_type=robot_type)
     report = evaluate(make_policy, config, trials=1, seed=3)
     assert sources[0].trial == report.results[0]
@@ -283,7 +285,8 @@ def test_evaluate_button_runs_the_protocol(sources):
         while "trials, seed" not in panel.report.content and time.monotonic() < deadline:
             time.sleep(0.05)
         assert panel.progress.value == pytest.approx(100.0)
-        name, make_policy, robot_type = load_source(FCP_KICK)
+        s = load_source(FCP_KICK)
+        name, make_policy, robot_type = s.name, s.make_policy, s.robot_type
         report = evaluate(make_policy, WorldConfig(robot_type=robot_type), trials=2, seed=3)
         assert f"**2 trials, seed 3**" in panel.report.content
         assert f"accuracy {100 * report.accuracy:.0f} %" in panel.report.content
@@ -303,7 +306,8 @@ def test_recorded_rollout_is_shown_as_simulated(sources, tmp_path):
 
 
 def test_type4_and_wrong_width_rollouts(sources):
-    name, make_policy, robot_type = load_source(FCP_KICK_T4)
+    s = load_source(FCP_KICK_T4)
+    name, make_policy, robot_type = s.name, s.make_policy, s.robot_type
     t4 = simulate_source(name, make_policy, WorldConfig(robot_type=robot_type), seed=0)
     assert world_config_for(t4.rollout).robot_type == 4
     bad = ViewerSource("bad", _cut(sources[0].rollout, 5, qpos_width=30))

@@ -19,7 +19,7 @@ from k2p.motion.viewer.browser import (
 )
 from k2p.motion.viewer.layout import PALETTE
 from k2p.motion.world import WorldConfig
-from k2p.sources import load_source
+from k2p.motion.sources import SourceOptions, load_source
 
 EXTERNAL = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes"
 KICKS = (
@@ -51,7 +51,8 @@ def test_color_mask_counts_shaded_colours_only():
 def test_viewer_in_headless_chromium():
     sources = []
     for path in KICKS:
-        name, make_policy, robot_type = load_source(path, 0)
+        s = load_source(path, SourceOptions(robot_type=0))
+        name, make_policy, robot_type = s.name, s.make_policy, s.robot_type
         sources.append(simulate_source(name, make_policy, WorldConfig(robot_type=robot_type), seed=0))
     colors = [PALETTE[i] for i in range(len(sources))]
     unused = PALETTE[4]  # cyan: no source has it, so the count must stay near zero

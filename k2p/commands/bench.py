@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 from pathlib import Path
@@ -12,20 +13,32 @@ from pathlib import Path
 from k2p.motion.bench import run_bench
 from k2p.motion.world import WorldConfig
 
+from ._options import default_of
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--seconds", type=float, default=2.0, help="measuring time per figure (default 2)")
-    parser.add_argument("--robot-type", type=int, choices=range(5), default=0, help="body type 0-4")
-    parser.add_argument("--substeps", type=int, default=None, help="physics substeps per 20 ms cycle")
+    robot_type, substeps = default_of(WorldConfig, "robot_type"), default_of(WorldConfig, "substeps")
+    parser.add_argument("--seconds", type=_positive, default=2.0, help="measuring time per figure, > 0 (default 2)")
+    parser.add_argument("--robot-type", type=int, choices=range(5), default=robot_type,
+                        help=f"body type 0-4 (default {robot_type})")
+    parser.add_argument("--substeps", type=int, default=substeps,
+                        help=f"physics substeps per 20 ms cycle (default {substeps})")
     parser.add_argument("--motion", type=Path, default=None, help="keyframe file to play (default: built-in)")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"{text!r}: the measuring time must be a positive number of seconds")
+    return value
+
+
 def run(args: argparse.Namespace) -> int:
-    kw = {"robot_type": args.robot_type}
-    if args.substeps is not None:
-        kw["substeps"] = args.substeps
-    config = WorldConfig(**kw)
+    config = WorldConfig(robot_type=args.robot_type, substeps=args.substeps)
     motion = None
     if args.motion is not None:
         from k2p.motion.formats import load_motion

@@ -7,31 +7,43 @@ import json
 import sys
 from pathlib import Path
 
+from ._options import default_of
+from ._outputs import check_output
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from k2p.imitation.network import PUBLISHED_HIDDEN
+    from k2p.imitation.train import TrainConfig
+
+    d = {n: default_of(TrainConfig, n) for n in ("epochs", "target_mae_rad", "target_max_error_rad", "fast_weight",
+                                                  "lr", "seed", "threads")}
+    hidden = ",".join(map(str, PUBLISHED_HIDDEN))
     parser.add_argument("dataset", type=Path, help="dataset .npz (from `k2p dataset`)")
-    parser.add_argument("-o", "--output", type=Path, required=True, help="checkpoint to write (.pt)")
+    parser.add_argument("-o", "--output", type=Path, required=True,
+                        help="checkpoint to write (.pt; `k2p export` turns it into .onnx or keyframes)")
     parser.add_argument("--input", choices=("time", "phase", "state"), default="time",
                         help="network input: time (as published), phase, or time + joint state (default: time)")
     parser.add_argument("--targets", choices=("dataset", "world", "auto"), default="dataset",
                         help="what to learn: dataset = the dataset's q_rad (default); world = the path that "
                         "reproduces the source kick's commands in the kick world; auto = world when the "
                         "source file can be replayed, else dataset (docs/cloning.md)")
-    parser.add_argument("--hidden", type=_sizes, default=(75, 50), metavar="N,N",
-                        help="hidden layer sizes (default: 75,50, the published net; wider nets follow "
+    parser.add_argument("--hidden", type=_sizes, default=PUBLISHED_HIDDEN, metavar="N,N",
+                        help=f"hidden layer sizes (default: {hidden}, the published net; wider nets follow "
                         "fast kicks more closely, docs/cloning.md)")
-    parser.add_argument("--epochs", type=int, default=20000, help="most epochs (default: 20000)")
-    parser.add_argument("--target-mae", type=float, default=0.0001, metavar="RAD",
-                        help="stop at this mean absolute joint error [rad] (default: 0.0001; 0: all epochs)")
-    parser.add_argument("--target-max-error", type=float, default=0.005, metavar="RAD",
+    parser.add_argument("--epochs", type=int, default=d["epochs"], help=f"most epochs (default: {d['epochs']})")
+    parser.add_argument("--target-mae", type=float, default=d["target_mae_rad"], metavar="RAD",
+                        help=f"stop at this mean absolute joint error [rad] (default: {d['target_mae_rad']}; "
+                        "0: all epochs)")
+    parser.add_argument("--target-max-error", type=float, default=d["target_max_error_rad"], metavar="RAD",
                         help="and stop only once the largest absolute joint error over all samples and joints is "
-                        "at most this [rad] (default: 0.005; 0: no condition)")
-    parser.add_argument("--fast-weight", type=float, default=20.0, metavar="W",
+                        f"at most this [rad] (default: {d['target_max_error_rad']}; 0: no condition)")
+    parser.add_argument("--fast-weight", type=float, default=d["fast_weight"], metavar="W",
                         help="loss weight 1 + W·s² per sample, s = its fastest joint step / the speed limit, so "
-                        "the swing is fitted closely (default: 20; 0: all samples alike)")
-    parser.add_argument("--lr", type=float, default=3e-3, help="initial Adam learning rate (default: 3e-3)")
-    parser.add_argument("--seed", type=int, default=0, help="weight initialisation seed (default: 0)")
-    parser.add_argument("--threads", type=int, default=1, choices=(1, 2), help="torch CPU threads (default: 1, the fastest for this net)")
+                        f"the swing is fitted closely (default: {d['fast_weight']:g}; 0: all samples alike)")
+    parser.add_argument("--lr", type=float, default=d["lr"], help=f"initial Adam learning rate (default: {d['lr']:g})")
+    parser.add_argument("--seed", type=int, default=d["seed"], help=f"weight initialisation seed (default: {d['seed']})")
+    parser.add_argument("--threads", type=int, default=d["threads"], choices=(1, 2),
+                        help=f"torch CPU threads (default: {d['threads']}, the fastest for this net)")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -51,6 +63,7 @@ def run(args: argparse.Namespace) -> int:
     from k2p.imitation.train import TrainConfig, clone_dataset
     from k2p.motion.dataset import load_dataset
 
+    check_output(args.output, (".pt",), "clone checkpoint", "`k2p export CLONE.pt -o OUT.onnx` writes ONNX")
     dataset = load_dataset(args.dataset)
     config = TrainConfig(epochs=args.epochs, lr=args.lr, target_mae_rad=args.target_mae,
                          target_max_error_rad=args.target_max_error, fast_weight=args.fast_weight, seed=args.seed,

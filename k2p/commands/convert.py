@@ -9,23 +9,19 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from k2p.motion.formats import FORMATS, format_for_output, load_motion, mirror_motion, save_motion
+from k2p.motion.formats import format_for_output, load_motion, mirror_motion, save_motion
 
+from ._options import add_source_options
+from ._outputs import check_output
 from ._warnings import call_collecting, print_warnings
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    names = ", ".join(FORMATS)
     parser.add_argument("input", type=Path, help="keyframe file to read")
     parser.add_argument("-o", "--output", type=Path, required=True, help="file to write (.kf.toml, .skl, .xml)")
-    parser.add_argument("--from", dest="fmt_in", metavar="F", help=f"input format ({names}); default: detected")
     parser.add_argument("--to", dest="fmt_out", metavar="F", help="output format (k2p, ut, fcp); default: extension")
-    parser.add_argument("--params", nargs="+", type=Path, default=[], metavar="P",
-                        help="UT parameter files, applied in order (defaultParams.txt then _tN.txt)")
-    parser.add_argument("--robot-type", type=int, choices=range(5), metavar="T", help="body type 0-4")
-    parser.add_argument("--skill", metavar="S", help="UT skill to convert (default: the first in the file)")
-    parser.add_argument("--mirror", action="store_true", help="mirror left <-> right")
-    parser.add_argument("--strict", action="store_true", help="targets outside a joint's range are an error")
+    add_source_options(parser, robot_type_help="body type 0-4 (default: what the file says); the output keeps it")
+    parser.add_argument("--mirror", action="store_true", help="mirror left <-> right (Left/Right in the name too)")
     parser.add_argument("--write-params", type=Path, metavar="FILE",
                         help="UT output: write the values into this parameter file and $names into the skill")
     parser.add_argument("--angle-unit", choices=("deg", "rad"), help="native output: angle unit (default deg)")
@@ -33,8 +29,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     spec_out = format_for_output(args.output, args.fmt_out)
+    check_output(args.output, (), "converted keyframe file")
+    if args.write_params is not None:
+        check_output(args.write_params, (), "UT parameter file")
     motion, record = call_collecting(
-        lambda: load_motion(args.input, fmt=args.fmt_in, robot_type=args.robot_type, params=tuple(args.params),
+        lambda: load_motion(args.input, fmt=args.fmt, robot_type=args.robot_type, params=tuple(args.params),
                             skill=args.skill, strict=args.strict)
     )
     if args.mirror:

@@ -9,6 +9,8 @@ from pathlib import Path
 
 from k2p.motion.joints import ROBOT_TYPES
 
+from ._options import add_source_options
+from ._outputs import check_output
 from ._warnings import call_collecting, print_warnings
 
 
@@ -17,25 +19,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-o", "--output", type=Path, required=True, help="dataset to write (.npz)")
     parser.add_argument("--interp", choices=("executed", "pchip", "linear"), default="executed",
                         help="executed: the format's own runtime, kinematically (default); pchip; linear")
-    parser.add_argument("--robot-type", type=int, choices=ROBOT_TYPES, default=None,
-                        help="body type of the input (default: what the file says)")
+    add_source_options(parser, robot_type_help="body type of the input (default: what the file says)")
     parser.add_argument("--retarget-to", type=int, choices=ROBOT_TYPES, default=None, metavar="T2",
                         help="retarget the motion to body type T2 with Pinocchio IK")
     parser.add_argument("--dt", type=float, default=0.02, metavar="S", help="sample spacing [s] (default: 0.02)")
     parser.add_argument("--hold", type=float, default=0.1, metavar="S",
                         help="hold the final pose this long after the end (default: 0.1)")
-    parser.add_argument("--from", dest="fmt", metavar="F", default=None,
-                        help="input format (default: detected from extension and content)")
-    parser.add_argument("--params", nargs="+", type=Path, default=[], metavar="P",
-                        help="UT parameter files, applied in order")
-    parser.add_argument("--skill", metavar="S", help="UT skill to use (default: the first in the file)")
     parser.add_argument("--support-foot", choices=("auto", "left", "right"), default="auto",
                         help="support foot for retargeting (default: auto)")
     parser.add_argument("--path-scale", type=float, default=None, metavar="S",
                         help="scale of the kicking foot's path when retargeting (default: the leg-length ratio)")
     parser.add_argument("--keyframes-out", type=Path, default=None, metavar="PATH",
                         help="also write the (retargeted) trajectory as a keyframe file, one reach frame per sample")
-    parser.add_argument("--strict", action="store_true", help="targets outside a joint range are an error, not clipped with a warning")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -46,6 +41,12 @@ def run(args: argparse.Namespace) -> int:
     from k2p.motion.formats import load_motion, save_motion
     from k2p.motion.interpolate import interpolate
 
+    check_output(args.output, (".npz",), "dataset")
+    if args.keyframes_out is not None:
+        from k2p.motion.formats import format_for_output
+
+        format_for_output(args.keyframes_out)
+        check_output(args.keyframes_out, (), "keyframe file")
     motion, caught = call_collecting(
         lambda: load_motion(args.input, fmt=args.fmt, robot_type=args.robot_type, params=args.params,
                             skill=args.skill, strict=args.strict)

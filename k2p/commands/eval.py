@@ -10,40 +10,45 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from k2p.motion.evaluate import evaluate
-from k2p.motion.world import WorldConfig
-from k2p.sources import load_source
+from k2p.motion.evaluate import evaluate, prepare
 
-from ._warnings import call_collecting, print_warnings
+from ._options import (
+    SOURCE_HELP,
+    add_protocol_options,
+    add_sim_options,
+    add_source_options,
+    default_of_evaluate,
+    load_kick_source,
+    protocol_from,
+    say_foot,
+    world_config_from,
+)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("source", type=Path, help="kick source: a keyframe file (any format k2p reads)")
-    parser.add_argument("--trials", type=int, default=100, help="number of kicks (default 100)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the ball offsets (default 0)")
-    parser.add_argument("--params", nargs="+", type=Path, default=[], help="UT parameter files, applied in order")
-    parser.add_argument("--skill", help="UT skill to play (default: the first in the file)")
-    parser.add_argument("--robot-type", type=int, choices=range(5), help="body type 0-4 (default: the file's)")
+    parser.add_argument("source", type=Path, help=f"kick source: {SOURCE_HELP}")
+    trials = default_of_evaluate("trials")
+    parser.add_argument("--trials", type=int, default=trials, help=f"number of kicks (default {trials})")
+    parser.add_argument("--seed", type=int, default=default_of_evaluate("seed"),
+                        help="seed of the ball offsets (default %(default)s)")
+    add_source_options(parser)
+    add_sim_options(parser)
+    add_protocol_options(parser)
     parser.add_argument("--workers", type=int, default=0, help="threads (default: all cores)")
-    parser.add_argument("--ball-offset", type=float, default=None,
-                        help="random ball offset range ± metres in x and y (default 0.02)")
     parser.add_argument("--trials-out", action="store_true", help="include every trial in the JSON")
-    parser.add_argument("--strict", action="store_true", help="targets outside a joint range are an error, not clipped with a warning")
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
 
 
 def run(args: argparse.Namespace) -> int:
-    (name, make_policy, robot_type), record = call_collecting(lambda: load_source(
-        args.source, args.robot_type, params=tuple(args.params), skill=args.skill, strict=args.strict))
-    print_warnings("eval", record)
-    kw = {"robot_type": robot_type}
-    if args.ball_offset is not None:
-        kw["ball_offset_range_m"] = args.ball_offset
-    config = WorldConfig(**kw)
+    source = load_kick_source(args, "eval")
+    config = world_config_from(args, source.robot_type)
+    protocol = protocol_from(args)
+    setup = prepare(source.make_policy, protocol)
+    say_foot("eval", source.name, setup, protocol)
     workers = args.workers or os.cpu_count() or 1
-    with tqdm(total=args.trials, desc=f"eval {name}", unit="kick", file=sys.stderr, disable=None) as bar:
-        report = evaluate(make_policy, config, trials=args.trials, seed=args.seed, progress=bar.update,
-                          workers=workers, source=name)
+    with tqdm(total=args.trials, desc=f"eval {source.name}", unit="kick", file=sys.stderr, disable=None) as bar:
+        report = evaluate(source.make_policy, config, trials=args.trials, seed=args.seed, progress=bar.update,
+                          workers=workers, source=source.name, protocol=protocol, setup=setup)
     if args.json:
         print(json.dumps(report.to_dict(with_trials=args.trials_out), indent=2))
     else:

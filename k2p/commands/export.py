@@ -6,6 +6,9 @@ import argparse
 import json
 from pathlib import Path
 
+from k2p.motion.errors import K2PError
+
+from ._outputs import check_output
 
 # ``--to`` also takes the extension of a format (the issue says ``--to skl`` / ``--to xml``).
 _BY_EXTENSION = {"skl": "ut", "xml": "fcp", "toml": "k2p", "kf.toml": "k2p", "native": "k2p"}
@@ -24,16 +27,36 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from k2p.imitation.checkpoint import load_checkpoint
 
-    clone = load_checkpoint(args.checkpoint)
-    if args.output.suffix.lower() == ".onnx" and args.to in (None, "onnx"):
-        info = _export_onnx(clone, args)
+    to_onnx = _to_onnx(args.output, args.to)
+    if to_onnx:
+        check_output(args.output, (".onnx",), "ONNX export")
     else:
-        info = _export_keyframes(clone, args)
+        from k2p.motion.formats import format_for_output
+
+        format_for_output(args.output, _BY_EXTENSION.get(args.to, args.to) if args.to else None)
+        check_output(args.output, (), "keyframe file")
+    clone = load_checkpoint(args.checkpoint)
+    info = _export_onnx(clone, args) if to_onnx else _export_keyframes(clone, args)
     if args.json:
         print(json.dumps(info, indent=2))
     else:
         print(info["summary"])
     return 0
+
+
+def _to_onnx(output: Path, to: str | None) -> bool:
+    """ONNX when ``--to onnx`` or an ``.onnx`` output without ``--to``; a contradiction is refused."""
+    onnx_name = output.suffix.lower() == ".onnx"
+    if to is None:
+        return onnx_name
+    if to.lower() == "onnx":
+        if not onnx_name:
+            raise K2PError(f"{output}: --to onnx writes an .onnx file; name the output OUT.onnx")
+        return True
+    if onnx_name:
+        raise K2PError(f"{output}: --to {to} writes a keyframe file, not .onnx; drop --to for ONNX or name the "
+                       "output for the keyframe format (.kf.toml, .skl, .xml)")
+    return False
 
 
 def _export_onnx(clone, args) -> dict:

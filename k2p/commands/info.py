@@ -13,46 +13,48 @@ from collections.abc import Callable
 from pathlib import Path
 
 from k2p.motion.errors import FormatError
-from k2p.motion.formats import ClipWarning, FormatWarning, detect_format, get_format, load_motion, read_bytes
+from k2p.motion.formats import ChoiceNote, ClipWarning, FormatWarning, ReadOptions, format_of, load_motion, read_bytes
 from k2p.motion.joints import max_speed_rad_s
 from k2p.motion.npz_file import read_header
+from k2p.motion.sources import kind_for
 
+from ._options import add_source_options
 from ._warnings import call_collecting
 from .dataset import describe_file as describe_dataset
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("file", type=Path, help="keyframe file (any format), .npz rollout/dataset, .pt checkpoint")
+    parser.add_argument("file", type=Path,
+                        help="keyframe file (any format), .npz rollout/dataset, .pt checkpoint, .onnx export")
     parser.add_argument("--json", action="store_true", help="print the description as JSON")
-    parser.add_argument("--from", dest="fmt", help="keyframe format (default: from extension and content)")
-    parser.add_argument("--params", nargs="+", type=Path, default=[], help="UT parameter files, applied in order")
-    parser.add_argument("--robot-type", type=int, choices=range(5), help="body type 0-4")
-    parser.add_argument("--skill", help="UT skill to describe (default: the first in the file)")
-    parser.add_argument("--strict", action="store_true", help="targets outside a joint range are an error, not clipped with a warning")
+    add_source_options(parser)
 
 
 def kind_of(path: Path) -> str:
-    """'rollout'/'dataset' for a k2p .npz (its header says), 'checkpoint' for .pt, else 'keyframes'."""
-    suffix = path.suffix.lower()
-    if suffix == ".npz":
+    """'rollout'/'dataset' for a k2p .npz (its header says), a registered kick-source kind
+    (``k2p.motion.sources``: checkpoint, onnx), else 'keyframes'."""
+    if path.is_dir():
+        raise FormatError(path, None, "is a folder", "a file")
+    if not path.exists():
+        raise FormatError(path, None, "no such file")
+    if path.suffix.lower() == ".npz":
         header = read_header(path)
         if "kind" not in header:
             raise FormatError(path, None, "the header has no kind", "a rollout or dataset written by k2p")
         return str(header["kind"])
-    if suffix == ".pt":
-        return "checkpoint"
-    return "keyframes"
+    kind = kind_for(path)
+    return kind.name if kind is not None else "keyframes"
 
 
 def describe_keyframes(path: Path, args: argparse.Namespace) -> dict:
     """Format, robot type, joints, frames, duration, per-joint range used, targets beyond the
     speed limit (from the world's standing start for the first frame) and beyond the joint range."""
     data = read_bytes(path)
-    spec = get_format(args.fmt) if getattr(args, "fmt", None) else detect_format(path, data)
+    spec = format_of(path, data, args.fmt, ReadOptions(robot_type=args.robot_type, params=tuple(args.params),
+                                                       skill=args.skill, strict=args.strict))
     motion, record = call_collecting(
-        lambda: load_motion(path, fmt=spec.name, robot_type=getattr(args, "robot_type", None),
-                            params=tuple(getattr(args, "params", ()) or ()), skill=getattr(args, "skill", None),
-                            strict=getattr(args, "strict", False))
+        lambda: load_motion(path, fmt=spec.name, robot_type=args.robot_type, params=tuple(args.params),
+                            skill=args.skill, strict=args.strict)
     )
     from k2p.motion.world.stand import standing_pose_rad
 
@@ -103,7 +105,7 @@ def describe_keyframes(path: Path, args: argparse.Namespace) -> dict:
     if spec.name == "ut":
         from k2p.motion.formats.ut import skill_names
 
-        out["skills"] = skill_names(data, path, tuple(getattr(args, "params", ()) or ()))
+        out["skills"] = skill_names(data, path, tuple(args.params))
     return out
 
 
@@ -116,23 +118,20 @@ def describe_rollout(path: Path, args: argparse.Namespace) -> dict:
             "seed": r.seed}
 
 
-def _describe_checkpoint(path: Path) -> dict:
-    from k2p.imitation.checkpoint import describe_checkpoint
-
-    return describe_checkpoint(path)
-
-
 DESCRIBERS: dict[str, Callable[[Path, argparse.Namespace], dict]] = {
     "keyframes": describe_keyframes,
     "rollout": describe_rollout,
     "dataset": describe_dataset,
-    "checkpoint": lambda path, args: _describe_checkpoint(path),
 }
-"""kind -> describe function; add 'dataset', 'checkpoint' here."""
+"""kind -> describe function for the kinds this command knows; the kick-source kinds
+(checkpoint, onnx) describe themselves (``SourceKind.describe``)."""
 
 
 def describe(path: Path, args: argparse.Namespace) -> dict:
     kind = kind_of(path)
+    source_kind = kind_for(path)
+    if source_kind is not None and source_kind.name == kind and source_kind.describe is not None:
+        return source_kind.describe(path)
     if kind not in DESCRIBERS:
         raise FormatError(path, None, f"k2p info cannot describe a {kind!r} file yet",
                           f"one of the kinds {', '.join(DESCRIBERS)}")

@@ -1,5 +1,5 @@
 """``k2p view SOURCE...``: the web viewer. Every source (keyframe file of any format, checkpoint,
-ONNX file: anything ``k2p.sources.load_source`` turns into a policy) is simulated from the same
+ONNX file: anything ``k2p.motion.sources.load_source`` turns into a policy) is simulated from the same
 start, trial 0 of the protocol under ``--seed``; a recorded rollout (``.npz``) is shown as it is.
 
 Serves on 127.0.0.1 unless ``--host`` says otherwise, prints the URL and runs until Ctrl-C.
@@ -18,24 +18,30 @@ from pathlib import Path
 from k2p.motion.errors import K2PError
 from k2p.motion.viewer.layout import CAMERA_PRESETS, LAYOUTS
 
-from ._warnings import call_collecting, print_warnings
+from ._options import (
+    SOURCE_HELP,
+    add_protocol_options,
+    add_sim_options,
+    add_source_options,
+    load_kick_source,
+    protocol_from,
+    say_foot,
+    world_config_from,
+)
 
 LOCAL_HOSTS = ("127.0.0.1", "localhost", "::1")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("sources", type=Path, nargs="+", metavar="SOURCE",
-                        help="keyframe file (any format), checkpoint .pt, .onnx, or recorded rollout .npz")
+                        help=f"{SOURCE_HELP}, or a recorded rollout .npz")
     parser.add_argument("--host", default="127.0.0.1",
                         help="address to bind (default 127.0.0.1: this machine only; others get a warning)")
     parser.add_argument("--port", type=int, default=8080, help="port (default 8080; 0: any free port)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the start and of evaluations (default 0)")
-    parser.add_argument("--robot-type", type=int, choices=range(5), help="body type 0-4 (default: each file's)")
-    parser.add_argument("--params", nargs="+", type=Path, default=[],
-                        help="UT parameter files for .skl sources, applied in order")
-    parser.add_argument("--skill", help="UT skill to play (default: the first in each file)")
-    parser.add_argument("--ball-offset", type=float, default=None,
-                        help="random ball offset range ± metres in x and y (default 0.02)")
+    add_source_options(parser, robot_type_help="body type 0-4 (default: each file's)")
+    add_sim_options(parser)
+    add_protocol_options(parser)
     parser.add_argument("--layout", choices=LAYOUTS, default="lanes", help="side by side or overlaid (default lanes)")
     parser.add_argument("--camera", choices=CAMERA_PRESETS, default="side", help="camera preset (default side)")
     parser.add_argument("--joint", default="rlj3", help="joint shown in the plots (default rlj3)")
@@ -53,10 +59,10 @@ def load_sources(args: argparse.Namespace) -> list:
     """ViewerSources for the command line's files, simulated or loaded, in order."""
     from tqdm import tqdm
 
+    from k2p.motion.evaluate import prepare
     from k2p.motion.viewer.sources import rollout_source, simulate_source
-    from k2p.motion.world import WorldConfig
-    from k2p.sources import load_source
 
+    protocol = protocol_from(args)
     out = []
     with tqdm(total=len(args.sources), desc="view: simulating", unit="source", file=sys.stderr,
               disable=None, leave=False) as bar:
@@ -64,14 +70,11 @@ def load_sources(args: argparse.Namespace) -> list:
             if path.suffix.lower() == ".npz":
                 out.append(rollout_source(path))
             else:
-                (name, make_policy, robot_type), record = call_collecting(
-                    lambda p=path: load_source(p, args.robot_type, params=tuple(args.params), skill=args.skill)
-                )
-                print_warnings("view", record)
-                kw: dict = {"robot_type": robot_type}
-                if args.ball_offset is not None:
-                    kw["ball_offset_range_m"] = args.ball_offset
-                out.append(simulate_source(name, make_policy, WorldConfig(**kw), seed=args.seed))
+                source = load_kick_source(args, "view", path)
+                setup = prepare(source.make_policy, protocol)
+                say_foot("view", source.name, setup, protocol)
+                out.append(simulate_source(source.name, source.make_policy, world_config_from(args, source.robot_type),
+                                           seed=args.seed, protocol=protocol, setup=setup))
             bar.update(1)
     names = [s.name for s in out]
     for i, s in enumerate(out):  # same name twice (one kick, two robot types): number them

@@ -12,12 +12,13 @@ from pathlib import Path
 from ..errors import FormatError
 from ..fileio import write_atomic
 from ..keyframe import KeyframeMotion
-from .common import MAX_FILE_BYTES, ClipWarning, FormatSpec, FormatWarning, ReadOptions, WriteOptions
+from .common import MAX_FILE_BYTES, ChoiceNote, ClipWarning, FormatSpec, FormatWarning, ReadOptions, WriteOptions
 from .mirror import mirror_motion
-from .registry import FORMATS, detect_format, format_for_output, get_format
+from .registry import FORMATS, detect_format, format_for_output, get_format, resolve_format
 
 __all__ = [
     "FORMATS",
+    "ChoiceNote",
     "ClipWarning",
     "FormatSpec",
     "FormatWarning",
@@ -25,6 +26,7 @@ __all__ = [
     "WriteOptions",
     "detect_format",
     "format_for_output",
+    "format_of",
     "get_format",
     "load_motion",
     "mirror_motion",
@@ -66,12 +68,20 @@ def load_motion(
     """
     path = Path(path)
     data = read_bytes(path)
-    spec = get_format(fmt) if fmt is not None else detect_format(path, data)
     opts = ReadOptions(robot_type=robot_type, params=tuple(params), skill=skill, strict=strict)
+    spec = format_of(path, data, fmt, opts)
     if not spec.uses_params and (opts.params or opts.skill):
         raise FormatError(path, None, f"parameter files and skills apply to UT .skl files, not to {spec.name}",
                           "no --params/--skill for this format")
     return spec.read(data, path, opts)
+
+
+def format_of(path: Path, data: bytes, fmt: str | None = None, opts: ReadOptions = ReadOptions()) -> FormatSpec:
+    """The format ``fmt`` names, else the one extension and content say (``resolve_format``:
+    an ambiguity is settled by which candidate reads the file)."""
+    if fmt is not None:
+        return get_format(fmt)
+    return resolve_format(path, data, lambda spec: spec.read(data, path, opts))
 
 
 def save_motion(

@@ -28,6 +28,11 @@ class FormatWarning(UserWarning):
         super().__init__(f"{where}: {message}")
 
 
+class ChoiceNote(FormatWarning):
+    """Not a problem: what a reader chose where the file offers several (the first UT skill),
+    so that the command can say which it picked."""
+
+
 class ClipWarning(FormatWarning):
     """A target outside its joint's range was clipped to the range (as UT and FCP runtimes do)."""
 
@@ -181,6 +186,16 @@ def robot_type_from_name(path: Path) -> int | None:
     if re.fullmatch(r"r[0-4]", path.parent.name):
         return int(path.parent.name[1])
     return None
+
+
+_HEADER_TYPE = re.compile(r"^\s*(?:#|<!--|//)\s*robot type ([0-4])\b", re.M)
+
+
+def robot_type_from_header(text: str) -> int | None:
+    """The body type k2p's writers state in a comment near the top (``# robot type 4`` in a UT
+    skill, ``<!-- robot type 4; ... -->`` in an FCP slot file), so a converted file keeps it."""
+    m = _HEADER_TYPE.search(text[:4096])
+    return int(m.group(1)) if m else None
 
 
 def pick_robot_type(opts: ReadOptions, *guesses: int | None) -> int:

@@ -34,9 +34,14 @@ from .common import (
     has_joint,
     parse_number,
     pick_robot_type,
+    robot_type_from_header,
     robot_type_from_name,
     target_rad,
 )
+
+
+WRITTEN_BY = " (written by k2p)"
+"""The end of the description k2p writes; the reader takes the motion's name from the rest."""
 
 
 class _Handler(ContentHandler):
@@ -48,6 +53,7 @@ class _Handler(ContentHandler):
         self.slot: dict | None = None
         self.dropped: dict[str, list[int]] = {}
         self.root_seen = False
+        self.description = ""
 
     def _line(self) -> int | None:
         return self._locator.getLineNumber() if self._locator is not None else None
@@ -62,6 +68,7 @@ class _Handler(ContentHandler):
             if name != "behavior":
                 self._fail(f"root element is <{name}>", "<behavior>")
             self.root_seen = True
+            self.description = attrs.get("description", "")
         elif self.depth == 2:
             if name != "slot":
                 self._fail(f"<{name}> inside <behavior>", "only <slot delta=...> elements")
@@ -104,8 +111,8 @@ class _Handler(ContentHandler):
 
 
 def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
-    decode_text(data, path)  # same encoding rules as every reader
-    robot_type = pick_robot_type(opts, robot_type_from_name(path))
+    text = decode_text(data, path)  # same encoding rules as every reader
+    robot_type = pick_robot_type(opts, robot_type_from_header(text), robot_type_from_name(path))
     handler = _Handler(path, robot_type, opts.strict)
     try:
         defusedxml.sax.parseString(data, handler, forbid_dtd=True)
@@ -120,7 +127,8 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
     if not handler.frames:
         raise FormatError(path, None, "the behaviour has no slots", "at least one <slot>")
     drop_warning(path, handler.dropped, f"toe ids 22/23 exist only on type 4 (this is type {robot_type})")
-    return KeyframeMotion(tuple(handler.frames), robot_type, Execution.REACH, path.name.split(".")[0],
+    name = handler.description.removesuffix(WRITTEN_BY) if handler.description.endswith(WRITTEN_BY) else ""
+    return KeyframeMotion(tuple(handler.frames), robot_type, Execution.REACH, name or path.name.split(".")[0],
                           source=f"{path} (fcp)")
 
 
@@ -132,7 +140,7 @@ def write(motion: KeyframeMotion, path: Path, opts: WriteOptions) -> Mapping[Pat
     if any(f.scales for f in motion.frames):
         warnings.warn(FormatWarning(path, None, "FCP slots have no gain scales; the scales are dropped"), stacklevel=3)
     head = any(j.startswith("h") for f in motion.frames for j in f.targets_rad)
-    description = quoteattr(f"{motion.name or path.stem} (written by k2p)")
+    description = quoteattr(f"{motion.name or path.stem}{WRITTEN_BY}")
     out = ['<?xml version="1.0" encoding="utf-8"?>']
     if motion.source:
         out.append(f"<!-- from {' '.join(motion.source.split()).replace('--', '- -')} -->")

@@ -9,6 +9,8 @@ of each other. Mirroring twice is the identity.
 
 from __future__ import annotations
 
+import re
+
 from ..joints import MIRROR_NEGATED, mirror_name
 from ..keyframe import Keyframe, KeyframeMotion
 
@@ -19,8 +21,26 @@ def mirror_value(name: str, value: float, keep_head: bool = False) -> tuple[str,
     return mirror_name(name), -value if negate else value
 
 
+_SIDE = re.compile(r"left|right", re.I)
+
+
+def mirror_side_words(text: str) -> str:
+    """``Kick_Right`` -> ``Kick_Left``, ``SKILL_KICK_LEFT_LEG`` -> ``SKILL_KICK_RIGHT_LEG``: the
+    words left/right swapped, their case kept (all caps, capitalised, lower)."""
+
+    def swap(m: re.Match) -> str:
+        word = m.group(0)
+        new = "right" if word.lower() == "left" else "left"
+        if word.isupper():
+            return new.upper()
+        return new.capitalize() if word[0].isupper() else new
+
+    return _SIDE.sub(swap, text)
+
+
 def mirror_motion(motion: KeyframeMotion, *, keep_head: bool = False, name: str | None = None) -> KeyframeMotion:
-    """The mirrored motion (scales swap sides, never change sign)."""
+    """The mirrored motion (scales swap sides, never change sign); its name has left and right
+    swapped (``mirror_side_words``) unless ``name`` is given."""
     frames = []
     for f in motion.frames:
         targets = dict(mirror_value(n, v, keep_head) for n, v in f.targets_rad.items())
@@ -30,6 +50,6 @@ def mirror_motion(motion: KeyframeMotion, *, keep_head: bool = False, name: str 
         tuple(frames),
         motion.robot_type,
         motion.execution,
-        motion.name if name is None else name,
+        mirror_side_words(motion.name) if name is None else name,
         source=f"{motion.source} (mirrored)" if motion.source else "mirrored",
     )

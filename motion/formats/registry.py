@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import re
+import warnings
+from collections.abc import Callable
 from pathlib import Path
 from types import MappingProxyType
 
@@ -35,6 +38,57 @@ UNSUPPORTED: MappingProxyType[str, str] = MappingProxyType(
     }
 )
 """Known motion files no reader handles, by extension, with the reason."""
+
+
+class AmbiguousFormat(FormatError):
+    """Extension and content fit several formats (``candidates``); ``resolve_format`` then tries
+    them."""
+
+    def __init__(self, path: Path, candidates: tuple[FormatSpec, ...]) -> None:
+        self.candidates = candidates
+        names = ", ".join(s.name for s in candidates)
+        super().__init__(path, None, f"the format is ambiguous (could be: {names})", "--from FORMAT naming one of them")
+
+
+def _looks_like_ut_params(data: bytes) -> bool:
+    text = data[:65536].decode("utf-8", "replace")
+    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith(("#", "/*", "*"))]
+    tabbed = [ln for ln in lines if re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*\t.*", ln)]
+    return bool(lines) and len(tabbed) >= 0.8 * len(lines)
+
+
+def resolve_format(path: Path, data: bytes, read: Callable[[FormatSpec], object]) -> FormatSpec:
+    """The format of a file: ``detect_format``'s, or, when that is ambiguous, the one candidate
+    whose reader (``read(spec)``) takes the file. If none takes it, the error of the candidate
+    that read furthest (named in the message) is raised: that names the real line at fault."""
+    try:
+        return detect_format(path, data)
+    except AmbiguousFormat as exc:
+        candidates = exc.candidates
+        ambiguous = exc
+    good: list[FormatSpec] = []
+    errors: list[tuple[FormatSpec, FormatError]] = []
+    for spec in candidates:
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                read(spec)
+            good.append(spec)
+        except FormatError as err:
+            errors.append((spec, err))
+    if len(good) == 1:
+        return good[0]
+    if good:
+        raise ambiguous
+    furthest = max(e.line or 0 for _, e in errors)
+    tied = [(s, e) for s, e in errors if (e.line or 0) == furthest]
+    if len(tied) > 1 and furthest:  # the file without the bad line tells which format it is
+        rest = b"\n".join(ln for i, ln in enumerate(data.split(b"\n"), 1) if i != furthest)
+        tied = [(s, e) for s, e in tied if s.sniff is not None and s.sniff(rest)] or tied
+    spec, err = tied[0]
+    others = " or ".join(s.name for s in candidates if s is not spec)
+    raise FormatError(err.path, err.line, f"{err.message} (read as {spec.description}; not a {others} file "
+                      "either; --from names the format)", err.expected) from None
 
 
 def get_format(name: str) -> FormatSpec:
@@ -80,8 +134,11 @@ def detect_format(path: str | Path, data: bytes | None = None) -> FormatSpec:
         if sniffed:
             pool = sniffed
     names = ", ".join(s.name for s in pool)
+    if data is not None and _looks_like_ut_params(data):
+        raise FormatError(path, None, "this is a UT parameter file (name<TAB>value lines), not a motion",
+                          "a skill file (.skl) with this file in --params")
     if candidates or data is not None and len(pool) < len(FORMATS):
-        raise FormatError(path, None, f"the format is ambiguous (could be: {names})", "--from FORMAT naming one of them")
+        raise AmbiguousFormat(path, tuple(pool))
     raise FormatError(path, None, "the format is not recognised from the file name or content",
                       f"--from FORMAT, one of {', '.join(FORMATS)}")
 

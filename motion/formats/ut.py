@@ -25,6 +25,7 @@ from ..joints import joint_names, mirror_name
 from ..keyframe import Execution, Keyframe, KeyframeMotion
 from .aliases import UT_EFFECTORS, UT_NAME_OF
 from .common import (
+    ChoiceNote,
     FormatSpec,
     FormatWarning,
     ReadOptions,
@@ -34,6 +35,7 @@ from .common import (
     drop_warning,
     finite,
     pick_robot_type,
+    robot_type_from_header,
     robot_type_from_name,
     target_rad,
     ut_duration_s,
@@ -294,8 +296,15 @@ def resolve_skill(skill: Skill, robot_type: int, path: Path, strict: bool, name:
 
 
 def choose_skill(skills: Mapping[str, Skill], wanted: str | None, path: Path) -> Skill:
+    """The skill named ``wanted`` (with or without ``SKILL_``, any case), else the first one (a
+    ``ChoiceNote`` says which, when there are several)."""
     if wanted is None:
-        return next(iter(skills.values()))
+        first = next(iter(skills.values()))
+        if len(skills) > 1:
+            others = ", ".join(n for n in skills if n != first.name)
+            warnings.warn(ChoiceNote(path, first.line, f"skill {first.name}, the first of {len(skills)} in the file "
+                                     f"(--skill picks another: {others})"), stacklevel=3)
+        return first
     for name in (wanted, f"SKILL_{wanted}"):
         for key, skill in skills.items():
             if key.lower() == name.lower():
@@ -313,20 +322,18 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
     text = substitute(raw, load_params(opts.params), path, opts.params)
     skills = parse_skills(text, path)
     skill = choose_skill(skills, opts.skill, path)
-    guesses = [robot_type_from_name(p) for p in reversed(opts.params)] + [robot_type_from_name(path)]
+    guesses = ([robot_type_from_header(raw)] + [robot_type_from_name(p) for p in reversed(opts.params)]
+               + [robot_type_from_name(path)])
     robot_type = pick_robot_type(opts, *guesses)
     return resolve_skill(skill, robot_type, path, opts.strict)
 
 
-_ID = re.compile(r"[A-Za-z0-9_]+")
-
-
 def skill_name_for(motion: KeyframeMotion) -> str:
-    name = motion.name
-    if _ID.fullmatch(name) and name != "end":
-        return name
-    clean = re.sub(r"[^A-Za-z0-9_]+", "_", name).strip("_")
-    return clean if clean and clean != "end" else "SKILL_K2P"
+    """The motion's name as a UT skill name: ``SKILL_`` and upper case, as UT's skill enum has
+    them (``k2p_kick_right`` -> ``SKILL_K2P_KICK_RIGHT``)."""
+    clean = re.sub(r"[^A-Za-z0-9_]+", "_", motion.name).strip("_").upper()
+    clean = re.sub(r"^SKILL_", "", clean)
+    return f"SKILL_{clean or 'K2P'}"
 
 
 def write(motion: KeyframeMotion, path: Path, opts: WriteOptions) -> Mapping[Path, str]:

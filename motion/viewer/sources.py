@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ..episode import run_episode
-from ..evaluate import Protocol, evaluate, run_trial, trial_ball_offset
+from ..evaluate import Protocol, TrialSetup, evaluate, prepare, run_trial, trial_ball_offset, trial_policy
 from ..joints import CYCLE_S
 from ..policy import Action, Observation, Policy
 from ..report import KickReport, TrialResult
@@ -88,11 +88,14 @@ def simulate_source(
     *,
     seed: int = 0,
     protocol: Protocol = Protocol(),
+    setup: TrialSetup | None = None,
 ) -> ViewerSource:
-    """Run trial 0 of the protocol under ``seed`` with a fresh policy and record it."""
+    """Run trial 0 of the protocol under ``seed`` with a fresh policy and record it (``setup``:
+    ``evaluate.prepare``'s, computed here when not given)."""
     config = world_config or WorldConfig()
+    setup = setup or prepare(make_policy, protocol)
     world = KickWorld(config)
-    policy = make_policy()
+    policy = trial_policy(make_policy(), setup)
     offset = trial_ball_offset(seed, 0, config.ball_offset_range_m)
     rollout = run_episode(
         world,
@@ -102,13 +105,15 @@ def simulate_source(
         ball_offset_m=offset,
         source=name,
         until=_protocol_end(protocol),
+        foot=setup.foot,
+        start_pose_rad=setup.start_pose_rad,
     )
     assert rollout is not None
-    trial = run_trial(world, make_policy(), offset, protocol)  # reset restores the settled start
+    trial = run_trial(world, make_policy(), offset, protocol, setup)  # reset restores the settled start
 
     def run_protocol(trials: int, progress: Callable[[int], None]) -> KickReport:
         return evaluate(make_policy, config, trials=trials, seed=seed, progress=progress, source=name,
-                        protocol=protocol)
+                        protocol=protocol, setup=setup)
 
     return ViewerSource(name=name, rollout=rollout, evaluate=run_protocol, trial=trial)
 

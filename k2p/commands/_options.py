@@ -1,0 +1,122 @@
+"""The options several commands share, defined once; their defaults come from the config
+dataclasses (``WorldConfig``, ``Protocol``, ``TrainConfig``), never repeated here."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import inspect
+import sys
+from pathlib import Path
+
+from typing import TYPE_CHECKING
+
+from k2p.motion.sources import KickSource, SourceOptions, load_source
+
+from ._warnings import call_collecting, print_warnings
+
+if TYPE_CHECKING:  # the protocol's modules import MuJoCo: only the commands that simulate load them
+    from k2p.motion.evaluate import Protocol, TrialSetup
+    from k2p.motion.world import WorldConfig
+
+SOURCE_HELP = "a keyframe file (any format k2p reads), a clone checkpoint .pt or an exported .onnx"
+
+SIMS: tuple[str, ...] = ("mujoco",)
+"""Simulators a kick can run in (``--sim``); the first is the default."""
+
+
+def default_of(cls: type, name: str):
+    """The default of a dataclass field (so a command's default is the config's)."""
+    for f in dataclasses.fields(cls):
+        if f.name == name:
+            if f.default is not dataclasses.MISSING:
+                return f.default
+            return f.default_factory()  # type: ignore[misc]
+    raise KeyError(f"{cls.__name__} has no field {name}")
+
+
+def default_of_evaluate(name: str):
+    """The default of a keyword of ``motion.evaluate.evaluate`` (trials, seed)."""
+    from k2p.motion.evaluate import evaluate
+
+    return inspect.signature(evaluate).parameters[name].default
+
+
+def add_source_options(parser: argparse.ArgumentParser, *, robot_type_help: str = "body type 0-4 (default: the file's)") -> None:
+    """--from, --params, --skill, --robot-type, --strict: how a keyframe file is read."""
+    from k2p.motion.formats import FORMATS
+
+    parser.add_argument("--from", dest="fmt", metavar="F", default=None,
+                        help=f"keyframe format ({', '.join(FORMATS)}); default: detected from extension and content")
+    parser.add_argument("--params", nargs="+", action="extend", type=Path, default=[], metavar="P",
+                        help="UT parameter files, applied in order (defaultParams.txt then _tN.txt); "
+                        "repeated --params add to the list")
+    parser.add_argument("--skill", metavar="S", help="UT skill (default: the first in the file; the command says which)")
+    parser.add_argument("--robot-type", type=int, choices=range(5), metavar="T", help=robot_type_help)
+    parser.add_argument("--strict", action="store_true",
+                        help="targets outside a joint range are an error, not clipped with a warning")
+
+
+def source_options(args: argparse.Namespace) -> SourceOptions:
+    return SourceOptions(fmt=args.fmt, robot_type=args.robot_type, params=tuple(args.params), skill=args.skill,
+                         strict=args.strict)
+
+
+def load_kick_source(args: argparse.Namespace, command: str, path: Path | None = None) -> KickSource:
+    """The kick source of ``path`` (default ``args.source``) under the source options, its
+    warnings (and what was picked) printed once."""
+    source, record = call_collecting(lambda: load_source(args.source if path is None else path, source_options(args)))
+    print_warnings(command, record)
+    return source
+
+
+def say_foot(command: str, name: str, setup: TrialSetup, protocol: Protocol) -> None:
+    """Tell which foot kicks (and why, when it was found from the motion)."""
+    e = setup.foot_estimate
+    if e is None:
+        how = "as --foot says"
+    else:
+        how = (f"found from the motion: it gets {100 * e.reach_m[e.foot]:.0f} cm ahead of and "
+               f"{100 * e.lift_m[e.foot]:.0f} cm above the other foot; --foot overrides")
+    note(command, f"{name}: ball in front of the {setup.foot} foot ({how})")
+
+
+def add_sim_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--sim", choices=SIMS, default=SIMS[0],
+                        help=f"simulator the kicks run in (default: {SIMS[0]}, k2p's kick world)")
+
+
+def add_protocol_options(parser: argparse.ArgumentParser) -> None:
+    """--foot, --start, --after, --ball-offset: the protocol's start and end (motion/evaluate.py)."""
+    from k2p.motion.evaluate import AFTERS, STARTS, Protocol
+    from k2p.motion.kick_foot import FOOT_CHOICES
+    from k2p.motion.world import WorldConfig
+
+    foot, start, after = (default_of(Protocol, n) for n in ("foot", "start", "after"))
+    offset = default_of(WorldConfig, "ball_offset_range_m")
+    parser.add_argument("--foot", choices=FOOT_CHOICES, default=foot,
+                        help=f"kicking foot the ball is placed in front of (default: {foot}, found from the motion)")
+    parser.add_argument("--start", choices=STARTS, default=start,
+                        help=f"start pose: stand = k2p's standing pose, first-frame = the kick's own first pose "
+                        f"(default: {start})")
+    parser.add_argument("--after", choices=AFTERS, default=after,
+                        help=f"after the kick ends: hold its last pose, or go back to the standing pose as a team "
+                        f"agent hands over to its walk (default: {after})")
+    parser.add_argument("--ball-offset", type=float, default=offset, metavar="M",
+                        help=f"random ball offset range ± metres in x and y (default: {offset})")
+
+
+def protocol_from(args: argparse.Namespace) -> Protocol:
+    from k2p.motion.evaluate import Protocol
+
+    return Protocol(foot=args.foot, start=args.start, after=args.after)
+
+
+def world_config_from(args: argparse.Namespace, robot_type: int) -> WorldConfig:
+    from k2p.motion.world import WorldConfig
+
+    return WorldConfig(robot_type=robot_type, ball_offset_range_m=args.ball_offset)
+
+
+def note(command: str, text: str) -> None:
+    print(f"k2p {command}: {text}", file=sys.stderr)
