@@ -47,6 +47,26 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
+def _stop_reason(figures: dict) -> str:
+    """Why training stopped: at the stop bounds, or at the epoch limit with the bounds it missed."""
+    mae, top = figures["target_mae_rad"], figures["target_max_error_rad"]
+    if mae <= 0:
+        return "trained all epochs (--target-mae 0: no stop bounds)"
+    if figures["reached_target"]:
+        return f"stopped at the stop bounds (mean ≤ {mae} rad, max ≤ {top} rad)"
+    missed = []
+    if mae > 0 and figures["mae_rad"] > mae:
+        missed.append(f"mean {figures['mae_rad']:.5f} > {mae} rad")
+    if top > 0 and figures["max_error_rad"] > top:
+        missed.append(f"max {figures['max_error_rad']:.4f} > {top} rad")
+    if figures["flag_accuracy"] < 1:
+        missed.append("the end flag is wrong on some samples")
+    if figures.get("speed_ratio") is not None and not missed:
+        missed.append("some steps are faster than the speed limit")
+    return (f"ran to the {figures['epochs']}-epoch limit before the stop bounds ({'; '.join(missed)}); the clone is "
+            "written as trained: more --epochs, or looser --target-mae/--target-max-error, to stop at the bounds")
+
+
 def _sizes(text: str) -> tuple[int, ...]:
     try:
         sizes = tuple(int(x) for x in text.split(","))
@@ -88,8 +108,6 @@ def run(args: argparse.Namespace) -> int:
             f"mean |joint error| {figures['mae_rad']:.4f} rad (max {figures['max_error_rad']:.4f}), "
             f"flag right on {100 * figures['flag_accuracy']:.0f} % of samples"
             + (f", peak speed {100 * figures['speed_ratio']:.0f} % of the limit" if figures["speed_ratio"] is not None else "")
-            + f", seed {figures['seed']}"
-            + ("" if figures["reached_target"] else
-               f"; target {args.target_mae} rad mean / {args.target_max_error} rad max NOT reached")
+            + f", seed {figures['seed']}; {_stop_reason(figures)}"
         )
     return 0

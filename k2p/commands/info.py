@@ -83,8 +83,14 @@ def describe_keyframes(path: Path, args: argparse.Namespace) -> dict:
     clipped = [{"line": w.message.line, "joint": w.message.joint, "value_deg": round(w.message.value_deg, 6),
                 "clipped_to_deg": round(w.message.limit_deg, 6)}
                for w in record if isinstance(w.message, ClipWarning)]
+    notes = [w.message.message for w in record if isinstance(w.message, ChoiceNote)]
     other = [w.message.message if isinstance(w.message, FormatWarning) else str(w.message)
-             for w in record if not isinstance(w.message, ClipWarning)]
+             for w in record if not isinstance(w.message, (ClipWarning, ChoiceNote))]
+    summary = []  # every problem listed below counts: "warnings: none" means none at all
+    if too_fast:
+        summary.append(f"{len(too_fast)} target(s) need more than the joint speed limit (beyond_speed_limit)")
+    if clipped:
+        summary.append(f"{len(clipped)} target(s) outside the joint range, clipped (beyond_joint_range)")
     out = {
         "file": str(path),
         "kind": "keyframes",
@@ -100,13 +106,25 @@ def describe_keyframes(path: Path, args: argparse.Namespace) -> dict:
         "joint_range_used_deg": ranges,
         "beyond_speed_limit": too_fast,
         "beyond_joint_range": clipped,
-        "warnings": other,
+        "kicking_foot": _kicking_foot(motion, start),
+        "warnings": summary + other,
+        "notes": notes,
     }
     if spec.name == "ut":
         from k2p.motion.formats.ut import skill_names
 
         out["skills"] = skill_names(data, path, tuple(args.params))
     return out
+
+
+def _kicking_foot(motion, start) -> str:
+    """The foot that kicks, found from the motion as the protocol finds it (kick_foot.py)."""
+    from k2p.motion.kick_foot import kicking_foot
+    from k2p.motion.player import execute_kinematic
+
+    estimate = kicking_foot(motion.robot_type, execute_kinematic(motion, start).q_rad)
+    return (f"{estimate.foot} (found from the motion: {100 * estimate.reach_m[estimate.foot]:.0f} cm ahead of and "
+            f"{100 * estimate.lift_m[estimate.foot]:.0f} cm above the other foot)")
 
 
 def describe_rollout(path: Path, args: argparse.Namespace) -> dict:
@@ -149,6 +167,9 @@ def _render(info: dict) -> str:
             lines += ["  " + ", ".join(f"{k} {v}" for k, v in item.items()) for item in value[:20]]
             if len(value) > 20:
                 lines.append(f"  ... and {len(value) - 20} more")
+        elif isinstance(value, list) and any(" " in str(v) for v in value):
+            lines.append(f"{key}: {len(value)}")
+            lines += [f"  {v}" for v in value]
         elif isinstance(value, list):
             lines.append(f"{key}: {' '.join(map(str, value)) if value else 'none'}")
         else:

@@ -42,7 +42,7 @@ from .common import (
 )
 from .mirror import mirror_value
 from .ut_expr import Scanner
-from .ut_params import load_params, substitute
+from .ut_params import load_param_values, substitute_tracked
 
 # UT's `reset` pose (bodymodel.cc), degrees, raw SimSpark convention.
 UT_RESET_DEG: MappingProxyType[str, MappingProxyType[str, float]] = MappingProxyType(
@@ -207,9 +207,10 @@ def _reflect(states: list[list[Macro]]) -> list[list[Macro]]:
     return out
 
 
-def parse_skills(text: str, path: Path) -> dict[str, Skill]:
-    """Every skill in a (parameter-substituted) skill file, reflected ones included, in order."""
-    sc = Scanner(text, path)
+def parse_skills(text: str, path: Path, substitutions: tuple = ()) -> dict[str, Skill]:
+    """Every skill in a (parameter-substituted) skill file, reflected ones included, in order
+    (``substitutions``: where the parameter values went, for errors in them)."""
+    sc = Scanner(text, path, substitutions)
     skills: dict[str, Skill] = {}
     while not sc.at_end():
         pos = sc.mark()
@@ -287,6 +288,10 @@ def resolve_skill(skill: Skill, robot_type: int, path: Path, strict: bool, name:
                             current[joint] = touched[joint] = value
             elif m.kind == "wait":
                 wait = m.items[0]
+                if wait < 0:
+                    warnings.warn(FormatWarning(path, m.line, f"wait {wait:g} s is negative (skill {skill.name}); "
+                                                "the UT runtime leaves the state after one cycle, 0.02 s"),
+                                  stacklevel=2)
         duration = ut_duration_s(wait) if wait is not None else ut_duration_s(0.0)
         targets = {j: math.radians(v) for j, v in touched.items()}
         frames.append(Keyframe(duration, targets, scales, source_line=state_line))
@@ -312,15 +317,20 @@ def choose_skill(skills: Mapping[str, Skill], wanted: str | None, path: Path) ->
     raise FormatError(path, None, f"no skill {wanted!r} in the file", f"one of {', '.join(skills)}")
 
 
+def _skills(raw: str, path: Path, params: tuple[Path, ...]) -> dict[str, Skill]:
+    text, spans = substitute_tracked(raw, load_param_values(params), path, params)
+    return parse_skills(text, path, tuple(spans))
+
+
 def skill_names(data: bytes, path: Path, params: tuple[Path, ...] = ()) -> list[str]:
-    text = substitute(decode_text(data, path), load_params(params), path, params)
-    return list(parse_skills(text, path))
+    with warnings.catch_warnings():  # the reader says it already
+        warnings.simplefilter("ignore", FormatWarning)
+        return list(_skills(decode_text(data, path), path, tuple(params)))
 
 
 def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
     raw = decode_text(data, path)
-    text = substitute(raw, load_params(opts.params), path, opts.params)
-    skills = parse_skills(text, path)
+    skills = _skills(raw, path, opts.params)
     skill = choose_skill(skills, opts.skill, path)
     guesses = ([robot_type_from_header(raw)] + [robot_type_from_name(p) for p in reversed(opts.params)]
                + [robot_type_from_name(path)])

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Sequence
 from pathlib import Path
 
 from ..errors import FormatError
@@ -21,15 +22,25 @@ MAX_DEPTH = 64
 class Scanner:
     """A cursor over skill text with line numbers."""
 
-    def __init__(self, text: str, path: Path) -> None:
+    def __init__(self, text: str, path: Path, substitutions: Sequence = ()) -> None:
         self.text = text
         self.path = path
         self.pos = 0
+        self.substitutions = tuple(substitutions)
+        """``ut_params.Substitution``s: spans of the text that came from parameter files."""
 
     def line(self, pos: int | None = None) -> int:
         return self.text.count("\n", 0, self.pos if pos is None else pos) + 1
 
     def error(self, message: str, expected: str | None = None, pos: int | None = None) -> FormatError:
+        """An error at ``pos``; inside a substituted value it names the parameter, its file and
+        line (where the fault is), and the skill line that uses it."""
+        at = self.pos if pos is None else pos
+        for sub in self.substitutions:
+            if sub.start <= at < max(sub.end, sub.start + 1) and sub.param.line:
+                return FormatError(sub.param.path, sub.param.line,
+                                   f"parameter {sub.name} = {sub.param.value.strip()[:40]!r}: {message} "
+                                   f"(used at {self.path}:{self.line(sub.start)})", expected)
         return FormatError(self.path, self.line(pos), message, expected)
 
     def skip(self) -> None:
