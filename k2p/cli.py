@@ -25,7 +25,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
 
 
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    from k2p import __version__
+
     parser = argparse.ArgumentParser(prog="k2p", description="keyframe-to-policy for the RoboCup 3D simulated Nao")
+    parser.add_argument("--version", action="version", version=f"k2p {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name, (module, help_text) in COMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)

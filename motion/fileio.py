@@ -9,6 +9,8 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import IO
 
+from .errors import K2PError
+
 
 @contextmanager
 def atomic_path(path: str | Path) -> Iterator[Path]:
@@ -18,9 +20,14 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     (``np.savez`` adds ``.npz`` unless present) write where they are told.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.is_dir():
+        raise K2PError(f"{path}: is a folder; expected a file name to write")
     suffix = "".join(path.suffixes)
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=f".tmp{suffix}", dir=path.parent)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=f".tmp{suffix}", dir=path.parent)
+    except OSError as exc:
+        raise K2PError(f"{path}: cannot be written ({exc.strerror or type(exc).__name__})") from None
     os.close(fd)
     tmp = Path(tmp_name)
     umask = os.umask(0)

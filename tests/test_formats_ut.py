@@ -78,7 +78,7 @@ def test_reflectskill_is_the_mirror_with_the_head_kept():
 def test_clipping_is_reported_with_line_and_strict_fails():
     with pytest.warns(ClipWarning) as record:
         load_motion(external("utaustinvilla/skills/kick.skl"), params=ut_params(0))
-    assert {(w.message.line, w.message.joint) for w in record} >= {(89, "llj4"), (96, "llj3")}
+    assert {(w.message.line, w.message.joint) for w in record if isinstance(w.message, ClipWarning)} >= {(89, "llj4"), (96, "llj3")}
     with pytest.raises(FormatError, match=r"kick\.skl:89: joint llj4: target -211.33"):
         load_motion(external("utaustinvilla/skills/kick.skl"), params=ut_params(0), strict=True)
 

@@ -140,15 +140,17 @@ def test_corrupt_and_mismatched_checkpoints_give_one_line_errors(tmp_path, train
     save_checkpoint(good, trained.net)
     corrupt = tmp_path / "corrupt.pt"
     corrupt.write_bytes(good.read_bytes()[: len(good.read_bytes()) // 2])
-    with pytest.raises(FormatError, match=r"corrupt\.pt: not a readable torch checkpoint"):
+    with pytest.raises(FormatError, match=r"corrupt\.pt: not a complete torch checkpoint") as err:
         load_checkpoint(corrupt)
+    assert "inline_container" not in str(err.value) and "PytorchStreamReader" not in str(err.value)
     with pytest.raises(FormatError, match="no such file"):
         load_checkpoint(tmp_path / "missing.pt")
     # A pickled object needs weights_only=False: refused, not executed.
     evil = tmp_path / "evil.pt"
     torch.save({"kind": "k2p-clone", "obj": _Opaque()}, evil)
-    with pytest.raises(FormatError, match="not a readable torch checkpoint"):
+    with pytest.raises(FormatError, match="holds Python objects other than tensors") as err:
         load_checkpoint(evil)
+    assert "weights_only" not in str(err.value) and "Weights only" not in str(err.value)
     # Weights of a different net than the config describes.
     payload = torch.load(good, weights_only=True)
     other = CloneNet(CloneConfig(robot_type=0, duration_s=1.0, hidden=(60, 50)))

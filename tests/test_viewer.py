@@ -400,8 +400,10 @@ def test_view_command_errors_are_one_line(tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert err.startswith("k2p view: error:") and "missing.kf.toml" in err and "\n" not in err
     assert main(["view", str(FCP_KICK), "--joint", "knee"]) == 2
-    err = capsys.readouterr().err.strip()
-    assert "joint 'knee'; valid: hj1 hj2" in err and "\n" not in err
+    lines = capsys.readouterr().err.strip().splitlines()
+    errors = [ln for ln in lines if "error:" in ln]
+    assert len(errors) == 1 and "joint 'knee'; valid: hj1 hj2" in errors[0]
+    assert all("error:" in ln or "ball in front of the right foot" in ln for ln in lines)  # and which foot kicks
     bad = tmp_path / "bad.npz"
     bad.write_bytes(b"not a zip")
     assert main(["view", str(bad)]) == 2

@@ -4,6 +4,7 @@ the kind of file the command writes, and writable."""
 from __future__ import annotations
 
 import os
+import tempfile
 from pathlib import Path
 
 from k2p.motion.errors import K2PError
@@ -25,8 +26,14 @@ def check_output(path: Path, suffixes: tuple[str, ...], what: str, hint: str = "
         existing = existing.parent
     if not existing.is_dir():
         raise K2PError(f"{path}: {existing} is a file, not a folder; expected a writable path for the {what}")
-    if not os.access(existing, os.W_OK | os.X_OK) or (path.exists() and not os.access(path, os.W_OK)):
-        raise K2PError(f"{path}: cannot be written (permission denied); expected a writable path for the {what}")
+    try:  # the one sure test (as root, os.access says yes to read-only mounts)
+        with tempfile.TemporaryFile(dir=existing):
+            pass
+    except OSError as exc:
+        raise K2PError(f"{path}: cannot be written ({exc.strerror or type(exc).__name__} in {existing}); "
+                       f"expected a writable path for the {what}") from None
+    if path.exists() and not os.access(path, os.W_OK):
+        raise K2PError(f"{path}: cannot be written (the file is read-only); expected a writable path for the {what}")
 
 
 def _suffix(path: Path) -> str:

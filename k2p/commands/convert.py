@@ -28,8 +28,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    spec_out = format_for_output(args.output, args.fmt_out)
     check_output(args.output, (), "converted keyframe file")
+    spec_out = format_for_output(args.output, args.fmt_out)
     if args.write_params is not None:
         check_output(args.write_params, (), "UT parameter file")
     motion, record = call_collecting(

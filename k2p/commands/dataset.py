@@ -45,8 +45,8 @@ def run(args: argparse.Namespace) -> int:
     if args.keyframes_out is not None:
         from k2p.motion.formats import format_for_output
 
-        format_for_output(args.keyframes_out)
         check_output(args.keyframes_out, (), "keyframe file")
+        format_for_output(args.keyframes_out)
     motion, caught = call_collecting(
         lambda: load_motion(args.input, fmt=args.fmt, robot_type=args.robot_type, params=args.params,
                             skill=args.skill, strict=args.strict)

@@ -33,8 +33,8 @@ def run(args: argparse.Namespace) -> int:
     else:
         from k2p.motion.formats import format_for_output
 
-        format_for_output(args.output, _BY_EXTENSION.get(args.to, args.to) if args.to else None)
         check_output(args.output, (), "keyframe file")
+        format_for_output(args.output, _BY_EXTENSION.get(args.to, args.to) if args.to else None)
     clone = load_checkpoint(args.checkpoint)
     info = _export_onnx(clone, args) if to_onnx else _export_keyframes(clone, args)
     if args.json:
