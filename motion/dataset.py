@@ -269,7 +269,8 @@ def format_description(info: dict) -> str:
     report = info.get("extra", {}).get("retarget")
     if report:
         lines.append(
-            f"retargeted {report['source']} -> {report['target']}: path error max {report['path_error_max_mm']:.2f} mm "
+            f"retargeted {report['source']} -> {report['target']} on the {report['support_foot']} support foot: "
+            f"path error max {report['path_error_max_mm']:.2f} mm "
             f"(reachable {_mm(report['path_error_reachable_max_mm'])}; {report['limited_samples']} of "
             f"{report['samples']} samples out of reach), slide {report['support_slide_max_mm']:.2f} mm, "
             f"penetration {report['penetration_max_mm']:.2f} mm, violations {report['limit_violations']} limit / "
