@@ -91,8 +91,8 @@ def test_every_writer_keeps_every_field_its_format_holds(tmp_path, rel, kw):
                 assert [f.scales for f in back.frames] == [f.scales for f in motion.frames]
             else:
                 assert back.name == motion.name, fmt
-            if fmt == "k2p" or back.execution == motion.execution and fmt != "ut":
-                assert back == motion, fmt
+            if back.execution == motion.execution and (fmt != "ut" or motion.name.startswith("SKILL_")):
+                assert back == motion, fmt  # all of it: frames, durations, scales, type, execution, name
 
 
 # ---- 3: no tracebacks, outputs checked before the work ---------------------------------------
