@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import importlib
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from .errors import FormatError
@@ -49,8 +49,6 @@ class KickSource:
     make_policy: PolicyFactory
     robot_type: int
     kind: str = "keyframes"
-    motion: KeyframeMotion | None = field(default=None, compare=False)
-    """The keyframe motion, for keyframe sources."""
 
 
 Loader = Callable[[Path, SourceOptions], KickSource]
@@ -123,4 +121,4 @@ def load_source(path: str | Path, options: SourceOptions = SourceOptions()) -> K
 
     motion = load_motion(path, fmt=options.fmt, robot_type=options.robot_type, params=options.params,
                          skill=options.skill, strict=options.strict)
-    return KickSource(motion.name or path.name, keyframe_source(motion), motion.robot_type, motion=motion)
+    return KickSource(motion.name or path.name, keyframe_source(motion), motion.robot_type)
