@@ -13,13 +13,12 @@ from k2p.motion.errors import K2PError
 def check_output(path: Path, suffixes: tuple[str, ...], what: str, hint: str = "") -> None:
     """Refuse, before any work, an output that is a folder, has the wrong extension or cannot be
     written (``K2PError`` naming the path and what is expected)."""
-    name = path.name.lower()
-    if suffixes and not name.endswith(suffixes):
+    if path.is_dir():
+        example = f" (e.g. {path / ('out' + suffixes[0])})" if suffixes else ""
+        raise K2PError(f"{path}: is a folder; expected a file name for the {what}{example}")
+    if suffixes and not path.name.lower().endswith(suffixes):
         raise K2PError(f"{path}: {what} is written as {' or '.join(suffixes)}, not {_suffix(path) or 'no extension'}"
                        + (f"; {hint}" if hint else ""))
-    if path.is_dir():
-        raise K2PError(f"{path}: is a folder; expected a file name for the {what} (e.g. {path / ('out' + suffixes[0])})"
-                       if suffixes else f"{path}: is a folder; expected a file name for the {what}")
     parent = path.parent if str(path.parent) else Path(".")
     existing = parent
     while not existing.exists():

@@ -28,6 +28,7 @@ from ._options import (
     say_foot,
     world_config_from,
 )
+from ._outputs import check_output
 
 LOCAL_HOSTS = ("127.0.0.1", "localhost", "::1")
 
@@ -91,6 +92,10 @@ def run(args: argparse.Namespace) -> int:
     if args.port < 0 or args.port > 65535:
         raise K2PError(f"--port {args.port}; valid: 0..65535")
     size = _size(args.size)
+    if args.screenshot is not None:
+        check_output(args.screenshot, (".png",), "screenshot")
+    if args.record is not None and args.record.exists() and not args.record.is_dir():
+        raise K2PError(f"{args.record}: is a file; --record names a folder for the rollouts")
     sources = load_sources(args)
     if args.record is not None:
         for source in sources:
