@@ -24,6 +24,9 @@ from .joints import joint_names
 FEET: tuple[str, ...] = ("left", "right")
 FOOT_CHOICES: tuple[str, ...] = ("auto", *FEET)
 _SOLE_BODY = {"left": "lfoot", "right": "rfoot"}
+CLEAR_MARGIN_M: float = 0.02
+"""Below this score difference no foot stands out (a stand, a get-up): the right foot is taken.
+Every shared team kick and its mirror wins by 10 cm or more (tests/test_kick_foot.py)."""
 
 
 def check_foot(foot: str, *, allow_auto: bool = True) -> str:
@@ -53,6 +56,10 @@ class FootEstimate:
     def margin_m(self) -> float:
         """How clearly the chosen foot wins (score difference) [m]."""
         return self.score(self.foot) - self.score(other_foot(self.foot))
+
+    @property
+    def clear(self) -> bool:
+        return self.margin_m >= CLEAR_MARGIN_M
 
 
 @lru_cache(maxsize=None)

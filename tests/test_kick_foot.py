@@ -56,7 +56,7 @@ def test_kicking_foot_of_every_team_kick_and_of_its_mirror(rel, kw, foot):
         q = execute_kinematic(m, standing_pose_rad(m.robot_type), hold_s=0.2).q_rad
         estimate = kicking_foot(m.robot_type, q)
         assert estimate.foot == expected
-        assert estimate.margin_m > 0.05, estimate  # a clear decision, not a coin toss
+        assert estimate.margin_m > 0.10 and estimate.clear, estimate  # a clear decision, not a coin toss
     # the mirror's evidence is the original's, sides swapped
     mirrored = kicking_foot(motion.robot_type, execute_kinematic(mirror_motion(motion), standing_pose_rad(
         motion.robot_type), hold_s=0.2).q_rad)
@@ -69,7 +69,7 @@ def test_kicking_foot_of_every_team_kick_and_of_its_mirror(rel, kw, foot):
 def test_a_standing_motion_has_no_clear_foot():
     stand = _load("utaustinvilla/skills/stand.skl", {})
     estimate = kicking_foot(0, execute_kinematic(stand, standing_pose_rad(0), hold_s=0.2).q_rad)
-    assert estimate.margin_m < 0.01
+    assert estimate.margin_m < 0.01 and not estimate.clear
 
 
 def test_left_kick_evaluates_as_well_as_its_mirror():

@@ -75,6 +75,9 @@ def say_foot(command: str, name: str, setup: TrialSetup, protocol: Protocol) -> 
     e = setup.foot_estimate
     if e is None:
         how = "as --foot says"
+    elif not e.clear:
+        how = (f"no foot stands out in the motion: they differ by {100 * e.margin_m:.1f} cm in reach and lift; "
+               "--foot chooses")
     else:
         how = (f"found from the motion: it gets {100 * e.reach_m[e.foot]:.0f} cm ahead of and "
                f"{100 * e.lift_m[e.foot]:.0f} cm above the other foot; --foot overrides")
