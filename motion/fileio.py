@@ -9,6 +9,8 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import IO
 
+from .errors import K2PError
+
 
 @contextmanager
 def atomic_path(path: str | Path) -> Iterator[Path]:
@@ -18,8 +20,13 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     (``np.savez`` adds ``.npz`` unless present) write where they are told.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = _new_temp_file(path)
+    if path.is_dir():
+        raise K2PError(f"{path}: is a folder; expected a file name to write")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = _new_temp_file(path)
+    except OSError as exc:
+        raise K2PError(f"{path}: cannot be written ({exc.strerror or type(exc).__name__})") from None
     try:
         yield tmp
         with open(tmp, "rb") as f:

@@ -36,10 +36,18 @@ class KickSimulator(Protocol):
     ball_start_world: np.ndarray
     """Where the ball lay at time 0 of the current trial (3,) [m]."""
 
-    def reset(self, seed: int | None = None, *, ball_offset_m: tuple[float, float] | None = None) -> Observation:
-        """The standing start, the ball in front of the right foot offset by ``ball_offset_m``
-        (or by ``trial_ball_offset(seed, 0, range)``; none without either); the first
-        observation (time 0)."""
+    def reset(
+        self,
+        seed: int | None = None,
+        *,
+        ball_offset_m: tuple[float, float] | None = None,
+        foot: str = "right",
+        start_pose_rad: np.ndarray | None = None,
+    ) -> Observation:
+        """The robot settled in ``start_pose_rad`` (default: the standing pose), the ball in
+        front of ``foot`` ("right" or "left"; the left foot's spot is the mirror image of the
+        right's) offset by ``ball_offset_m`` (or by ``trial_ball_offset(seed, 0, range)``; none
+        without either); the first observation (time 0)."""
         ...
 
     def step(self, action: Action) -> Observation:

@@ -143,15 +143,17 @@ def test_corrupt_and_mismatched_checkpoints_give_one_line_errors(tmp_path, train
     save_checkpoint(good, trained.net)
     corrupt = tmp_path / "corrupt.pt"
     corrupt.write_bytes(good.read_bytes()[: len(good.read_bytes()) // 2])
-    with pytest.raises(FormatError, match=r"corrupt\.pt: not a readable torch checkpoint"):
+    with pytest.raises(FormatError, match=r"corrupt\.pt: not a complete torch checkpoint") as err:
         load_checkpoint(corrupt)
+    assert "inline_container" not in str(err.value) and "PytorchStreamReader" not in str(err.value)
     with pytest.raises(FormatError, match="no such file"):
         load_checkpoint(tmp_path / "missing.pt")
     # A pickled object needs weights_only=False: refused, not executed.
     evil = tmp_path / "evil.pt"
     torch.save({"kind": "k2p-clone", "obj": _Opaque()}, evil)
-    with pytest.raises(FormatError, match="not a readable torch checkpoint"):
+    with pytest.raises(FormatError, match="holds Python objects other than tensors") as err:
         load_checkpoint(evil)
+    assert "weights_only" not in str(err.value) and "Weights only" not in str(err.value)
     # Weights of a different net than the config describes.
     payload = torch.load(good, weights_only=True)
     other = CloneNet(CloneConfig(robot_type=0, duration_s=1.0, hidden=(60, 50)))
@@ -391,7 +393,7 @@ def test_checkpoint_onnx_and_keyframes_kick_alike_in_the_world(tmp_path, trained
     from k2p.motion.episode import run_episode
     from k2p.motion.formats import save_motion
     from k2p.motion.world.kick_world import KickWorld
-    from k2p.sources import load_source
+    from k2p.motion.sources import load_source
 
     ckpt = tmp_path / "clone.pt"
     save_checkpoint(ckpt, trained.net)
@@ -399,7 +401,8 @@ def test_checkpoint_onnx_and_keyframes_kick_alike_in_the_world(tmp_path, trained
     world = KickWorld()
     paths = []
     for path in (ckpt, onnx_file, tmp_path / "kick.kf.toml"):
-        name, make_policy, robot_type = load_source(path)
+        source = load_source(path)
+        name, make_policy, robot_type = source.name, source.make_policy, source.robot_type
         assert robot_type == 0
         paths.append(run_episode(world, make_policy(), max_time_s=2.0, ball_offset_m=(0.0, 0.0)).q_rad)
     assert np.abs(paths[0][-1] - paths[0][0]).max() > 0.5  # it moved

@@ -40,7 +40,7 @@ def server(install):
 
 
 def _ut_kick():
-    from k2p.sources import load_source
+    from k2p.motion.sources import SourceOptions, load_source
 
     from tests._formats_files import external, ut_params
 
@@ -48,9 +48,9 @@ def _ut_kick():
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # UT's kick has targets beyond the joint ranges (clipped)
-        _name, make, _rt = load_source(external("utaustinvilla/skills/kick.skl"), 0, params=tuple(ut_params(0)),
-                                       skill="SKILL_KICK_RIGHT_LEG")
-    return make
+        source = load_source(external("utaustinvilla/skills/kick.skl"),
+                             SourceOptions(robot_type=0, params=tuple(ut_params(0)), skill="SKILL_KICK_RIGHT_LEG"))
+    return source.make_policy
 
 
 def test_local_server_own_ports_and_always_stopped(install):

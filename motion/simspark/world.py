@@ -98,6 +98,7 @@ class SimSparkWorld:
         self.robot_type = self.config.robot_type
         self.joint_names: tuple[str, ...] = joint_names(self.robot_type)
         self.stand_pose_rad = standing_pose_rad(self.robot_type)
+        self._pose_rad = self.stand_pose_rad
         self.timeout_s = timeout_s
         self.spot_field = np.array([spot_m[0], spot_m[1], 0.0])
         self.min_air_cycles, self.max_air_cycles = (round(t / CYCLE_S) for t in pose_time_s)
@@ -131,7 +132,19 @@ class SimSparkWorld:
 
     # ---- episode control -------------------------------------------------------------------
 
-    def reset(self, seed: int | None = None, *, ball_offset_m: tuple[float, float] | None = None) -> Observation:
+    def reset(
+        self,
+        seed: int | None = None,
+        *,
+        ball_offset_m: tuple[float, float] | None = None,
+        foot: str = "right",
+        start_pose_rad: np.ndarray | None = None,
+    ) -> Observation:
+        """As ``KickWorld.reset``: the robot settled in ``start_pose_rad`` (default: the standing
+        pose), the ball in front of ``foot`` (mirrored for the left foot)."""
+        if foot not in ("left", "right"):
+            raise ConfigError(f"foot {foot!r}; valid: left, right")
+        self._pose_rad = self.stand_pose_rad if start_pose_rad is None else np.asarray(start_pose_rad, dtype=float)
         if ball_offset_m is None:
             ball_offset_m = (0.0, 0.0) if seed is None else trial_ball_offset(seed, 0, self.config.ball_offset_range_m)
         self._trainer, self._ball_placing, self._ball_placed = [], None, None
@@ -142,14 +155,14 @@ class SimSparkWorld:
             air = self._move_text(AIR_HEIGHT_M)
             self._cycle(hold(), ["(playMode PlayOn)", air], restart_clock=True)
             for n in range(1, self.max_air_cycles):
-                error = np.abs(self.stand_pose_rad - self.percept.q_rad).max()  # type: ignore[union-attr]
+                error = np.abs(self._pose_rad - self.percept.q_rad).max()  # type: ignore[union-attr]
                 if n >= self.min_air_cycles and error < POSE_TOLERANCE_RAD:
                     break
                 self._cycle(hold(), [air])
             self._cycle(hold(), [self._move_text(self._standing_height())])
             for _ in range(self.settle_cycles - 1):
                 self._cycle(hold())
-            ball = self._ball_spot(ball_offset_m)
+            ball = self._ball_spot(ball_offset_m, foot)
             self._cycle(hold(), [self._ball_text(ball)])
             self._q_prev = self.percept.q_rad.copy()  # type: ignore[union-attr]
             self._ball_prev = ball - self.spot_field
@@ -240,7 +253,7 @@ class SimSparkWorld:
         server's physics put a still robot to sleep (auto-disable; a nonzero joint command
         wakes it), so a pose held exactly gets ±1e-3 rad/s on the neck yaw, alternating."""
         assert self.percept is not None
-        command = hold_velocity_rad_s(self.stand_pose_rad, self.percept.q_rad)
+        command = hold_velocity_rad_s(self._pose_rad, self.percept.q_rad)
         if not np.any(command):
             self._wake_sign = -self._wake_sign
             command[0] = WAKE_RAD_S * self._wake_sign
@@ -284,14 +297,17 @@ class SimSparkWorld:
         ]
         return SOLE_CLEARANCE_M - float(min(rel_z))
 
-    def _ball_spot(self, offset_m: tuple[float, float]) -> np.ndarray:
-        """The ball centre in the field frame, as ``KickWorld._place_ball`` puts it."""
+    def _ball_spot(self, offset_m: tuple[float, float], foot: str = "right") -> np.ndarray:
+        """The ball centre in the field frame, as ``KickWorld._place_ball`` puts it (in front of
+        ``foot``; the left foot's ball is the mirror image of the right foot's)."""
         parts = self.snapshot.robot_parts  # type: ignore[union-attr]
-        toe_x = max(box_corners_world(parts[n], s)[:, 0].max() for n, s in self._sole_sizes.items() if n[0] == "r")
-        foot_y = float(parts["rfoot"][1, 3])
+        side = foot[0]
+        mirror = -1.0 if foot == "left" else 1.0
+        toe_x = max(box_corners_world(parts[n], s)[:, 0].max() for n, s in self._sole_sizes.items() if n[0] == side)
+        foot_y = float(parts[f"{side}foot"][1, 3])
         return np.array([
             toe_x + self.config.ball_gap_m + BALL_RADIUS_M + offset_m[0],
-            foot_y + self.config.ball_lateral_m + offset_m[1],
+            foot_y + mirror * (self.config.ball_lateral_m + offset_m[1]),
             BALL_RADIUS_M,
         ])
 

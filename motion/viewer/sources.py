@@ -22,7 +22,7 @@ import numpy as np
 
 from ..episode import Recorder
 from ..errors import ConfigError
-from ..evaluate import Protocol, evaluate, run_trial, trial_ball_offset
+from ..evaluate import Protocol, TrialSetup, evaluate, prepare, run_trial, trial_ball_offset, trial_policy
 from ..policy import Policy
 from ..report import KickReport, TrialResult
 from ..rollout import Rollout
@@ -88,22 +88,25 @@ def simulate_source(
     *,
     seed: int = 0,
     protocol: Protocol | None = None,
+    setup: TrialSetup | None = None,
 ) -> ViewerSource:
     """Run trial 0 of the protocol (default: ``Protocol()``) under ``seed`` with a fresh policy and
-    record it."""
+    record it (``setup``: ``evaluate.prepare``'s, computed here when not given)."""
     protocol = protocol or Protocol()
     config = world_config or WorldConfig()
+    setup = setup or prepare(make_policy, protocol)
     world = KickWorld(config)
-    policy = make_policy()
+    policy = trial_policy(make_policy(), setup)
     offset = trial_ball_offset(seed, 0, config.ball_offset_range_m)
     recorder = Recorder()
-    trial = run_trial(world, policy, offset, protocol, on_cycle=lambda obs, action: recorder.add(world, obs, action))
+    trial = run_trial(world, policy, offset, protocol, setup,
+                      on_cycle=lambda obs, action: recorder.add(world, obs, action))
     _follow_ball_to_rest(world, policy, recorder, protocol)
     rollout = recorder.rollout(world, name, seed, {"ball_offset_m": list(world.ball_offset_m)})
 
     def run_protocol(trials: int, progress: Callable[[int], None]) -> KickReport:
         return evaluate(make_policy, config, trials=trials, seed=seed, progress=progress, source=name,
-                        protocol=protocol)
+                        protocol=protocol, setup=setup)
 
     return ViewerSource(name=name, rollout=rollout, evaluate=run_protocol, trial=trial)
 
