@@ -17,6 +17,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "convert": ("convert", "convert a keyframe file between team formats"),
     "eval": ("eval", "run the 100-kick evaluation protocol on a kick source"),
     "bench": ("bench", "control steps per second of the kick world vs bare MuJoCo"),
+    "fidelity": ("fidelity", "the same experiments in the MuJoCo world and in SimSpark, side by side"),
     "dataset": ("dataset", "build a training dataset from a keyframe file"),
     "clone": ("clone", "clone a kick into the 75-50-23 network"),
     "export": ("export", "export a clone as ONNX or as a keyframe file"),

@@ -34,11 +34,13 @@ BALL_AIRBORNE_M: float = 0.001
 class KickWorld:
     """One robot, one ball, one field. Frames: world x = kick direction, y left, z up."""
 
-    def __init__(self, config: WorldConfig | None = None) -> None:
+    def __init__(self, config: WorldConfig | None = None, *, model: mujoco.MjModel | None = None) -> None:
+        """``model``: the compiled scene, by default ``build_model(config)``; an experiment may
+        pass one compiled from an edited ``build_spec(config)`` (e.g. the torso welded in the air)."""
         self.config = config or WorldConfig()
         self.robot_type = self.config.robot_type
         self.joint_names: tuple[str, ...] = joint_names(self.robot_type)
-        self.model = build_model(self.config)
+        self.model = model if model is not None else build_model(self.config)
         self.data = mujoco.MjData(self.model)
         m = self.model
         self.substeps = self.config.substeps
