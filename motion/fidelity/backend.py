@@ -19,7 +19,7 @@ from ..report import TrialResult
 from ..evaluate import Protocol as EvalProtocol, run_trial
 from ..world.config import WorldConfig
 from ..world.kick_world import KickWorld
-from ..world.scene import TORSO_BODY, build_spec
+from ..world.scene import TORSO_BODY, build_model, build_spec
 from ..world.stand import hold_velocity_rad_s
 
 AIR_TORSO_HEIGHT_M: float = 1.0
@@ -156,7 +156,7 @@ def _air_model(config: WorldConfig) -> mujoco.MjModel:
     weld.name2 = "world"
     # data: anchor (3), relative pose of body 2 in body 1 (pos 3, quat 4), torque scale
     weld.data[:] = [0, 0, 0, 0, 0, -AIR_TORSO_HEIGHT_M, 1, 0, 0, 0, 1]
-    return spec.compile()
+    return build_model(config, spec)
 
 
 CYCLES_PER_S: int = round(1.0 / CYCLE_S)

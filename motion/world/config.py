@@ -18,11 +18,11 @@ command moves it back into range (see actuation.py); ``off``: every command is a
 
 INTEGRATORS: tuple[str, ...] = ("implicitfast", "implicit", "euler")
 CONES: tuple[str, ...] = ("pyramidal", "elliptic")
-SERVOS: tuple[str, ...] = ("shaped", "mujoco")
-"""``shaped``: the world shapes the servo command before every substep so that a torque-capped
-step never overshoots (kick_world.py); ``mujoco``: the command goes to MuJoCo's capped velocity
-actuator as it is, in one mj_step call per cycle (faster, but a saturated servo on a light
-link chatters between ±cap; docs/simulation.md)."""
+SERVOS: tuple[str, ...] = ("capped", "mujoco")
+"""``capped``: the server's motor, per substep: the commanded velocity unless that needs more
+than the torque cap, then exactly ± the cap (kick_world.py); ``mujoco``: the command goes to
+MuJoCo's capped velocity actuator as it is, in one mj_step call per cycle (faster, but a
+saturated servo on a light link chatters between ±cap and a shock can exceed the cap)."""
 
 
 @dataclass(frozen=True)
@@ -34,14 +34,14 @@ class WorldConfig:
     """MuJoCo steps per 20 ms cycle (timestep = 0.02 / substeps)."""
     integrator: str = "implicitfast"
     solver_iterations: int = 50
-    cone: str = "pyramidal"
+    cone: str = "elliptic"
     impratio: float = 1.0
     """MuJoCo's frictional-to-normal impedance ratio (> 1 makes friction stiffer: less creep)."""
     actuator_kv: float = 20.0
     """Velocity-servo gain [N·m·s/rad]; the servo torque kv·(v_cmd − qd) is capped at
     ``torque_limit_nm`` (the server's ODE motor, dParamFMax = 10)."""
     torque_limit_nm: float = MAX_TORQUE_NM
-    servo: str = "shaped"
+    servo: str = "capped"
     joint_armature: float = 0.01
     """Rotor inertia added to every hinge [kg·m²]. The server has none, but without it the
     servo on the model's near-massless links (hip1/hip2/ankle, 5e-6 kg·m²) chatters and the
@@ -51,9 +51,13 @@ class WorldConfig:
     """Sliding friction of robot parts and the field (the server has μ = ∞ with slip)."""
     robot_solref: tuple[float, float] = (0.01, 1.0)
     """MuJoCo solref (time constant [s], damping ratio) of robot–field contacts."""
-    ball_friction: float = 0.5
+    ball_friction: float = 5.0
     """Sliding friction of the ball against anything (ball geom priority wins)."""
-    ball_solref: tuple[float, float] = (0.062, 0.08)
+    ball_solref: tuple[float, float] = (0.062, 0.1)
+    ball_robot_friction: float = 0.3
+    """Sliding friction of the ball against robot parts."""
+    ball_robot_solref: tuple[float, float] = (0.062, 0.1)
+    """Ball–robot contacts (MuJoCo solref)."""
     """Ball contacts (MuJoCo solref): natural frequency 1/(0.062·0.08) = 202 rad/s, six
     substeps per period at 4 substeps; damping ratio 0.08 gives bounces of restitution
     0.73-0.84 (0.78 from 1 m) with the discretisation (measured, docs/simulation.md)."""
@@ -95,6 +99,7 @@ class WorldConfig:
             "torque_limit_nm": self.torque_limit_nm,
             "robot_friction": self.robot_friction,
             "ball_friction": self.ball_friction,
+            "ball_robot_friction": self.ball_robot_friction,
         }
         for name, value in positive.items():
             if not (math.isfinite(value) and value > 0):
@@ -110,6 +115,7 @@ class WorldConfig:
             if not (math.isfinite(value) and value >= 0):
                 raise ConfigError(f"{name} must be a number >= 0, got {value!r}")
         refs = (("robot_solref", self.robot_solref), ("ball_solref", self.ball_solref),
+                ("ball_robot_solref", self.ball_robot_solref),
                 ("ball_rest_solref", self.ball_rest_solref))
         for name, ref in refs:
             if len(ref) != 2 or not all(math.isfinite(x) and x > 0 for x in ref):

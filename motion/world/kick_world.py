@@ -22,11 +22,17 @@ import numpy as np
 from ..joints import CYCLE_S, joint_names
 from ..policy import Action, Observation
 from .actuation import Actuation
-from .ball import BALL_RADIUS_M, drag_coefficient
+from .ball import BALL_RADIUS_M
 from .config import WorldConfig
 from .scene import BALL_BODY, BALL_FLOOR_PAIR, FLOOR_GEOM, TORSO_BODY, build_model
 from .stand import hold_velocity_rad_s, place_on_ground, standing_pose_rad
 
+MAX_ACTIVE_SET_PASSES: int = 4
+"""Substep attempts while the set of saturated motors changes (rarely more than two)."""
+SATURATING_ERROR_RAD_S: float = 1e4
+"""Servo error that makes MuJoCo clamp a saturated motor to exactly ±cap."""
+UNLIMITED_NM: float = 1e9
+"""Force range of a motor below the cap (its torque is checked after the step)."""
 BALL_AIRBORNE_M: float = 0.001
 """Ball bottom this far above the field counts as in the air (the resting ball sinks 0.02 mm)."""
 
@@ -71,6 +77,9 @@ class KickWorld:
         self._act_s = _as_slice(self._act)
         self._views()
         self.actuation = Actuation(self.robot_type, self.config.stop_rule)
+        n = len(self.joint_names)
+        self._saturated, self._saturation_sign = np.zeros(n, dtype=bool), np.zeros(n)
+        self.servo_torque_max_nm = np.zeros(n)
         self.step_count = 0
         self.ball_start_world = np.zeros(3)
         self.ball_offset_m = (0.0, 0.0)
@@ -95,6 +104,7 @@ class KickWorld:
         mujoco.mj_copyData(self.data, self.model, settled)
         self.actuation.motor_velocity_rad_s = motor.copy()
         self.actuation.pending_rad_s = pending.copy()
+        self._saturated[:] = False
         self._place_ball(ball_offset_m)
         self.step_count = 0
         return self.observe()
@@ -106,6 +116,7 @@ class KickWorld:
         self._park_ball()
         place_on_ground(self.model, self.data, self.stand_pose_rad, self._jq, self._sole_geoms)
         self.actuation.reset()
+        self._saturated[:] = False
         for _ in range(round(self.config.settle_s / CYCLE_S)):
             q = self.data.qpos[self._jq]
             self._advance(hold_velocity_rad_s(self.stand_pose_rad, q))
@@ -161,9 +172,6 @@ class KickWorld:
         m, d = self.model, self.data
         motor = self.actuation.advance(command_rad_s, d.qpos[self._jq])
         d.ctrl[self._act] = motor
-        if self.config.ball_drag:
-            speed = math.sqrt(float(d.qvel[self._bv : self._bv + 3] @ d.qvel[self._bv : self._bv + 3]))
-            m.dof_damping[self._bv : self._bv + 3] = drag_coefficient(speed)
         # The ball bounces off the field only if it meets it faster than the minimum bounce
         # speed; decided while it is in the air, kept while it touches the field.
         height = float(d.qpos[self._bq + 2]) - BALL_RADIUS_M
@@ -180,35 +188,63 @@ class KickWorld:
             d.xfrc_applied[ids, 3:] = -c * w
         if self.config.servo == "mujoco":
             mujoco.mj_step(m, d, nstep=self.substeps)
+            self.servo_torque_max_nm = np.abs(d.actuator_force[self._act])
             return
-        # MuJoCo clamps the servo force kv·(ctrl − qd) to ±cap at the start of a substep and then
-        # integrates it explicitly (exact cap); unclamped, it integrates the servo implicitly
-        # (stable for any kv). A clamped step changes qd by about dt·cap/M (M: the joint's
-        # inertia, armature included), which overshoots the command when the error is smaller
-        # than that, and the servo then chatters between ±cap. So an error that one capped step
-        # would overshoot is handed to the implicit servo instead, limited to cap/kv so that it
-        # stays unclamped: it converges without overshoot (docs/simulation.md).
-        qvel, qM, ctrl = self._qvel, self._qM, self._ctrl
-        jv, act, madr = self._jv_s, self._act_s, self._madr
-        cap, kv, dt = self.config.torque_limit_nm, self.config.actuator_kv, m.opt.timestep
-        linear = 0.999 * cap / kv  # strictly inside the cap: MuJoCo treats force == cap as clamped
-        reach = dt * cap / qM[madr]  # speed change of one capped substep (M of the cycle start)
+        peak = np.zeros(len(motor))
         for _ in range(self.substeps):
-            qd = qvel[jv]
-            e = motor - qd
-            ctrl[act] = np.where(np.abs(e) >= reach, motor, qd + np.clip(e, -linear, linear))
+            peak = np.maximum(peak, np.abs(self._capped_substep(motor)))
+        self.servo_torque_max_nm = peak
+
+    def _capped_substep(self, motor: np.ndarray) -> np.ndarray:
+        """One substep of the server's motor: the joint reaches ``motor`` unless that takes more
+        than the cap, and then the motor pushes with exactly ±cap (ODE's velocity motor with
+        FMax). A free joint is MuJoCo's implicit velocity servo (stiff gain kv, unclamped: its
+        torque kv·(motor − qd) is the one it applies); a saturated joint gets the constant ±cap
+        (MuJoCo clamps an actuator whose force is beyond its range and integrates it explicitly).
+        Which joints saturate is found as an active set: the step is taken with last substep's
+        set, and taken again from the saved state while a free joint's torque came out beyond the
+        cap (it saturates) or a saturated joint passed its target (it is freed). Returns the
+        applied torques."""
+        m, d = self.model, self.data
+        cap, kv = self.config.torque_limit_nm, self.config.actuator_kv
+        act, jv = self._act, self._jv_s
+        saturated, sign = self._saturated, self._saturation_sign
+        qd0 = self._qvel[jv].copy()
+        saved = (d.qpos.copy(), d.qvel.copy(), d.qacc_warmstart.copy(), d.time)
+        attempt = 0
+        while True:
+            self._ctrl[act] = np.where(saturated, qd0 + sign * SATURATING_ERROR_RAD_S, motor)
+            self._forcerange[act, 0] = np.where(saturated, -cap, -UNLIMITED_NM)
+            self._forcerange[act, 1] = np.where(saturated, cap, UNLIMITED_NM)
             mujoco.mj_step(m, d)
+            qd = self._qvel[jv]
+            torque = np.where(saturated, sign * cap, kv * (motor - qd))
+            over = ~saturated & (np.abs(torque) > cap)
+            # After MAX_ACTIVE_SET_PASSES attempts joints are only saturated, never freed, so the
+            # loop ends (each pass adds one) and the cap holds in every substep.
+            passed = saturated & (sign * (qd - motor) > 0) if attempt < MAX_ACTIVE_SET_PASSES else over & False
+            if not (over.any() or passed.any()):
+                break
+            if over.any():  # saturate first; free the passed ones only when nothing saturates
+                sign = np.where(over, np.sign(torque), sign)
+                saturated = saturated | over
+            else:
+                saturated = saturated & ~passed
+            d.qpos[:], d.qvel[:], d.qacc_warmstart[:] = saved[0], saved[1], saved[2]
+            d.time = saved[3]
+            attempt += 1
+        self._saturated, self._saturation_sign = saturated, sign
+        return torque
 
     def _views(self) -> None:
         """Cache the numpy views of MjData's arrays (each attribute access builds a new view)."""
-        self._qvel, self._qM, self._ctrl = self.data.qvel, self.data.qM, self.data.ctrl
+        self._qvel, self._ctrl = self.data.qvel, self.data.ctrl
+        self._forcerange = self.model.actuator_forcerange
 
     def servo_torque_nm(self) -> np.ndarray:
-        """The servo torques applied in the last substep, canonical order [N·m]: ±cap where
-        MuJoCo clamped it, else kv·(ctrl − qd) at the substep's end (the implicit step)."""
-        force = self.data.actuator_force[self._act]
-        implicit = self.config.actuator_kv * (self.data.ctrl[self._act] - self.data.qvel[self._jv])
-        return np.where(np.abs(force) >= self.config.torque_limit_nm, force, implicit)
+        """The largest |servo torque| of each joint over the last cycle's substeps, canonical
+        order [N·m]."""
+        return self.servo_torque_max_nm.copy()
 
     # ---- reading the state ------------------------------------------------------------------
 

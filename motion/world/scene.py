@@ -13,7 +13,7 @@ import numpy as np
 
 from ..joints import joint_names
 from ..robot.mjcf import robot_mjcf
-from .ball import BALL_MASS_KG, BALL_RADIUS_M
+from .ball import ANGULAR_DRAG_N_M_S, BALL_MASS_KG, BALL_RADIUS_M, LINEAR_DRAG_N_S_M
 from .config import WorldConfig
 
 FIELD_LENGTH_M: float = 30.0
@@ -98,8 +98,9 @@ def build_spec(config: WorldConfig) -> mujoco.MjSpec:
         pair.geomname1 = BALL_GEOM
         pair.geomname2 = other
         pair.condim = 3
-        pair.friction = [config.ball_friction, config.ball_friction, 0.005, 0.0001, 0.0001]
-        pair.solref = list(config.ball_solref)
+        mu = config.ball_friction if other == FLOOR_GEOM else config.ball_robot_friction
+        pair.friction = [mu, mu, 0.005, 0.0001, 0.0001]
+        pair.solref = list(config.ball_solref if other == FLOOR_GEOM else config.ball_robot_solref)
     return spec
 
 
@@ -129,6 +130,14 @@ def _add_field_lines(world: mujoco.MjsBody) -> None:
         g.rgba = [1.0, 1.0, 1.0, 1.0]
 
 
-def build_model(config: WorldConfig) -> mujoco.MjModel:
-    """Compile the kick world for ``config``."""
-    return build_spec(config).compile()
+def build_model(config: WorldConfig, spec: mujoco.MjSpec | None = None) -> mujoco.MjModel:
+    """Compile the kick world for ``config`` (``spec``: an edited ``build_spec(config)``).
+
+    The ball's drag is its free joint's damping: −0.01·v on the three translational and
+    −5e-5·ω on the three rotational degrees of freedom (ball.rsg), integrated implicitly."""
+    model = (spec if spec is not None else build_spec(config)).compile()
+    if config.ball_drag:
+        adr = int(model.joint(BALL_BODY).dofadr[0])
+        model.dof_damping[adr : adr + 3] = LINEAR_DRAG_N_S_M
+        model.dof_damping[adr + 3 : adr + 6] = ANGULAR_DRAG_N_M_S
+    return model
