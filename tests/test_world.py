@@ -3,17 +3,21 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.optimize import brentq
 
 from k2p.motion.errors import ConfigError
 from k2p.motion.joints import CYCLE_S, MAX_SPEED_RAD_S, joint_names
 from k2p.motion.world import KickWorld, WorldConfig
 from k2p.motion.world import ball as B
 from k2p.motion.world.actuation import Actuation
+from k2p.motion.fidelity.backend import MujocoSimulator
+from k2p.motion.fidelity.experiments import ball_rollout, drop_apexes
 from k2p.motion.world.stand import hold_velocity_rad_s
+
+DEFAULT_KICK = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right.kf.toml"
 
 
 @pytest.fixture(scope="module")
@@ -26,85 +30,104 @@ def _hold(world: KickWorld, obs):
 
 
 def test_robot_stands_for_10_s(world):
+    """docs/simulation.md: tilt ≤ 0.104°, height constant to 1.1 µm, drift 0.011 mm, joint errors ≤ 0.13°."""
     obs = world.reset()
-    z0 = obs.torso_pos_world[2]
-    tilt_max, z_min = 0.0, z0
+    p0 = obs.torso_pos_world.copy()
+    tilt_max, z, err = 0.0, [], 0.0
     for _ in range(500):
         obs = world.step(_hold(world, obs))
         tilt_max = max(tilt_max, math.degrees(world.torso_tilt_rad()))
-        z_min = min(z_min, obs.torso_pos_world[2])
-    drift = np.linalg.norm(obs.torso_pos_world[:2])
-    assert tilt_max < 3.0, f"torso tilted up to {tilt_max:.2f} deg while standing"
-    assert z_min > z0 - 0.01, f"torso sank from {z0:.4f} to {z_min:.4f} m"
-    assert drift < 0.02, f"torso drifted {drift * 1000:.1f} mm in 10 s"
+        z.append(obs.torso_pos_world[2])
+        err = max(err, float(np.abs(obs.q_rad - world.stand_pose_rad).max()))
+    drift = np.linalg.norm(obs.torso_pos_world[:2] - p0[:2])
+    assert tilt_max < 0.15, f"torso tilted up to {tilt_max:.3f} deg while standing"
+    assert max(z) - min(z) < 5e-6, f"torso height varied by {(max(z) - min(z)) * 1e6:.1f} µm"
+    assert drift < 5e-5, f"torso drifted {drift * 1000:.3f} mm in 10 s"
+    assert math.degrees(err) < 0.2
     assert world.foot_contacts().all()
 
 
-def _drop_apex(world: KickWorld, height_m: float) -> float:
-    obs = world.reset()
-    world.set_ball([1.0, 0.0, height_m + B.BALL_RADIUS_M])
-    obs = world.observe()
-    z, vz = [], []
-    for _ in range(round((2.2 * math.sqrt(2 * height_m / 9.81) + 0.3) / CYCLE_S)):
-        obs = world.step(_hold(world, obs))
-        z.append(obs.ball_pos_world[2] - B.BALL_RADIUS_M)
-        vz.append(obs.ball_vel_world[2])
-    vz_a = np.array(vz)
-    up = int(np.argmax(vz_a > 0))
-    down = up + int(np.argmax(vz_a[up:] < 0))
-    return float(max(z[down - 1], z[down]))
+# The server's figures (/work/shared/simspark/README.md, measured in rcssserver3d 0.7.3).
+SERVER_SLIDING_M = {3.0: 2.03, 5.0: 3.39, 7.0: 4.74}
+SERVER_ROLLING_M = {3.0: 2.84, 5.0: 4.74, 7.0: 6.64}
+SERVER_APEX_M = (0.389, 0.156)
 
 
-def test_ball_bounce_consistent_with_restitution_0_8(world):
-    apex = _drop_apex(world, 1.0)
-    expected = B.bounce_height_m(1.0, 0.8)
-    e_equiv = brentq(lambda e: B.bounce_height_m(1.0, e) - apex, 0.3, 1.0)
-    assert abs(apex - expected) < 0.1 * expected, (
-        f"ball dropped from 1 m bounced to {apex:.3f} m; restitution 0.8 with the drag law gives {expected:.3f} m "
-        f"(measured restitution {e_equiv:.3f})"
-    )
-    # Without drag the apex would be 0.64 m: the drag law is acting in the air.
-    assert apex < 0.55
+def test_drop_apexes_match_the_server():
+    """docs/simulation.md: 0.380 / 0.152 m from 1 m; the server 0.389 / 0.156 (within 10 %)."""
+    first, second = (v for _n, v in drop_apexes(MujocoSimulator()))
+    assert first == pytest.approx(0.380, abs=0.003) and second == pytest.approx(0.152, abs=0.003)
+    assert first == pytest.approx(SERVER_APEX_M[0], rel=0.10)
+    assert second == pytest.approx(SERVER_APEX_M[1], rel=0.10)
+    # the drag acts in the air: even a lossless bounce would return to 0.803 m only
+    assert B.bounce_height_m(1.0, 1.0) == pytest.approx(0.803, abs=0.001)
 
 
 def test_ball_at_rest_stays_at_rest(world):
     obs = world.reset()
     for _ in range(50):
         obs = world.step(_hold(world, obs))
-    assert np.linalg.norm(obs.ball_vel_world) < 1e-6
-    assert np.allclose(obs.ball_pos_world, world.ball_start_world, atol=1e-6)
+    assert np.linalg.norm(obs.ball_vel_world) < 1e-9
+    assert np.allclose(obs.ball_pos_world, world.ball_start_world, atol=1e-9)
 
 
-@pytest.mark.parametrize("speed, expected_m", [(3.0, 4.5), (5.0, 8.4), (7.0, 12.5)])
-def test_rolling_ball_stops_after_drag_law_distance(world, speed, expected_m):
-    assert B.rolling_stop_distance_m(speed) == pytest.approx(expected_m, abs=0.05)
+@pytest.mark.parametrize("speed", [3.0, 5.0, 7.0])
+def test_rolling_ball_follows_the_drag_law(world, speed):
+    """A ball rolling at v stops after the law's distance (to 0.01 m/s) within 0.3 %
+    (docs: 2.835 / 4.731 / 6.627 m against 2.838 / 4.737 / 6.635), and within 1 % of the server."""
     obs = world.reset()
     x0 = 0.5
-    world.set_ball([x0, 0.0, obs.ball_pos_world[2]], [speed, 0.0, 0.0], [0.0, speed / B.BALL_RADIUS_M, 0.0])
+    world.set_ball([x0, 2.0, obs.ball_pos_world[2]], [speed, 0.0, 0.0], [0.0, speed / B.BALL_RADIUS_M, 0.0])
     obs = world.observe()
     for _ in range(1500):
         obs = world.step(_hold(world, obs))
         if np.linalg.norm(obs.ball_vel_world) < 0.01:
             break
     travelled = obs.ball_pos_world[0] - x0
-    assert travelled == pytest.approx(expected_m, rel=0.15), (
-        f"ball rolled off at {speed} m/s stopped after {travelled:.3f} m; the drag law gives {expected_m} m"
-    )
-    assert abs(obs.ball_pos_world[1]) < 0.01
+    law, _t = B.roll_out(speed, 100.0, 0.01)
+    assert travelled == pytest.approx(law, rel=0.003), f"rolled {travelled:.4f} m, the law gives {law:.4f} m"
+    assert travelled == pytest.approx(SERVER_ROLLING_M[speed], rel=0.01)
+    assert abs(obs.ball_pos_world[1] - 2.0) < 1e-3
 
 
-def test_roll_out_matches_stop_distance():
-    d, t = B.roll_out(5.0, 100.0, 1e-6)
-    assert d == pytest.approx(B.rolling_stop_distance_m(5.0), rel=1e-3)
+def test_sliding_ball_rolls_at_five_sevenths():
+    """Set moving without spin (as the trainer does), the ball rolls at 5/7 of its speed and stops
+    after 5/7·v/k within 1 % (docs: 2.032 / 3.396 / 4.767 m), within 1 % of the server."""
+    rollout = dict(ball_rollout(MujocoSimulator()))
+    for v, server in SERVER_SLIDING_M.items():
+        measured = rollout[f"sliding {v:g} m/s"]
+        assert measured == pytest.approx(B.sliding_stop_distance_m(v), rel=0.01)
+        assert measured == pytest.approx(server, rel=0.01)
+
+
+def test_rolling_decay_rate():
+    """k = (c + c_w/r²) / (7/5·m) = (0.01 + 5e-5/0.042²) / 0.0364 = 1.0534 /s."""
+    assert B.ROLLING_DECAY_PER_S == pytest.approx((0.01 + 5e-5 / 0.042**2) / (1.4 * 0.026), rel=1e-12)
+    assert B.ROLLING_DECAY_PER_S == pytest.approx(1.0534, abs=1e-4)
+    assert B.rolling_stop_distance_m(3.0) == pytest.approx(2.8479, abs=1e-4)
+    assert B.sliding_stop_distance_m(7.0) == pytest.approx(5 / 7 * 7.0 / B.ROLLING_DECAY_PER_S, rel=1e-12)
+
+
+def test_roll_out_is_the_exponential_decay():
+    """roll_out against an independent integration of dv/dt = −k·v."""
+    from scipy.integrate import solve_ivp
+
+    k = B.ROLLING_DECAY_PER_S
+    d, t = B.roll_out(5.0, 100.0, 0.01)
+    assert t == pytest.approx(math.log(500.0) / k, rel=1e-12)
+    sol = solve_ivp(lambda _t, y: [y[1], -k * y[1]], (0.0, t), [0.0, 5.0], rtol=1e-11, atol=1e-12)
+    assert d == pytest.approx(sol.y[0, -1], rel=1e-8)
     d_cap, t_cap = B.roll_out(5.0, 1.0, 0.01)
-    assert t_cap == pytest.approx(1.0) and d_cap < d
+    assert t_cap == 1.0 and d_cap == pytest.approx(5.0 * (1 - math.exp(-k)) / k, rel=1e-12)
+    assert B.roll_out(0.005, 10.0, 0.01) == (0.0, 0.0)
 
 
-def test_drag_law_values():
-    assert B.drag_coefficient(0.0) == pytest.approx(0.018 * 2.5)
-    assert B.drag_coefficient(1.0) == pytest.approx(0.018 * (1 + 1.5 / 3))
-    f = B.drag_force(np.array([3.0, 4.0, 0.0]))
-    assert f == pytest.approx(-0.018 * (1 + 1.5 * 3.0**-5) * np.array([3.0, 4.0, 0.0]))
+def test_ball_drag_is_the_joint_damping(world):
+    m = world.model
+    adr = int(m.joint("ball").dofadr[0])
+    assert m.dof_damping[adr : adr + 3] == pytest.approx([B.LINEAR_DRAG_N_S_M] * 3, abs=0)
+    assert m.dof_damping[adr + 3 : adr + 6] == pytest.approx([B.ANGULAR_DRAG_N_M_S] * 3, abs=0)
+    assert B.drag_force(np.array([3.0, 4.0, 0.0])) == pytest.approx([-0.03, -0.04, 0.0])
 
 
 # ---- actuation rules (no physics) ----------------------------------------------------------
@@ -179,23 +202,63 @@ def test_saturated_servo_does_not_chatter():
     assert speeds[-1] == pytest.approx(5.0, abs=0.05)
 
 
-def test_torque_cap_while_kicking():
+def _substep_torques(world: KickWorld, monkeypatch) -> dict[float, np.ndarray]:
+    """Record, after every mj_step the world takes, the servo torques MuJoCo applied in it: the
+    clamped force where the actuator was clamped, else the implicit kv·(ctrl − qd_new)."""
+    import k2p.motion.world.kick_world as kw
+
+    record: dict[float, np.ndarray] = {}  # by the substep's start time: a step taken again replaces it
+    step = kw.mujoco.mj_step
+    act, jv = world._act, world._jv
+
+    def recording(m, d, nstep=1):
+        start = d.time
+        step(m, d, nstep)
+        lo, hi = m.actuator_forcerange[act, 0], m.actuator_forcerange[act, 1]
+        force = d.actuator_force[act]
+        clamped = (force <= lo) | (force >= hi)
+        implicit = world.config.actuator_kv * (d.ctrl[act] - d.qvel[jv])
+        record[start] = np.where(clamped, force, implicit)
+
+    monkeypatch.setattr(kw.mujoco, "mj_step", recording)
+    return record
+
+
+@pytest.mark.parametrize("motion_name", ["bench", "default"])
+def test_torque_cap_holds_in_every_substep(monkeypatch, motion_name):
+    """The motor never exceeds 10 N·m, in any substep of any cycle, through a kick (the bench
+    kick and k2p's default kick, both of which saturate hips and knees)."""
     from k2p.motion.bench import bench_motion
+    from k2p.motion.formats import load_motion
     from k2p.motion.player import KeyframePlayer
 
     world = KickWorld(WorldConfig())
+    motion = bench_motion(0) if motion_name == "bench" else load_motion(DEFAULT_KICK)
     obs = world.reset()
-    player = KeyframePlayer(bench_motion(0))
+    record = _substep_torques(world, monkeypatch)
+    player = KeyframePlayer(motion)
     player.reset(obs)
-    peak, saturated = 0.0, 0
-    for _ in range(60):
+    for _ in range(80):
         obs = world.step(player.act(obs))
-        tau = np.abs(world.servo_torque_nm())
-        peak = max(peak, float(tau.max()))
-        saturated += int((tau >= 10.0 - 1e-9).sum())
-    assert saturated > 0, "the kick never reached the torque cap"
-    # the cap is exact when MuJoCo clamps; the implicit zone may exceed it under shocks
-    assert peak < 15.0, f"servo torque peaked at {peak:.2f} N·m"
+    tau = np.abs(np.array(list(record.values())))
+    assert len(record) >= 80 * world.substeps
+    assert (tau >= 10.0 - 1e-9).sum() > 20, "the kick never saturated a motor"
+    assert tau.max() <= 10.0 + 1e-9, f"servo torque reached {tau.max():.4f} N·m"
+    assert world.servo_torque_nm().max() <= 10.0 + 1e-9
+
+
+def test_saturated_motor_pushes_with_exactly_the_cap():
+    """From rest a 6 rad/s hip command needs far more than 10 N·m in the first substep: the
+    motor pushes with ±10 N·m until the joint is at speed, then holds it there."""
+    world = KickWorld(WorldConfig())
+    obs = world.reset()
+    j = world.joint_names.index("rlj3")
+    cmd = _hold(world, obs)
+    cmd[j] = 6.0
+    world.step(cmd)  # in flight
+    obs = world.step(_hold(world, world.observe()))
+    assert world.servo_torque_nm()[j] == pytest.approx(10.0, abs=1e-12)
+    assert obs.qd_rad_s[j] < 6.0
 
 
 def test_reset_is_deterministic():
