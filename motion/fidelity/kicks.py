@@ -11,7 +11,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError
-from ..evaluate import Protocol, trial_ball_offset
+from ..evaluate import Protocol
+from ..simulator import trial_ball_offset
 from ..formats import load_motion
 from ..player import KeyframePlayer
 from ..world.config import WorldConfig

@@ -1,0 +1,99 @@
+"""The paired experiments in the league's server: ``SimSparkSimulator`` offers the primitives of
+``backend.Simulator`` over ``simspark.SimSparkWorld`` (one local server per robot type, stopped
+by ``close``).
+
+The server cannot weld a torso in the air; the in-the-air probes move the robot (trainer
+``move``, upright, torso centre at 1 m) every cycle instead. The server processes trainer
+commands every second cycle and a move zeroes every body's velocity, so between moves the robot
+falls for up to 40 ms (8 mm) and the motors take the commanded velocity up again in the next
+step (the motor reaches it in one 20 ms step below the cap). The ball is placed by the trainer
+(``(ball (pos ...)(vel ...))``, no spin) and its track starts in the cycle it is seen there.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..evaluate import Protocol as EvalProtocol, run_trial
+from ..simspark import SimSparkWorld
+from ..world.config import WorldConfig
+from ..world.stand import hold_velocity_rad_s
+from .backend import AIR_TORSO_HEIGHT_M, KickTrial, StandTrace, record_launch
+
+PLACED_WITHIN_M: float = 0.3
+"""The ball counts as placed once it is seen this close to where it was put."""
+PLACE_CYCLES: int = 6
+"""Cycles to wait for a trainer command to take effect."""
+
+
+class SimSparkSimulator:
+    name = "simspark"
+
+    def __init__(self, config: WorldConfig | None = None) -> None:
+        self.config = config or WorldConfig()
+        self._worlds: dict[int, SimSparkWorld] = {}
+
+    def world(self, robot_type: int = 0) -> SimSparkWorld:
+        if robot_type not in self._worlds:
+            config = WorldConfig(**{**self.config.__dict__, "robot_type": robot_type})
+            self._worlds[robot_type] = SimSparkWorld(config)
+        return self._worlds[robot_type]
+
+    def close(self) -> None:
+        for world in self._worlds.values():
+            world.close()
+        self._worlds.clear()
+
+    def ball_track(self, pos_world: np.ndarray, vel_world: np.ndarray, cycles: int) -> np.ndarray:
+        world = self.world()
+        obs = world.reset()
+        field = np.asarray(pos_world, dtype=float) + world.spot_field
+        text = "(ball (pos {:.6g} {:.6g} {:.6g})(vel {:.6g} {:.6g} {:.6g}))".format(*field, *vel_world)
+        world._cycle(_hold_velocity(world, obs), [text])
+        obs = world.step(_hold_velocity(world, world._observe()))
+        for _ in range(PLACE_CYCLES):
+            if np.linalg.norm(obs.ball_pos_world - pos_world) < PLACED_WITHIN_M:
+                break
+            obs = world.step(_hold_velocity(world, obs))
+        out = np.empty((cycles, 3))
+        for n in range(cycles):
+            out[n] = obs.ball_pos_world
+            obs = world.step(_hold_velocity(world, obs))
+        return out
+
+    def joint_trace(self, joint: str, command_rad_s: np.ndarray, in_air: bool) -> np.ndarray:
+        world = self.world()
+        j = world.joint_names.index(joint)
+        obs = world.reset()
+        move = world._move_text(AIR_TORSO_HEIGHT_M)
+        if in_air:
+            for _ in range(PLACE_CYCLES):
+                world._cycle(_hold_velocity(world, obs), [move])
+                obs = world._observe()
+        out = np.empty(len(command_rad_s))
+        for n, v in enumerate(command_rad_s):
+            cmd = _hold_velocity(world, obs)
+            cmd[j] = v
+            world._cycle(cmd, [move] if in_air else [])
+            world.step_count += 1
+            obs = world._observe()
+            out[n] = obs.q_rad[j]
+        return out
+
+    def stand(self, cycles: int) -> StandTrace:
+        world = self.world()
+        obs = world.reset()
+        pos, tilt = np.empty((cycles, 3)), np.empty(cycles)
+        for n in range(cycles):
+            obs = world.step(_hold_velocity(world, obs))
+            pos[n], tilt[n] = obs.torso_pos_world, world.torso_tilt_rad()
+        return StandTrace(pos, tilt)
+
+    def kick(self, make_policy, robot_type: int, ball_offset_m: tuple[float, float]) -> KickTrial:
+        policy = record_launch(make_policy())
+        result = run_trial(self.world(robot_type), policy, ball_offset_m, EvalProtocol())
+        return KickTrial(result, policy.launch_vel_world)
+
+
+def _hold_velocity(world: SimSparkWorld, obs) -> np.ndarray:
+    return hold_velocity_rad_s(world.stand_pose_rad, obs.q_rad)
