@@ -78,9 +78,7 @@ class KickWorld:
         self._act_s = _as_slice(self._act)
         self._views()
         self.actuation = Actuation(self.robot_type, self.config.stop_rule)
-        n = len(self.joint_names)
-        self._saturated, self._saturation_sign = np.zeros(n, dtype=bool), np.zeros(n)
-        self.servo_torque_max_nm = np.zeros(n)
+        self.servo_torque_max_nm = np.zeros(len(self.joint_names))
         self.step_count = 0
         self.ball_start_world = np.zeros(3)
         self.ball_offset_m = (0.0, 0.0)
@@ -101,7 +99,6 @@ class KickWorld:
         mujoco.mj_copyData(self.data, self.model, settled)
         self.actuation.motor_velocity_rad_s = motor.copy()
         self.actuation.pending_rad_s = pending.copy()
-        self._saturated[:] = False
         self._place_ball(ball_offset_m)
         self.step_count = 0
         return self.observe()
@@ -113,7 +110,6 @@ class KickWorld:
         self._park_ball()
         place_on_ground(self.model, self.data, self.stand_pose_rad, self._jq, self._sole_geoms)
         self.actuation.reset()
-        self._saturated[:] = False
         for _ in range(round(self.config.settle_s / CYCLE_S)):
             q = self.data.qpos[self._jq]
             self._advance(hold_velocity_rad_s(self.stand_pose_rad, q))
@@ -188,6 +184,7 @@ class KickWorld:
             self.servo_torque_max_nm = np.abs(d.actuator_force[self._act])
             return
         peak = np.zeros(len(motor))
+        self._reach = m.opt.timestep * self.config.torque_limit_nm / self._qM[self._madr]
         for _ in range(self.substeps):
             peak = np.maximum(peak, np.abs(self._capped_substep(motor)))
         self.servo_torque_max_nm = peak
@@ -198,15 +195,19 @@ class KickWorld:
         FMax). A free joint is MuJoCo's implicit velocity servo (stiff gain kv, unclamped: its
         torque kv·(motor − qd) is the one it applies); a saturated joint gets the constant ±cap
         (MuJoCo clamps an actuator whose force is beyond its range and integrates it explicitly).
-        Which joints saturate is found as an active set: the step is taken with last substep's
-        set, and taken again from the saved state while a free joint's torque came out beyond the
+        Which joints saturate is found as an active set: the step is taken with a first guess of
+        the set, and taken again from the saved state while a free joint's torque came out beyond the
         cap (it saturates) or a saturated joint passed its target (it is freed). Returns the
         applied torques."""
         m, d = self.model, self.data
         cap, kv = self.config.torque_limit_nm, self.config.actuator_kv
         act, jv = self._act, self._jv_s
-        saturated, sign = self._saturated, self._saturation_sign
         qd0 = self._qvel[jv].copy()
+        # First guess of the set: a joint saturates when one substep at the cap does not reach
+        # its target (the speed change dt·cap/M, M the joint's inertia at the cycle start).
+        error = motor - qd0
+        saturated = np.abs(error) >= self._reach
+        sign = np.sign(error)
         saved = (d.qpos.copy(), d.qvel.copy(), d.qacc_warmstart.copy(), d.time)
         attempt = 0
         while True:
@@ -230,12 +231,11 @@ class KickWorld:
             d.qpos[:], d.qvel[:], d.qacc_warmstart[:] = saved[0], saved[1], saved[2]
             d.time = saved[3]
             attempt += 1
-        self._saturated, self._saturation_sign = saturated, sign
         return torque
 
     def _views(self) -> None:
         """Cache the numpy views of MjData's arrays (each attribute access builds a new view)."""
-        self._qvel, self._ctrl = self.data.qvel, self.data.ctrl
+        self._qvel, self._ctrl, self._qM = self.data.qvel, self.data.ctrl, self.data.qM
         self._forcerange = self.model.actuator_forcerange
 
     def servo_torque_nm(self) -> np.ndarray:
