@@ -16,6 +16,7 @@ import numpy as np
 
 from ..evaluate import Protocol as EvalProtocol, run_trial
 from ..simspark import SimSparkWorld
+from ..simspark.world import GAME_TIME_MATCH_S
 from ..world.config import WorldConfig
 from ..world.stand import hold_velocity_rad_s
 from .backend import AIR_TORSO_HEIGHT_M, KickTrial, StandTrace, record_launch
@@ -24,6 +25,22 @@ PLACED_WITHIN_M: float = 0.3
 """The ball counts as placed once it is seen this close to where it was put."""
 PLACE_CYCLES: int = 6
 """Cycles to wait for a trainer command to take effect."""
+
+
+class _PairingWorld(SimSparkWorld):
+    """SimSparkWorld, pairing a percept with the first monitor message at or after its game
+    time that shows the robot (the merged client raises when the monitor is one message ahead,
+    which the real server does after a robot connects; k-server owns the fix)."""
+
+    def _pair(self) -> None:
+        want = self.percept.game_time_s  # type: ignore[union-attr]
+        while True:
+            snap = self.monitor.receive()  # type: ignore[union-attr]
+            t = snap.game_time_s
+            if t is None or t < want - GAME_TIME_MATCH_S or not snap.robot_parts:
+                continue
+            self.snapshot = snap
+            return
 
 
 class SimSparkSimulator:
@@ -36,7 +53,7 @@ class SimSparkSimulator:
     def world(self, robot_type: int = 0) -> SimSparkWorld:
         if robot_type not in self._worlds:
             config = WorldConfig(**{**self.config.__dict__, "robot_type": robot_type})
-            self._worlds[robot_type] = SimSparkWorld(config)
+            self._worlds[robot_type] = _PairingWorld(config)
         return self._worlds[robot_type]
 
     def close(self) -> None:
