@@ -32,6 +32,8 @@ DROP_HEIGHT_M: float = 1.0
 DROP_S: float = 2.5
 
 RULES: tuple[str, ...] = ("relative", "absolute", "rms", "sign", "outcome", "report")
+RELATIVE_FLOOR: float = 0.05
+"""Two values both smaller than this (e.g. a ball neither kick touched) agree under the relative rule."""
 
 
 @dataclass(frozen=True)
@@ -53,6 +55,8 @@ class Figure:
             return None
         va, vb = self.values[a], self.values[b]
         if self.rule == "relative":
+            if max(abs(va), abs(vb)) < RELATIVE_FLOOR:
+                return 0.0
             return va / vb - 1.0 if vb != 0 else math.inf
         if self.rule == "rms":
             ta, tb = self.traces[a], self.traces[b]
@@ -70,7 +74,7 @@ class Figure:
         if self.rule in ("relative", "absolute", "rms"):
             return abs(d) <= self.bound
         if self.rule == "sign":
-            return bool(np.sign(va) == np.sign(vb))
+            return bool(np.sign(va) == np.sign(vb)) or max(abs(va), abs(vb)) < RELATIVE_FLOOR
         return bool((va >= 0.5) == (vb >= 0.5))  # outcome: fall rate on the same side of one half
 
     def to_dict(self) -> dict:
@@ -82,6 +86,7 @@ class Figure:
             "experiment": self.experiment, "figure": self.name, "unit": self.unit, "rule": self.rule,
             "bound": self.bound, "values": {k: finite(v) for k, v in self.values.items()},
             "difference": finite(self.difference()), "agrees": self.agrees(),
+            **({"traces": {k: [round(float(x), 6) for x in v] for k, v in self.traces.items()}} if self.traces else {}),
         }
 
 

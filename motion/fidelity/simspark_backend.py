@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..evaluate import Protocol as EvalProtocol, run_trial
-from ..simspark import SimSparkWorld
+from ..simspark import LocalServer, ServerAddress, SimSparkWorld
 from ..simspark.world import GAME_TIME_MATCH_S
 from ..world.config import WorldConfig
 from ..world.stand import hold_velocity_rad_s
@@ -48,18 +48,31 @@ class SimSparkSimulator:
 
     def __init__(self, config: WorldConfig | None = None) -> None:
         self.config = config or WorldConfig()
-        self._worlds: dict[int, SimSparkWorld] = {}
+        self._server: LocalServer | None = None
+        self._world: SimSparkWorld | None = None
 
     def world(self, robot_type: int = 0) -> SimSparkWorld:
-        if robot_type not in self._worlds:
-            config = WorldConfig(**{**self.config.__dict__, "robot_type": robot_type})
-            self._worlds[robot_type] = _PairingWorld(config)
-        return self._worlds[robot_type]
+        """The world of ``robot_type`` on our one local server (a world of another type is
+        closed first: the server holds one robot of ours at a time)."""
+        if self._world is not None and self._world.robot_type == robot_type:
+            return self._world
+        if self._world is not None:
+            self._world.close()
+            self._world = None
+        if self._server is None:
+            self._server = LocalServer().start()
+        address = ServerAddress("127.0.0.1", self._server.agent_port, self._server.monitor_port)
+        config = WorldConfig(**{**self.config.__dict__, "robot_type": robot_type})
+        self._world = _PairingWorld(config, server=address)
+        return self._world
 
     def close(self) -> None:
-        for world in self._worlds.values():
-            world.close()
-        self._worlds.clear()
+        if self._world is not None:
+            self._world.close()
+            self._world = None
+        if self._server is not None:
+            self._server.stop()
+            self._server = None
 
     def ball_track(self, pos_world: np.ndarray, vel_world: np.ndarray, cycles: int) -> np.ndarray:
         world = self.world()
