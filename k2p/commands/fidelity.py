@@ -4,6 +4,8 @@
 from __future__ import annotations
 
 import argparse
+import ast
+import dataclasses
 import sys
 import time
 from pathlib import Path
@@ -13,6 +15,7 @@ from k2p.motion.fidelity import MujocoSimulator, run_experiments
 from k2p.motion.fidelity import table as T
 from k2p.motion.fidelity.kicks import DEFAULT_EXTERNAL, KICK_LABELS, select_kicks
 from k2p.motion.fileio import write_atomic
+from k2p.motion.world import WorldConfig
 
 from ._warnings import collected, print_warnings
 
@@ -25,16 +28,37 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--keyframes", type=Path, default=DEFAULT_EXTERNAL,
                         help=f"the external keyframe folder (default {DEFAULT_EXTERNAL})")
     parser.add_argument("--sim", choices=SIM_CHOICES, default="both", help="which simulators to run (default both)")
+    parser.add_argument("--set", dest="settings", action="append", default=[], metavar="FIELD=VALUE",
+                        help="a WorldConfig field for both simulators' worlds, e.g. --set substeps=8 (repeatable)")
     parser.add_argument("--json", action="store_true", help="print the table as JSON")
     parser.add_argument("-o", "--output", type=Path, default=None, help="write fidelity.json, .md and .png here")
 
 
-def _simspark():
+def world_config(settings: list[str]) -> WorldConfig:
+    """``FIELD=VALUE`` pairs (Python literals: 8, 0.5, 'elliptic', (0.062, 0.1)) over the defaults."""
+    fields = {f.name for f in dataclasses.fields(WorldConfig)}
+    kw = {}
+    for item in settings:
+        name, sep, text = item.partition("=")
+        if not sep or name.strip() not in fields:
+            raise ConfigError(f"--set {item!r}: expected FIELD=VALUE with a WorldConfig field ({', '.join(sorted(fields))})")
+        try:
+            value = ast.literal_eval(text.strip())
+        except (ValueError, SyntaxError):
+            value = text.strip()  # a bare word: a string choice such as elliptic
+        kw[name.strip()] = value
+    try:
+        return WorldConfig(**kw)
+    except TypeError as exc:
+        raise ConfigError(f"--set: {exc}") from None
+
+
+def _simspark(config: WorldConfig):
     try:
         from k2p.motion.fidelity.simspark_backend import SimSparkSimulator
     except ImportError as exc:
         raise ConfigError(f"the SimSpark backend is not available ({exc}); use --sim mujoco") from exc
-    return SimSparkSimulator()
+    return SimSparkSimulator(config)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -45,11 +69,12 @@ def run(args: argparse.Namespace) -> int:
         kick.resolve(args.keyframes)  # names the folder in the error below if it is wrong
         if not kick.resolve(args.keyframes).is_file():
             raise ConfigError(f"shared kick {kick.label}: {kick.resolve(args.keyframes)} not found (--keyframes)")
+    config = world_config(args.settings)
     sims = []
     if args.sim in ("both", "mujoco"):
-        sims.append(MujocoSimulator())
+        sims.append(MujocoSimulator(config))
     if args.sim in ("both", "simspark"):
-        sims.append(_simspark())
+        sims.append(_simspark(config))
     t0 = time.perf_counter()
     try:
         with collected() as record:  # the team files' clipped targets: printed once, briefly
@@ -62,7 +87,8 @@ def run(args: argparse.Namespace) -> int:
             if close is not None:
                 close()
     wall_s = time.perf_counter() - t0
-    extra = {"simulators": [s.name for s in sims], "trials": args.trials, "wall_time_s": round(wall_s, 1)}
+    extra = {"simulators": [s.name for s in sims], "trials": args.trials, "settings": args.settings,
+             "wall_time_s": round(wall_s, 1)}
     if args.output is not None:
         args.output.mkdir(parents=True, exist_ok=True)
         write_atomic(args.output / "fidelity.json", T.to_json(figures, extra))
