@@ -16,6 +16,7 @@ import numpy as np
 from ..joints import CYCLE_S
 from ..policy import Policy
 from ..report import TrialResult
+from ..simulator import KickSimulator
 from ..evaluate import Protocol as EvalProtocol, run_trial
 from ..world.config import WorldConfig
 from ..world.kick_world import KickWorld
@@ -121,29 +122,42 @@ class MujocoSimulator:
 
     def joint_trace(self, joint: str, command_rad_s: np.ndarray, in_air: bool) -> np.ndarray:
         world = self.world(in_air=in_air)
-        j = world.joint_names.index(joint)
-        obs = world.reset()
-        out = np.empty(len(command_rad_s))
-        for n, v in enumerate(command_rad_s):
-            cmd = hold_velocity_rad_s(world.stand_pose_rad, obs.q_rad)
-            cmd[j] = v
-            obs = world.step(cmd)
-            out[n] = obs.q_rad[j]
-        return out
+        return probe_trace(world, world.reset(), world.joint_names.index(joint), command_rad_s, world.step)
 
     def stand(self, cycles: int) -> StandTrace:
-        world = self.world()
-        obs = world.reset()
-        pos, tilt = np.empty((cycles, 3)), np.empty(cycles)
-        for n in range(cycles):
-            obs = world.step(hold_velocity_rad_s(world.stand_pose_rad, obs.q_rad))
-            pos[n], tilt[n] = obs.torso_pos_world, world.torso_tilt_rad()
-        return StandTrace(pos, tilt)
+        return stand_trace(self.world(), cycles)
 
     def kick(self, make_policy, robot_type: int, ball_offset_m: tuple[float, float]) -> KickTrial:
-        policy = record_launch(make_policy())
-        result = run_trial(self.world(robot_type), policy, ball_offset_m, EvalProtocol())
-        return KickTrial(result, policy.launch_vel_world)
+        return kick_trial(self.world(robot_type), make_policy, ball_offset_m)
+
+
+def probe_trace(world: KickSimulator, obs, j: int, command_rad_s: np.ndarray, step) -> np.ndarray:
+    """Joint ``j`` commanded with ``command_rad_s``, the others held, through ``step(command)
+    -> Observation``; the joint's angle after each cycle."""
+    out = np.empty(len(command_rad_s))
+    for n, v in enumerate(command_rad_s):
+        cmd = hold_velocity_rad_s(world.stand_pose_rad, obs.q_rad)
+        cmd[j] = v
+        obs = step(cmd)
+        out[n] = obs.q_rad[j]
+    return out
+
+
+def stand_trace(world: KickSimulator, cycles: int) -> StandTrace:
+    """The standing start held for ``cycles`` (either simulator)."""
+    obs = world.reset()
+    pos, tilt = np.empty((cycles, 3)), np.empty(cycles)
+    for n in range(cycles):
+        obs = world.step(hold_velocity_rad_s(world.stand_pose_rad, obs.q_rad))
+        pos[n], tilt[n] = obs.torso_pos_world, world.torso_tilt_rad()
+    return StandTrace(pos, tilt)
+
+
+def kick_trial(world: KickSimulator, make_policy, ball_offset_m: tuple[float, float]) -> KickTrial:
+    """One kick under the evaluation protocol, with its launch velocity (either simulator)."""
+    policy = record_launch(make_policy())
+    result = run_trial(world, policy, ball_offset_m, EvalProtocol())
+    return KickTrial(result, policy.launch_vel_world)
 
 
 def _air_model(config: WorldConfig) -> mujoco.MjModel:

@@ -14,12 +14,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..evaluate import Protocol as EvalProtocol, run_trial
 from ..simspark import LocalServer, ServerAddress, SimSparkWorld
 from ..simspark.world import GAME_TIME_MATCH_S
 from ..world.config import WorldConfig
 from ..world.stand import hold_velocity_rad_s
-from .backend import AIR_TORSO_HEIGHT_M, KickTrial, StandTrace, record_launch
+from .backend import AIR_TORSO_HEIGHT_M, KickTrial, StandTrace, kick_trial, probe_trace, stand_trace
 
 PLACED_WITHIN_M: float = 0.3
 """The ball counts as placed once it is seen this close to where it was put."""
@@ -100,29 +99,19 @@ class SimSparkSimulator:
             for _ in range(PLACE_CYCLES):
                 world._cycle(_hold_velocity(world, obs), [move])
                 obs = world._observe()
-        out = np.empty(len(command_rad_s))
-        for n, v in enumerate(command_rad_s):
-            cmd = _hold_velocity(world, obs)
-            cmd[j] = v
+
+        def step(cmd: np.ndarray):
             world._cycle(cmd, [move] if in_air else [])
             world.step_count += 1
-            obs = world._observe()
-            out[n] = obs.q_rad[j]
-        return out
+            return world._observe()
+
+        return probe_trace(world, obs, j, command_rad_s, step)
 
     def stand(self, cycles: int) -> StandTrace:
-        world = self.world()
-        obs = world.reset()
-        pos, tilt = np.empty((cycles, 3)), np.empty(cycles)
-        for n in range(cycles):
-            obs = world.step(_hold_velocity(world, obs))
-            pos[n], tilt[n] = obs.torso_pos_world, world.torso_tilt_rad()
-        return StandTrace(pos, tilt)
+        return stand_trace(self.world(), cycles)
 
     def kick(self, make_policy, robot_type: int, ball_offset_m: tuple[float, float]) -> KickTrial:
-        policy = record_launch(make_policy())
-        result = run_trial(self.world(robot_type), policy, ball_offset_m, EvalProtocol())
-        return KickTrial(result, policy.launch_vel_world)
+        return kick_trial(self.world(robot_type), make_policy, ball_offset_m)
 
 
 def _hold_velocity(world: SimSparkWorld, obs) -> np.ndarray:
