@@ -66,7 +66,6 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError(f"--trials must be >= 1, got {args.trials}")
     kicks = select_kicks(args.kicks)
     for kick in kicks:
-        kick.resolve(args.keyframes)  # names the folder in the error below if it is wrong
         if not kick.resolve(args.keyframes).is_file():
             raise ConfigError(f"shared kick {kick.label}: {kick.resolve(args.keyframes)} not found (--keyframes)")
     config = world_config(args.settings)
