@@ -11,7 +11,7 @@ bottom above the ground, launch speed = peak ball speed, counted = launch speed 
 = at ``fall_check_s`` after ``done`` the torso's z axis is tilted more than 45° from vertical
 or the torso centre is below 0.2 m (0.37 m standing); a source that never says done is checked
 at the time cap. Once the ball rolls freely away from the robot after the fall check, its roll
-is finished with the drag law (``Protocol.extrapolate_roll``; within 3 mm of simulating it).
+is finished with the rolling decay (``Protocol.extrapolate_roll``; within 0.5 mm of simulating it).
 """
 
 from __future__ import annotations
@@ -47,7 +47,8 @@ class Protocol:
     extrapolate_roll: bool = True
     """Once the fall check is done and the ball rolls freely away from the robot (on the field,
     not slipping, 1 m or more from the torso and moving away), finish its roll with the drag
-    law instead of simulating it (the world reproduces the law to 0.05 %; 2-3x faster trials)."""
+    decay instead of simulating it (UT t0, 4 trials: rest points within 0.5 mm of the simulated ones,
+    trials up to 1.9x faster)."""
     free_roll_distance_m: float = 1.0
 
     def __post_init__(self) -> None:

@@ -67,7 +67,7 @@ class WorldConfig:
     above its minimum bounce velocity 0.8 m/s; without this a resting ball chatters)."""
     ball_bounce_min_speed_m_s: float = 0.8
     ball_drag: bool = True
-    """Apply the server's ball drag law (ball.py)."""
+    """Apply the server's ball drag (linear and angular, as the ball joint's damping; ball.py)."""
     body_drag_coef: float = 0.01
     """Robot body drag: force −c·v and torque −c·ω on every body [N·s/m, N·m·s]."""
     ball_gap_m: float = 0.03

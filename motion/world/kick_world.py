@@ -3,12 +3,14 @@
 ``reset`` puts the robot in its standing start (settled once per world and cached, so every
 trial starts from the identical state) and the ball in front of the right foot with the trial's
 offset; ``step(action)`` advances one cycle with SimSpark actuation (actuation.py), the ball's
-drag law (ball.py) and body drag. Per-cycle work is a few numpy operations on cached indices
-and views; per substep only the servo command is shaped (a handful of vector operations) before
-``mj_step``, which releases the GIL (with ``servo="mujoco"`` the substeps run in one call).
+drag (the damping of its free joint, ball.py) and body drag. Per-cycle work is a few numpy
+operations on cached indices and views; per substep the capped motor sets the servo commands and
+force ranges (a handful of vector operations, and the substep again when the set of saturated
+motors changes) around ``mj_step``, which releases the GIL (with ``servo="mujoco"`` the substeps
+run in one call).
 
-Each world owns its MjModel (the ball drag writes ``dof_damping`` and the bounce switch
-``pair_solref`` every cycle) and its MjData (fixed for the world's life: views of it are
+Each world owns its MjModel (the motor writes ``actuator_forcerange`` every substep, the bounce
+switch ``pair_solref`` every cycle) and its MjData (fixed for the world's life: views of it are
 cached), so worlds in different threads never share mutable state.
 """
 
