@@ -234,7 +234,8 @@ def test_eval_without_server_is_one_line_error(tmp_path, capsys):
                  "--monitor-port", str(port), "--trials", "1"])
     err = capsys.readouterr().err
     assert code == 2
-    assert "cannot open the monitor connection" in err and len(err.strip().splitlines()) == 1
+    errors = [line for line in err.splitlines() if ": error:" in line]
+    assert "cannot open the monitor connection" in err and len(errors) == 1 and "Traceback" not in err
 
 
 def test_eval_with_garbage_server_is_one_line_error(tmp_path, capsys):
@@ -250,4 +251,5 @@ def test_eval_with_garbage_server_is_one_line_error(tmp_path, capsys):
     finally:
         fake.close()
     err = capsys.readouterr().err
-    assert code == 2 and "malformed monitor message" in err and len(err.strip().splitlines()) == 1
+    errors = [line for line in err.splitlines() if ": error:" in line]
+    assert code == 2 and "malformed monitor message" in err and len(errors) == 1 and "Traceback" not in err

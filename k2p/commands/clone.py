@@ -16,7 +16,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from k2p.imitation.train import TrainConfig
 
     d = {n: default_of(TrainConfig, n) for n in ("epochs", "target_mae_rad", "target_max_error_rad", "fast_weight",
-                                                  "lr", "seed", "threads")}
+                                                  "lr", "seed")}
+    d["threads"] = 1  # torch's CPU threads are the command's to set, not a TrainConfig field
     hidden = ",".join(map(str, PUBLISHED_HIDDEN))
     parser.add_argument("dataset", type=Path, help="dataset .npz (from `k2p dataset`)")
     parser.add_argument("-o", "--output", type=Path, required=True,
