@@ -218,5 +218,6 @@ def test_set_ball_velocity_by_difference_starts_at_the_placement(install):
         world.set_ball(obs.ball_pos_world + [0.0, 1.0, 0.5], [1.0, 0.0, 0.0])
         world.step(zero)  # sends it: acts in this cycle
         obs = world.step(zero)  # one cycle after the placement
-    # one semi-implicit Euler step from the placement: v = v0 + g dt (drag is tiny)
-    np.testing.assert_allclose(obs.ball_vel_world, [1.0, 0.0, -9.81 * CYCLE_S], atol=2e-3)
+    # one semi-implicit Euler step from the placement: v = v0·(1 − c·dt/m) + g·dt, with the
+    # server's linear ball drag c = 0.01 N·s/m (ball.rsg) and m = 0.026 kg
+    np.testing.assert_allclose(obs.ball_vel_world, [1.0 - 0.01 * CYCLE_S / 0.026, 0.0, -9.81 * CYCLE_S], atol=3e-4)

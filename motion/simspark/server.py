@@ -270,6 +270,14 @@ class LocalServer:
         text = [ln for ln in path.read_text(errors="replace").splitlines() if ln.strip()]
         return " | ".join(text[-lines:]) or "(none)"
 
+    def wait_exit(self, timeout_s: float) -> None:
+        """Wait up to ``timeout_s`` for the process to end by itself."""
+        if self.process is not None:
+            try:
+                self.process.wait(timeout_s)
+            except subprocess.TimeoutExpired:
+                pass
+
     def alive(self) -> bool:
         return self.process is not None and self.process.poll() is None
 

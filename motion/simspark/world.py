@@ -365,6 +365,8 @@ class _ServerGuard:
         if exc is None:
             return False
         local = self.world.local
+        if isinstance(exc, ServerError) and local is not None:
+            local.wait_exit(1.0)  # a dying server closes its sockets a moment before it exits
         died = local is not None and not local.alive()
         story = local.describe_death() if died and local is not None else None
         if isinstance(exc, ServerError) and story:
