@@ -132,6 +132,8 @@ class SimSparkWorld:
     # ---- episode control -------------------------------------------------------------------
 
     def reset(self, seed: int | None = None, *, ball_offset_m: tuple[float, float] | None = None) -> Observation:
+        """The standing start (module docstring), the ball offset by ``ball_offset_m`` or by
+        ``trial_ball_offset(seed, 0, range)``; the first observation (time 0)."""
         if ball_offset_m is None:
             ball_offset_m = (0.0, 0.0) if seed is None else trial_ball_offset(seed, 0, self.config.ball_offset_range_m)
         self._trainer, self._ball_placing, self._ball_placed = [], None, None
@@ -161,7 +163,8 @@ class SimSparkWorld:
         return obs
 
     def step(self, action: Action | np.ndarray) -> Observation:
-        """One 20 ms cycle: ``action``'s command goes in flight, last cycle's reaches the motors."""
+        """One 20 ms cycle: the previous command acts, ``action``'s goes to the server and acts
+        in the next cycle (the kick world's one-cycle lag)."""
         command = action.joint_velocity_rad_s if isinstance(action, Action) else action
         if self.agent is None:
             raise ServerError("step() before reset(): the server has no robot of ours yet")
