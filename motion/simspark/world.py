@@ -140,8 +140,10 @@ class SimSparkWorld:
         foot: str = "right",
         start_pose_rad: np.ndarray | None = None,
     ) -> Observation:
-        """As ``KickWorld.reset``: the robot settled in ``start_pose_rad`` (default: the standing
-        pose), the ball in front of ``foot`` (mirrored for the left foot)."""
+        """The start (module docstring) in ``start_pose_rad`` (default: the standing pose), the
+        ball in front of ``foot`` (mirrored for the left foot, as in ``KickWorld.reset``) offset
+        by ``ball_offset_m`` or by ``trial_ball_offset(seed, 0, range)``; the first observation
+        (time 0)."""
         if foot not in ("left", "right"):
             raise ConfigError(f"foot {foot!r}; valid: left, right")
         self._pose_rad = self.stand_pose_rad if start_pose_rad is None else np.asarray(start_pose_rad, dtype=float)
@@ -174,7 +176,8 @@ class SimSparkWorld:
         return obs
 
     def step(self, action: Action | np.ndarray) -> Observation:
-        """One 20 ms cycle: ``action``'s command goes in flight, last cycle's reaches the motors."""
+        """One 20 ms cycle: the previous command acts, ``action``'s goes to the server and acts
+        in the next cycle (the kick world's one-cycle lag)."""
         command = action.joint_velocity_rad_s if isinstance(action, Action) else action
         if self.agent is None:
             raise ServerError("step() before reset(): the server has no robot of ours yet")
@@ -381,6 +384,8 @@ class _ServerGuard:
         if exc is None:
             return False
         local = self.world.local
+        if isinstance(exc, ServerError) and local is not None:
+            local.wait_exit(1.0)  # a dying server closes its sockets a moment before it exits
         died = local is not None and not local.alive()
         story = local.describe_death() if died and local is not None else None
         if isinstance(exc, ServerError) and story:
