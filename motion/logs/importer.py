@@ -1,0 +1,288 @@
+"""`import_log`: a SimSpark monitor log -> every robot's root pose and joint angles, and the ball.
+
+One pass over the log, one line in memory at a time (`reader.read_lines`): the scene graph is
+rebuilt from each full RSG and updated in place by each RDS (`scene`); after every message the
+robots' part transforms become joint angles at once (`recover`), so what is kept per robot and
+frame is its ~30 numbers, not the scene. Robots are told apart by side and uniform number
+(`bodies`); a robot that leaves and comes back is one track with a gap.
+
+Bad input: a first message that is not a monitor message is an error; a later bad line
+(truncated, garbage, an unknown node kind, an RDS that does not fit the scene) is skipped with a
+warning that names its line, and the scene waits for the next full message where it must.
+
+The log step (the time between lines) is read from the log: the most common advance of game
+time between consecutive lines; while game time stands still (before kick-off), from the period
+of the full messages (the server sends one after more than 3 s); else 0.2 s, the server's
+default ``$monitorLoggerStep``, with a warning.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from ..errors import ConfigError, FormatError
+from ..joints import CYCLE_S
+from .bodies import RobotNode, SceneIndex, index_scene
+from .reader import parse_line, read_lines
+from .recover import joint_map, recover_frame
+from .scene import Node, SceneError, SceneShapeError, apply_delta, build_scene
+from .tracks import BallTrack, LogContent, RobotTrack
+
+DEFAULT_STEP_S = 0.2
+FULL_PERIOD_S = 3.0
+MAX_WARNINGS = 50
+DELTA_THRESHOLD = 0.005
+"""The server's delta threshold (sparkmonitor.cpp): a transform is resent once an entry moved more."""
+
+
+@dataclass(frozen=True)
+class ImportOptions:
+    """``step_s``: override the log step; ``side``/``unum``/``team``: keep only matching robots."""
+
+    step_s: float | None = None
+    delta_threshold: float = DELTA_THRESHOLD
+    side: str | None = None
+    unum: int | None = None
+    team: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.step_s is not None and not (math.isfinite(self.step_s) and self.step_s > 0):
+            raise ConfigError(f"log step must be > 0 s, got {self.step_s!r}")
+        if self.side not in (None, "left", "right"):
+            raise ConfigError(f"side {self.side!r}; valid: left, right")
+
+
+class _Accumulator:
+    """One robot's frames. A delta resends a part only once it has moved more than the threshold
+    (0.005 per matrix entry), so a part that was not resent lags its true pose by up to that
+    much. Its next resent pose is the truth at that later frame, so the frames in between are
+    held back and the part's pose in them interpolated (position linearly, rotation along the
+    shortest arc) between the two poses that were sent. Every full scene resends everything, so
+    at most ~3 s of frames wait; a robot that leaves, or the log's end, flushes them as read."""
+
+    def __init__(self, robot: RobotNode, threshold: float) -> None:
+        self.threshold = threshold
+        self.robot_type = robot.robot_type
+        self.type_source = robot.type_source
+        self.side, self.unum = robot.side, robot.unum
+        self.rows: dict[str, list] = {k: [] for k in ("frame", "pos", "quat", "q", "feet", "exact")}
+        self.residual = 0.0
+        self.gap = 0.0
+        self.pending: list[tuple[int, np.ndarray, np.ndarray, bool]] = []
+        n = len(robot.parts)
+        self.last_frame = np.full(n, -1)
+        self.last_world = np.zeros((n, 4, 4))
+
+    def add(self, frame: int, robot: RobotNode, full: bool) -> None:
+        if self.pending and frame != self.pending[-1][0] + 1:
+            self.flush()
+        world = np.array([robot.root.local @ p.local for p in robot.parts])
+        fresh = np.array([p.fresh for p in robot.parts])
+        self.pending.append((frame, world, fresh, full))
+        for p in np.flatnonzero(fresh):
+            f0 = self.last_frame[p]
+            waiting = [e for e in self.pending if f0 >= 0 and f0 < e[0] < frame and not e[2][p]]
+            for e in waiting:
+                e[1][p] = _between(self.last_world[p], world[p], (e[0] - f0) / (frame - f0), self.threshold)
+            self.last_frame[p] = frame
+            self.last_world[p] = world[p]
+        while self.pending and np.all(self.last_frame >= self.pending[0][0]):
+            self._record(*self.pending.pop(0))
+
+    def flush(self) -> None:
+        for e in self.pending:
+            self._record(*e)
+        self.pending = []
+
+    def _record(self, frame: int, world: np.ndarray, fresh: np.ndarray, full: bool) -> None:
+        rec = recover_frame(self.robot_type, world)
+        jm = joint_map(self.robot_type)
+        exact = fresh[jm.parent] & fresh[jm.child]
+        r = self.rows
+        r["frame"].append(frame)
+        r["pos"].append(rec.root_pos_world)
+        r["quat"].append(rec.root_quat_wxyz)
+        r["q"].append(rec.q_rad)
+        r["feet"].append(rec.feet_pos_world)
+        r["exact"].append(exact)
+        if exact.any():
+            self.residual = max(self.residual, float(rec.residual_rad[exact].max()))
+        if full:
+            self.gap = max(self.gap, float(rec.anchor_gap_m.max()))
+
+    def track(self, step_s: float, team: str) -> RobotTrack:
+        self.flush()
+        r = self.rows
+        frame = np.array(r["frame"], dtype=float)
+        jm = joint_map(self.robot_type)
+        return RobotTrack(
+            side=self.side, team=team, unum=self.unum, robot_type=self.robot_type, type_source=self.type_source,
+            frame=frame, time_s=frame * step_s, root_pos_world=np.array(r["pos"]).reshape(-1, 3),
+            root_quat_wxyz=np.array(r["quat"]).reshape(-1, 4), q_rad=np.array(r["q"]).reshape(len(frame), -1),
+            feet_pos_world=np.array(r["feet"]).reshape(len(frame), -1, 3), feet_side=jm.foot_side,
+            exact=np.array(r["exact"], dtype=bool).reshape(len(frame), -1),
+            residual_max_rad=self.residual, anchor_gap_max_m=self.gap,
+        )
+
+
+def _between(a: np.ndarray, b: np.ndarray, t: float, threshold: float) -> np.ndarray:
+    """The pose a fraction ``t`` of the way from 4x4 ``a`` to ``b``, but never further from ``a``
+    than ``threshold`` in any entry: the part was not resent, so it had moved less than that
+    (a part that waited and then moved fast is held, not dragged along)."""
+    spread = float(np.max(np.abs(b - a)))
+    if spread > threshold:
+        t = min(t, threshold / spread)
+    ra = Rotation.from_matrix(a[:3, :3])
+    step = (ra.inv() * Rotation.from_matrix(b[:3, :3])).as_rotvec()
+    out = np.eye(4)
+    out[:3, :3] = (ra * Rotation.from_rotvec(t * step)).as_matrix()
+    out[:3, 3] = (1 - t) * a[:3, 3] + t * b[:3, 3]
+    return out
+
+
+class _Notes:
+    def __init__(self) -> None:
+        self.items: list[str] = []
+        self.dropped = 0
+
+    def add(self, text: str) -> None:
+        if text in self.items:
+            return
+        if len(self.items) < MAX_WARNINGS:
+            self.items.append(text)
+        else:
+            self.dropped += 1
+
+    def result(self) -> tuple[str, ...]:
+        return tuple(self.items) + ((f"... and {self.dropped} more",) if self.dropped else ())
+
+
+def _selected(robot: RobotNode, options: ImportOptions, teams: dict) -> bool:
+    if options.side is not None and robot.side != options.side:
+        return False
+    if options.unum is not None and robot.unum != options.unum:
+        return False
+    if options.team is not None and options.team not in (robot.side, teams.get(robot.side)):
+        return False
+    return True
+
+
+def import_log(path: str | Path, options: ImportOptions = ImportOptions()) -> LogContent:
+    """Read the whole log (see the module docstring)."""
+    path = Path(path)
+    notes = _Notes()
+    teams: dict[str, str] = {}
+    acc: dict[tuple[str, int], _Accumulator] = {}
+    ball_frames: list[int] = []
+    ball_pos: list[np.ndarray] = []
+    game_time: dict[int, float] = {}
+    full_frames: list[int] = []
+    scene: Node | None = None
+    index: SceneIndex | None = None
+    frame = -1
+    lines = skipped = 0
+    skip_start: int | None = None
+    for number, text in read_lines(path):
+        lines += 1
+        try:
+            msg = parse_line(text, path, number)
+        except FormatError as exc:
+            if frame < 0:
+                raise
+            notes.add(f"line {number}: skipped: {exc.message}")
+            frame += 1  # the logger wrote a line for this step; keep the clock right
+            skipped += 1
+            continue
+        frame += 1
+        for side in ("left", "right"):
+            if f"team_{side}" in msg.state and msg.state[f"team_{side}"]:
+                teams[side] = str(msg.state[f"team_{side}"][0])
+        if msg.state.get("time"):
+            try:
+                game_time[frame] = float(msg.state["time"][0])
+            except ValueError:
+                notes.add(f"line {number}: game time {msg.state['time'][0]!r} is not a number")
+        if msg.kind is None:
+            continue
+        full = msg.kind == "RSG"
+        try:
+            if full:
+                full_frames.append(frame)
+                scene, index = None, None
+                if msg.nodes:
+                    scene = build_scene(msg.nodes)
+                    index = index_scene(scene)
+                    for p in index.problems:
+                        notes.add(f"line {number}: {p}")
+                skip_start = None
+            elif scene is not None:
+                apply_delta(scene, msg.nodes)
+        except SceneShapeError as exc:
+            notes.add(f"line {number}: the delta does not fit the scene ({exc}): frames skipped until the next full scene")
+            scene, index = None, None
+        except SceneError as exc:
+            notes.add(f"line {number}: {exc}: frames skipped until the next full scene")
+            scene, index = None, None
+        if scene is None or index is None:
+            if not full:
+                skipped += 1
+                if skip_start is None:
+                    skip_start = number
+            continue
+        for robot in index.robots:
+            if not _selected(robot, options, teams):
+                continue
+            a = acc.get(robot.key)
+            if a is None or a.robot_type != robot.robot_type:
+                if a is not None:
+                    notes.add(f"line {number}: {robot.side} #{robot.unum} came back as type {robot.robot_type}; "
+                              "the earlier frames are dropped")
+                a = acc[robot.key] = _Accumulator(robot, options.delta_threshold)
+            a.add(frame, robot, full)
+        if index.ball_path:
+            m = np.eye(4)
+            for node in index.ball_path:
+                m = m @ node.local
+            ball_frames.append(frame)
+            ball_pos.append(m[:3, 3].copy())
+    if lines == 0:
+        raise FormatError(path, None, "empty file", "a SimSpark monitor log")
+    step, source = _log_step(game_time, full_frames, options.step_s)
+    if source == "default":
+        notes.add(f"the log does not say its step (game time stands still, too few full scenes): "
+                  f"assumed {DEFAULT_STEP_S} s, the server's default; set it with --step")
+    if step > CYCLE_S + 1e-9:
+        notes.add(f"log step {step:g} s is coarser than the 20 ms cycle: motions cut from it are resampled to "
+                  f"50 Hz (linear between the log's samples; what happened in between is not in the log)")
+    robots = tuple(a.track(step, teams.get(a.side, "")) for _, a in sorted(acc.items(), key=lambda kv: _order(kv[0])))
+    bf = np.array(ball_frames, dtype=float)
+    ball = BallTrack(bf, bf * step, np.array(ball_pos).reshape(-1, 3))
+    return LogContent(str(path), step, source, lines, frame + 1, len(full_frames), skipped, robots, ball,
+                      dict(teams), notes.result())
+
+
+def _order(key: tuple[str, int]) -> tuple[int, int]:
+    return ({"left": 0, "right": 1}.get(key[0], 2), key[1])
+
+
+def _log_step(game_time: dict[int, float], full_frames: list[int], option: float | None) -> tuple[float, str]:
+    if option is not None:
+        return float(option), "option"
+    diffs = Counter(round(game_time[f + 1] - t, 4) for f, t in game_time.items()
+                    if f + 1 in game_time and game_time[f + 1] > t)
+    if diffs:
+        step = max(diffs.items(), key=lambda kv: (kv[1], -kv[0]))[0]
+        return float(step), "game time"
+    gaps = Counter(b - a for a, b in zip(full_frames, full_frames[1:]) if b - a >= 3)
+    if gaps:
+        gap = max(gaps.items(), key=lambda kv: (kv[1], kv[0]))[0]
+        if gaps[gap] >= 2:
+            step = CYCLE_S * max(1, round(FULL_PERIOD_S / (gap - 0.5) / CYCLE_S))
+            return float(step), "full-scene period"
+    return DEFAULT_STEP_S, "default"
