@@ -21,6 +21,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "clone": ("clone", "clone a kick into the 75-50-23 network"),
     "export": ("export", "export a clone as ONNX or as a keyframe file"),
     "view": ("view", "web viewer: kicks side by side"),
+    "log-import": ("log_import", "robots, joint angles and kicks from a SimSpark monitor log"),
 }
 
 

@@ -12,16 +12,21 @@ _BY_EXTENSION = {"skl": "ut", "xml": "fcp", "toml": "k2p", "kf.toml": "k2p", "na
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("checkpoint", type=Path, help="clone checkpoint (.pt, from `k2p clone`)")
+    parser.add_argument("checkpoint", type=Path, help="clone checkpoint (.pt, from `k2p clone`); with --to simspark-log a rollout (.npz)")
     parser.add_argument("-o", "--output", type=Path, required=True,
                         help="output file: .onnx for ONNX, else a keyframe file (format from --to or the extension)")
     parser.add_argument("--to", metavar="FORMAT", default=None,
-                        help="format to write: k2p (kf.toml), ut (skl), fcp (xml) or onnx; default: from the extension")
+                        help="format to write: k2p (kf.toml), ut (skl), fcp (xml) or onnx; default: from the extension; "
+                        "simspark-log: a rollout (.npz) as a SimSpark monitor log (docs/logs.md)")
+    parser.add_argument("--log-step", type=float, default=0.02, metavar="S",
+                        help="--to simspark-log: seconds between log lines (default 0.02, every cycle)")
     parser.add_argument("--name", default=None, help="motion name in the keyframe file (default: the output's stem)")
     parser.add_argument("--json", action="store_true", help="print what was written as JSON")
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.to == "simspark-log":
+        return _export_simspark_log(args)
     from k2p.imitation.checkpoint import load_checkpoint
 
     clone = load_checkpoint(args.checkpoint)
@@ -73,3 +78,14 @@ def _export_keyframes(clone, args) -> dict:
         "summary": f"{', '.join(str(f) for f in files)}: {len(motion.frames)} reach frames of 20 ms "
         f"({motion.duration_s:.2f} s), type {motion.robot_type}",
     }
+
+
+def _export_simspark_log(args) -> int:
+    from k2p.motion.logs import LogWriteConfig, write_log
+    from k2p.motion.rollout import Rollout
+
+    info = write_log(Rollout.load(args.checkpoint), args.output, LogWriteConfig(step_s=args.log_step))
+    print(json.dumps(info, indent=2) if args.json else
+          f"{args.output}: SimSpark monitor log, {info['lines']} lines every {info['step_s']:g} s "
+          f"({info['full_messages']} full), type-{info['robot_type']} robot {info['side']} #{info['unum']}")
+    return 0

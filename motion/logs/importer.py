@@ -37,6 +37,7 @@ from .tracks import BallTrack, LogContent, RobotTrack
 DEFAULT_STEP_S = 0.2
 FULL_PERIOD_S = 3.0
 MAX_WARNINGS = 50
+GEOMETRY_TOLERANCE_M = 0.01
 DELTA_THRESHOLD = 0.005
 """The server's delta threshold (sparkmonitor.cpp): a transform is resent once an entry moved more."""
 
@@ -187,7 +188,7 @@ def import_log(path: str | Path, options: ImportOptions = ImportOptions()) -> Lo
     index: SceneIndex | None = None
     frame = -1
     lines = skipped = 0
-    skip_start: int | None = None
+    first_skip: int | None = None
     for number, text in read_lines(path):
         lines += 1
         try:
@@ -220,7 +221,6 @@ def import_log(path: str | Path, options: ImportOptions = ImportOptions()) -> Lo
                     index = index_scene(scene)
                     for p in index.problems:
                         notes.add(f"line {number}: {p}")
-                skip_start = None
             elif scene is not None:
                 apply_delta(scene, msg.nodes)
         except SceneShapeError as exc:
@@ -232,8 +232,7 @@ def import_log(path: str | Path, options: ImportOptions = ImportOptions()) -> Lo
         if scene is None or index is None:
             if not full:
                 skipped += 1
-                if skip_start is None:
-                    skip_start = number
+                first_skip = first_skip or number
             continue
         for robot in index.robots:
             if not _selected(robot, options, teams):
@@ -253,6 +252,8 @@ def import_log(path: str | Path, options: ImportOptions = ImportOptions()) -> Lo
             ball_pos.append(m[:3, 3].copy())
     if lines == 0:
         raise FormatError(path, None, "empty file", "a SimSpark monitor log")
+    if first_skip is not None:
+        notes.add(f"{skipped} line(s) skipped: a scene delta with no full scene to apply it to (first: line {first_skip})")
     step, source = _log_step(game_time, full_frames, options.step_s)
     if source == "default":
         notes.add(f"the log does not say its step (game time stands still, too few full scenes): "
@@ -260,6 +261,11 @@ def import_log(path: str | Path, options: ImportOptions = ImportOptions()) -> Lo
     if step > CYCLE_S + 1e-9:
         notes.add(f"log step {step:g} s is coarser than the 20 ms cycle: motions cut from it are resampled to "
                   f"50 Hz (linear between the log's samples; what happened in between is not in the log)")
+    for a in acc.values():
+        if a.gap > GEOMETRY_TOLERANCE_M:
+            notes.add(f"{a.side} #{a.unum}: its joints sit up to {1000 * a.gap:.0f} mm from where the type-{a.robot_type} "
+                      "Nao has them (another robot model, e.g. the SPL Nao): angles are read about the model's axes, "
+                      "positions of our model will differ")
     robots = tuple(a.track(step, teams.get(a.side, "")) for _, a in sorted(acc.items(), key=lambda kv: _order(kv[0])))
     bf = np.array(ball_frames, dtype=float)
     ball = BallTrack(bf, bf * step, np.array(ball_pos).reshape(-1, 3))

@@ -1,0 +1,69 @@
+"""End to end through a monitor log: another team's kick -> rollout -> SimSpark log -> import ->
+clone -> eval, beside the original kick under the same protocol (docs/logs.md).
+
+    .venv/bin/python scripts/log_clone_e2e.py --robot-type 0 --trials 100 --out runs/log_e2e
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+from k2p.motion.episode import run_episode
+from k2p.motion.logs import LogWriteConfig, write_log
+from k2p.motion.world import WorldConfig
+from k2p.motion.world.kick_world import KickWorld
+from k2p.sources import load_source
+
+UT = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes" / "utaustinvilla"
+
+
+def k2p(*args: str) -> dict:
+    out = subprocess.run([sys.executable, "-m", "k2p.cli", *args, "--json"], check=True, capture_output=True, text=True)
+    return json.loads(out.stdout)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--robot-type", type=int, default=0)
+    ap.add_argument("--trials", type=int, default=100)
+    ap.add_argument("--log-step", type=float, default=0.02)
+    ap.add_argument("--rollout-s", type=float, default=5.0)
+    ap.add_argument("--out", type=Path, default=Path("runs/log_e2e"))
+    a = ap.parse_args()
+    t, out = a.robot_type, a.out
+    out.mkdir(parents=True, exist_ok=True)
+    kick = UT / "skills" / "kick.skl"
+    params = [str(UT / "paramfiles" / "defaultParams.txt"), str(UT / "paramfiles" / f"defaultParams_t{t}.txt")]
+    _, make, _ = load_source(kick, t, params=tuple(params), skill="SKILL_KICK_RIGHT_LEG")
+    rollout = run_episode(KickWorld(WorldConfig(robot_type=t)), make(), max_time_s=a.rollout_s, source=str(kick))
+    rollout.save(out / "ut.rollout.npz")
+    log = out / f"ut_t{t}.log"
+    write_log(rollout, log, LogWriteConfig(step_s=a.log_step))
+    imported = k2p("log-import", str(log), "--kicks-only", "-o", str(out / "import"))
+    kick0 = imported["kicks"][0]
+    kf, ds = kick0["files"]
+    clone = k2p("clone", ds, "-o", str(out / "clone.pt"))
+    common = ["--trials", str(a.trials), "--workers", "2"]
+    rows = {
+        "original (UT kick.skl)": k2p("eval", str(kick), "--params", *params, "--skill", "SKILL_KICK_RIGHT_LEG",
+                                      "--robot-type", str(t), *common),
+        "imported keyframes": k2p("eval", kf, *common),
+        "clone of the import": k2p("eval", str(out / "clone.pt"), *common),
+    }
+    base = rows["original (UT kick.skl)"]
+    print(json.dumps({"kick": kick0, "clone": {k: clone[k] for k in ("epochs", "mae_rad", "max_error_rad")}}, indent=1))
+    print("| source | accuracy | distance [m] | % of original |")
+    print("|---|---|---|---|")
+    for name, r in rows.items():
+        d, d0 = r["distance_mean_m"], base["distance_mean_m"]
+        print(f"| {name} | {100 * r['accuracy']:.0f} % | {d:.2f} ± {r['distance_std_m']:.2f} | {100 * d / d0:.1f} % |"
+              f" falls {100 * r['fall_rate']:.0f} %")
+    (out / "e2e.json").write_text(json.dumps(rows, indent=1))
+
+
+if __name__ == "__main__":
+    main()
