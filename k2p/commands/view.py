@@ -25,7 +25,10 @@ LOCAL_HOSTS = ("127.0.0.1", "localhost", "::1")
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("sources", type=Path, nargs="+", metavar="SOURCE",
-                        help="keyframe file (any format), checkpoint .pt, .onnx, or recorded rollout .npz")
+                        help="keyframe file (any format), checkpoint .pt, .onnx, recorded rollout .npz, or SimSpark "
+                        "monitor log (.log, .log.gz, .log.bz2: its robots replayed)")
+    parser.add_argument("--team", help="SimSpark log sources: only this team's robots (name, left or right)")
+    parser.add_argument("--unum", type=int, help="SimSpark log sources: only this uniform number")
     parser.add_argument("--host", default="127.0.0.1",
                         help="address to bind (default 127.0.0.1: this machine only; others get a warning)")
     parser.add_argument("--port", type=int, default=8080, help="port (default 8080; 0: any free port)")
@@ -53,7 +56,8 @@ def load_sources(args: argparse.Namespace) -> list:
     """ViewerSources for the command line's files, simulated or loaded, in order."""
     from tqdm import tqdm
 
-    from k2p.motion.viewer.sources import rollout_source, simulate_source
+    from k2p.motion.logs.replay import is_log_path
+    from k2p.motion.viewer.sources import log_sources, rollout_source, simulate_source
     from k2p.motion.world import WorldConfig
     from k2p.sources import load_source
 
@@ -63,6 +67,8 @@ def load_sources(args: argparse.Namespace) -> list:
         for path in args.sources:
             if path.suffix.lower() == ".npz":
                 out.append(rollout_source(path))
+            elif is_log_path(path):
+                out += log_sources(path, args.team, args.unum)
             else:
                 (name, make_policy, robot_type), record = call_collecting(
                     lambda p=path: load_source(p, args.robot_type, params=tuple(args.params), skill=args.skill)

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ..episode import run_episode
+from ..errors import ConfigError
 from ..evaluate import Protocol, evaluate, run_trial, trial_ball_offset
 from ..joints import CYCLE_S
 from ..policy import Action, Observation, Policy
@@ -138,3 +139,16 @@ def world_config_for(rollout: Rollout, base: WorldConfig | None = None) -> World
     """The kick-world configuration the viewer draws ``rollout`` with (field lines on)."""
     base = base or WorldConfig(robot_type=rollout.robot_type)
     return replace(base, robot_type=rollout.robot_type, field_lines=True)
+
+
+def log_sources(path: str | Path, team: str | None = None, unum: int | None = None) -> list[ViewerSource]:
+    """One recorded source per robot of a SimSpark monitor log (``team``: name, left or right)."""
+    from ..logs import ImportOptions, import_log
+    from ..logs.replay import log_rollout
+
+    side = team if team in ("left", "right") else None
+    content = import_log(path, ImportOptions(side=side, team=None if side else team, unum=unum))
+    if not content.robots:
+        raise ConfigError(f"{path}: no robot in the log matches (team {team!r}, unum {unum!r})")
+    return [ViewerSource(name=f"{Path(path).name} {r.side} #{r.unum}", rollout=log_rollout(content, r))
+            for r in content.robots]
