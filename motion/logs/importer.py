@@ -31,7 +31,7 @@ from ..joints import CYCLE_S
 from .bodies import RobotNode, SceneIndex, index_scene
 from .reader import parse_line, read_lines
 from .recover import joint_map, recover_frame
-from .scene import Node, SceneError, SceneShapeError, apply_delta, build_scene
+from .scene import NODE_KINDS, Node, SceneError, SceneShapeError, apply_delta, build_scene, unknown_kinds
 from .tracks import BallTrack, LogContent, RobotTrack
 
 DEFAULT_STEP_S = 0.2
@@ -219,6 +219,9 @@ def import_log(path: str | Path, options: ImportOptions = ImportOptions()) -> Lo
                 if msg.nodes:
                     scene = build_scene(msg.nodes)
                     index = index_scene(scene)
+                    for kind in unknown_kinds(scene):
+                        notes.add(f"line {number}: unknown node kind {kind!r} (known: {', '.join(NODE_KINDS)}): "
+                                  "kept as a plain node, not drawn or used")
                     for p in index.problems:
                         notes.add(f"line {number}: {p}")
             elif scene is not None:

@@ -88,10 +88,11 @@ def parse_line(text: str, path: str | Path = "<input>", line: int = 1) -> LogMes
         exprs = parse_message(text)
     except SexpError as exc:
         raise FormatError(path, line, str(exc), EXPECTED) from None
+    first = exprs[0] if exprs else None
+    if first and (first[0] == "RSMP" or (isinstance(first[0], list) and first[0][:1] == ["RSMP"])):
+        raise FormatError(path, line, "an RCSSServerMJ (RSMP) message, not SimSpark's RSG/RDS", EXPECTED)
     if not exprs or not all(isinstance(e, list) for e in exprs[0]):
         raise FormatError(path, line, "no game-state list at the start", EXPECTED)
-    if exprs[0] and exprs[0][0] == "RSMP":
-        raise FormatError(path, line, "an RCSSServerMJ (RSMP) message, not SimSpark's RSG/RDS", EXPECTED)
     state = {str(p[0]): p[1:] for p in exprs[0] if p and isinstance(p[0], str)}
     if len(exprs) == 1:
         return LogMessage(line, state, None, [])

@@ -75,9 +75,7 @@ def _build(expr: Expr) -> Node:
     if not isinstance(expr, list) or not expr or expr[0] != "nd":
         raise SceneError(f"expected a node (nd ...), got {_head(expr)}")
     kind = expr[1] if len(expr) > 1 and isinstance(expr[1], str) else "TRF"
-    if kind not in NODE_KINDS:
-        raise SceneError(f"unknown node kind {kind!r}; known: {', '.join(NODE_KINDS)}")
-    node = Node(kind)
+    node = Node(kind)  # an unknown kind is kept (deltas stay aligned) and reported by `unknown_kinds`
     for item in expr[1:]:
         if isinstance(item, str):
             continue
@@ -86,6 +84,11 @@ def _build(expr: Expr) -> Node:
         else:
             _call(node, item)
     return node
+
+
+def unknown_kinds(root: Node) -> list[str]:
+    """Node kinds in the scene that the server does not write (reference/simspark-logs.md §2.2)."""
+    return sorted({n.kind for n in root.walk() if n.kind not in NODE_KINDS and n is not root})
 
 
 def apply_delta(root: Node, nodes: list[Expr]) -> None:

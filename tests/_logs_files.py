@@ -1,0 +1,31 @@
+"""Shared inputs of the log tests: the external SimSpark log and rollouts of UT's kick."""
+
+from __future__ import annotations
+
+import warnings
+from functools import lru_cache
+from pathlib import Path
+
+from _formats_files import external, ut_params
+
+EXTERNAL_LOG = Path(__file__).resolve().parents[1].parent / "shared" / "external-logs" / "dainamite_course_sparkmonitor.log"
+
+
+def external_log() -> Path:
+    assert EXTERNAL_LOG.is_file(), f"shared log missing: {EXTERNAL_LOG} (the log tests need ../shared beside the repository)"
+    return EXTERNAL_LOG
+
+
+@lru_cache(maxsize=None)
+def ut_kick_rollout(robot_type: int, seconds: float = 3.0):
+    """A rollout of UT's kick.skl right-leg kick (with its type's parameters) in the kick world."""
+    from k2p.motion.episode import run_episode
+    from k2p.motion.world import WorldConfig
+    from k2p.motion.world.kick_world import KickWorld
+    from k2p.sources import load_source
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        _, make, _ = load_source(external("utaustinvilla/skills/kick.skl"), robot_type,
+                                 params=tuple(ut_params(robot_type)), skill="SKILL_KICK_RIGHT_LEG")
+    return run_episode(KickWorld(WorldConfig(robot_type=robot_type)), make(), max_time_s=seconds)
