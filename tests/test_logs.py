@@ -17,7 +17,6 @@ from k2p.motion.logs import ImportOptions, LogWriteConfig, import_log, write_log
 from k2p.motion.logs.kicks import find_kicks
 from k2p.motion.logs.reader import parse_line, read_messages
 from k2p.motion.logs.recover import recover_frame
-from k2p.motion.logs.sexp import SexpError, parse_message
 from k2p.motion.logs.writer import log_lines, part_transforms_ss, slt_text
 from k2p.motion.joints import joint_names
 from k2p.motion.robot import mujoco_qpos_address, standing_qpos
@@ -31,13 +30,13 @@ def _first_kick_row(rollout) -> int | None:
 
 # ---- S-expressions, lines, streams --------------------------------------------------------------
 
-def test_sexp_nesting_and_errors():
-    assert parse_message("((time 0.2)) (RDS 0 1) ((nd)(nd (SLT 1 2)))") == [
-        [["time", "0.2"]], ["RDS", "0", "1"], [["nd"], ["nd", ["SLT", "1", "2"]]]]
-    with pytest.raises(SexpError, match="not closed"):
-        parse_message("((time 0.2)) (RDS 0 1) ((nd")
-    with pytest.raises(SexpError, match="without a matching"):
-        parse_message("(a))")
+def test_line_nesting_and_errors():
+    msg = parse_line("((time 0.2)) (RDS 0 1) ((nd)(nd (SLT 1 2)))")
+    assert (msg.state, msg.kind, msg.nodes) == ({"time": ["0.2"]}, "RDS", [["nd"], ["nd", ["SLT", "1", "2"]]])
+    with pytest.raises(FormatError, match=r"^x\.log:3: a list is not closed \(truncated line\?\); expected"):
+        parse_line("((time 0.2)) (RDS 0 1) ((nd", "x.log", 3)
+    with pytest.raises(FormatError, match="without its"):
+        parse_line("((time 0.2)))", "x.log", 3)
 
 
 def test_roboviz_draw_prefix_and_rsmp():
@@ -175,7 +174,7 @@ def test_bad_lines_are_named(tmp_path):
     path.write_text("\n".join(bad) + "\n")
     content = import_log(path)
     text = "\n".join(content.warnings)
-    assert "line 4: skipped" in text and "not closed" in text
+    assert "line 4: skipped: a list is not closed" in text
     assert "line 5: skipped" in text
     assert "line 1: unknown node kind 'Foo'" in text
     assert content.frames == len(bad) and content.robots[0].frames == len(bad) - 2

@@ -18,7 +18,10 @@ from pathlib import Path
 from typing import IO
 
 from ..errors import FormatError
-from .sexp import Expr, SexpError, parse_message
+from ..errors import ServerError
+from ..simspark.wire import Sexp, parse_sexp
+
+Expr = list  # a list of atoms (str) and lists
 
 _DRAW_PREFIX = re.compile(r"^\s*(\[[-0-9,\s]*\]\s*)+")
 EXPECTED = "a SimSpark monitor message: (game state)(RSG|RDS major minor)(scene nodes)"
@@ -85,9 +88,10 @@ def parse_line(text: str, path: str | Path = "<input>", line: int = 1) -> LogMes
         raise FormatError(path, line, "non-ASCII bytes", EXPECTED)
     text = _DRAW_PREFIX.sub("", text)
     try:
-        exprs = parse_message(text)
-    except SexpError as exc:
-        raise FormatError(path, line, str(exc), EXPECTED) from None
+        exprs: list[Sexp] = [e for e in parse_sexp(text, "log line") if isinstance(e, list)]  # atoms outside lists: ignored
+    except ServerError as exc:
+        problem = "a list is not closed (truncated line?)" if "unclosed" in str(exc) else "a ')' without its '('"
+        raise FormatError(path, line, problem, EXPECTED) from None
     first = exprs[0] if exprs else None
     if first and (first[0] == "RSMP" or (isinstance(first[0], list) and first[0][:1] == ["RSMP"])):
         raise FormatError(path, line, "an RCSSServerMJ (RSMP) message, not SimSpark's RSG/RDS", EXPECTED)

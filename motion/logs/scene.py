@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from .sexp import Expr
+from .reader import Expr
 
 NODE_KINDS: tuple[str, ...] = ("TRF", "StaticMesh", "SMN", "Light", "BN")
 

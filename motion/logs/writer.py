@@ -30,7 +30,7 @@ from ..robot import mujoco_model
 from ..rollout import Rollout
 from .bodies import SIDES, ss_part_order
 from .recover import SS_TO_OURS
-from .sexp import parse_message
+from ..simspark.wire import parse_sexp
 
 PLAY_MODES_073: tuple[str, ...] = (
     "BeforeKickOff", "KickOff_Left", "KickOff_Right", "PlayOn", "KickIn_Left", "KickIn_Right",
@@ -129,7 +129,7 @@ def delta_text(rsg: str) -> str:
         head = "(nd StaticMesh" if kind == "StaticMesh" else "(nd SMN" if kind == "SMN" else "(nd"
         return head + "".join(walk(c) for c in expr[1:] if isinstance(c, list) and c and c[0] == "nd") + ")"
 
-    return "".join(walk(e) for e in parse_message(rsg))
+    return "".join(walk(e) for e in parse_sexp(rsg) if isinstance(e, list))
 
 
 _STATIC_TOP_RSG = (
