@@ -4,7 +4,7 @@ Ball speed is the backward difference of its positions, ``|p_k − p_{k−1}| / 
 the first in which the ball has left its spot. A kick is a frame where the speed rises by at
 least ``min_jump_m_s`` to at least ``min_speed_m_s`` while the ball is within
 ``max_foot_distance_m`` of a foot (or toe) centre of the robot, at k or k−1; detections closer
-than ``merge_s`` are one kick. `cut_kick` takes the robot's joint angles from ``before_s`` before
+than ``merge_s`` are one kick; a ball faster than ``max_speed_m_s`` was moved, not kicked. `cut_kick` takes the robot's joint angles from ``before_s`` before
 to ``after_s`` after the kick, resampled to 50 Hz, as a Trajectory starting at t = 0; if the robot
 stood still (every joint slower than ``rest_speed_rad_s`` for ``rest_s``) in that time, the cut
 starts where it last began to move, so that the motion starts from a pose held at rest, as a
@@ -27,6 +27,8 @@ from .tracks import BallTrack, RobotTrack
 @dataclass(frozen=True)
 class KickConfig:
     min_speed_m_s: float = 1.0
+    max_speed_m_s: float = 20.0
+    """Faster is a relocation (the trainer, a kick-off reset), not a kick."""
     min_jump_m_s: float = 0.8
     max_foot_distance_m: float = 0.2
     merge_s: float = 1.0
@@ -36,7 +38,7 @@ class KickConfig:
     rest_s: float = 0.2
 
     def __post_init__(self) -> None:
-        for name in ("min_speed_m_s", "min_jump_m_s", "max_foot_distance_m", "merge_s"):
+        for name in ("min_speed_m_s", "max_speed_m_s", "min_jump_m_s", "max_foot_distance_m", "merge_s"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
                 raise ConfigError(f"kick {name} must be > 0, got {v!r}")
@@ -79,7 +81,8 @@ def find_kicks(robots: tuple[RobotTrack, ...] | list[RobotTrack], ball: BallTrac
     before = np.concatenate([[0.0], speed[:-1]])
     contiguous = np.concatenate([[False], np.diff(frames) == 1])
     before = np.where(contiguous, before, 0.0)
-    candidates = np.flatnonzero((speed >= config.min_speed_m_s) & (speed - before >= config.min_jump_m_s))
+    candidates = np.flatnonzero((speed >= config.min_speed_m_s) & (speed <= config.max_speed_m_s)
+                                & (speed - before >= config.min_jump_m_s) & (before <= config.max_speed_m_s))
     ball_at = {int(f): p for f, p in zip(ball.frame.astype(int), ball.pos_world)}
     kicks: list[Kick] = []
     for i in candidates:
