@@ -1,0 +1,33 @@
+"""End to end through a monitor log (slow): UT's kick -> rollout -> SimSpark log -> log-import ->
+clone -> eval; the clone kicks within 10 % of the original's distance (docs/logs.md)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from _formats_files import external, ut_params
+from _logs_files import ut_kick_rollout
+
+from k2p.cli import main
+from k2p.motion.logs import write_log
+
+
+@pytest.mark.slow
+def test_clone_of_an_imported_kick_kicks_like_the_original(tmp_path, capsys):
+    log = tmp_path / "ut.log"
+    write_log(ut_kick_rollout(0, 5.0), log)
+    assert main(["log-import", str(log), "--kicks-only", "-o", str(tmp_path / "import"), "--json"]) == 0
+    (kick,) = json.loads(capsys.readouterr().out)["kicks"]
+    _, dataset = kick["files"]
+    assert main(["clone", dataset, "-o", str(tmp_path / "clone.pt"), "--json"]) == 0
+    capsys.readouterr()
+    common = ["--trials", "20", "--workers", "2", "--json"]
+    params = [str(p) for p in ut_params(0)]
+    assert main(["eval", str(external("utaustinvilla/skills/kick.skl")), "--params", *params,
+                 "--skill", "SKILL_KICK_RIGHT_LEG", "--robot-type", "0", *common]) == 0
+    original = json.loads(capsys.readouterr().out)
+    assert main(["eval", str(tmp_path / "clone.pt"), *common]) == 0
+    clone = json.loads(capsys.readouterr().out)
+    ratio = clone["distance_mean_m"] / original["distance_mean_m"]
+    assert original["distance_mean_m"] > 3.0 and abs(ratio - 1.0) <= 0.10, (original, clone)
