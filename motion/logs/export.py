@@ -18,12 +18,12 @@ from ..dataset import build_dataset, save_dataset
 from ..errors import ConfigError
 from ..fileio import write_atomic
 from ..formats import save_motion
-from ..joints import CYCLE_S, limits_rad
+from ..joints import limits_rad
 from ..sampled import keyframes_from_trajectory
 from ..trajectory import Trajectory
 from ..world.stand import standing_pose_rad
 from .kicks import Kick, KickConfig, cut_kick, find_kicks
-from .tracks import LogContent, RobotTrack
+from .tracks import LogContent, RobotTrack, interpolation_label, resample
 
 
 def _within_limits(trajectory: Trajectory) -> tuple[Trajectory, int]:
@@ -46,18 +46,11 @@ def _write_pair(trajectory: Trajectory, stem: Path, log_path: str, extra: dict) 
     return files + [str(stem.with_name(stem.name + ".npz"))]
 
 
-def _runs(robot: RobotTrack) -> list[np.ndarray]:
-    f = robot.frame.astype(int)
-    return [r for r in np.split(np.arange(len(f)), np.flatnonzero(np.diff(f) != 1) + 1) if len(r) >= 2]
-
-
 def run_trajectory(robot: RobotTrack, rows: np.ndarray, step_s: float, source: str) -> Trajectory:
     """One run of a robot's frames resampled to 50 Hz, from t = 0."""
-    t = robot.time_s[rows]
-    grid = t[0] + CYCLE_S * np.arange(int(np.floor((t[-1] - t[0]) / CYCLE_S + 1e-6)) + 1)
-    q = np.column_stack([np.interp(grid, t, robot.q_rad[rows, j]) for j in range(robot.q_rad.shape[1])])
+    grid, q = resample(robot.time_s[rows], robot.q_rad[rows])
     return Trajectory(grid - grid[0], q, robot.joint_names, robot.robot_type,
-                      interpolation="log" if step_s <= CYCLE_S + 1e-9 else f"log resampled from {step_s:g} s (linear)",
+                      interpolation=interpolation_label(step_s),
                       source=source)
 
 
@@ -81,7 +74,7 @@ def export_log(content: LogContent, out_dir: str | Path, *, kicks_only: bool = F
             written += files
             kick_rows.append({**kick.describe(), "files": files, "duration_s": round(trajectory.duration_s, 3)})
         if not kicks_only:
-            for i, rows in enumerate(_runs(robot)):
+            for i, rows in enumerate(r for r in robot.runs() if len(r) >= 2):
                 trajectory = run_trajectory(robot, rows, content.step_s, content.path)
                 written += _write_pair(trajectory, out / f"{label}_run{i}", content.path,
                                        {"log": content.path, "frames": [int(robot.frame[rows[0]]), int(robot.frame[rows[-1]])]})

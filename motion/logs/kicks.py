@@ -21,7 +21,7 @@ import numpy as np
 from ..errors import ConfigError
 from ..joints import CYCLE_S
 from ..trajectory import Trajectory
-from .tracks import BallTrack, RobotTrack
+from .tracks import BallTrack, RobotTrack, interpolation_label, resample
 
 
 @dataclass(frozen=True)
@@ -108,23 +108,20 @@ def cut_kick(robot: RobotTrack, kick: Kick, step_s: float, config: KickConfig = 
              source: str = "") -> Trajectory:
     """The robot's joint angles around ``kick`` at 50 Hz, time from 0 (within one run of frames)."""
     f = robot.frame.astype(int)
-    runs = np.split(np.arange(len(f)), np.flatnonzero(np.diff(f) != 1) + 1)
-    run = next((r for r in runs if f[r[0]] <= kick.frame <= f[r[-1]]), None)
+    run = next((r for r in robot.runs() if f[r[0]] <= kick.frame <= f[r[-1]]), None)
     if run is None:
         raise ConfigError(f"{robot.label} is not in the log at the kick's frame {kick.frame}")
     t = robot.time_s[run]
     t0 = max(float(t[0]), kick.time_s - config.before_s)
     t1 = min(float(t[-1]), kick.time_s + config.after_s)
-    n = int(math.floor((t1 - t0) / CYCLE_S + 1e-6)) + 1
-    if n < 2:
+    grid, q = resample(t, robot.q_rad[run], t0, t1)
+    if len(grid) < 2:
         raise ConfigError(f"the kick at {kick.time_s:.2f} s leaves fewer than 2 samples to cut")
-    grid = t0 + CYCLE_S * np.arange(n)
-    q = np.column_stack([np.interp(grid, t, robot.q_rad[run, j]) for j in range(robot.q_rad.shape[1])])
     start = _motion_start(q, int(round((kick.time_s - t0) / CYCLE_S)), config)
     grid, q = grid[start:], q[start:]
     return Trajectory(
         time_s=grid - t0, q_rad=q, joint_names=robot.joint_names, robot_type=robot.robot_type,
-        interpolation="log" if step_s <= CYCLE_S + 1e-9 else f"log resampled from {step_s:g} s (linear)",
+        interpolation=interpolation_label(step_s),
         source=source,
     )
 

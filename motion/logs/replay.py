@@ -13,24 +13,17 @@ from scipy.spatial.transform import Rotation, Slerp
 from ..errors import ConfigError
 from ..joints import CYCLE_S
 from ..rollout import Rollout
-from .tracks import LogContent, RobotTrack
-
-
-def _longest_run(robot: RobotTrack) -> np.ndarray:
-    f = robot.frame.astype(int)
-    runs = np.split(np.arange(len(f)), np.flatnonzero(np.diff(f) != 1) + 1)
-    return max(runs, key=len)
+from .tracks import LogContent, RobotTrack, resample
 
 
 def log_rollout(content: LogContent, robot: RobotTrack) -> Rollout:
     """``robot``'s longest run in ``content`` as a Rollout in the kick world's frame."""
-    rows = _longest_run(robot)
+    rows = max(robot.runs(), key=len)
     if len(rows) < 2:
         raise ConfigError(f"{robot.label} is in fewer than 2 consecutive frames of {content.path}")
     t = robot.time_s[rows]
-    grid = t[0] + CYCLE_S * np.arange(int(np.floor((t[-1] - t[0]) / CYCLE_S + 1e-6)) + 1)
-    q = np.column_stack([np.interp(grid, t, robot.q_rad[rows, j]) for j in range(robot.q_rad.shape[1])])
-    pos = np.column_stack([np.interp(grid, t, robot.root_pos_world[rows, i]) for i in range(3)])
+    grid, q = resample(t, robot.q_rad[rows])
+    _, pos = resample(t, robot.root_pos_world[rows])
     rot = Slerp(t, Rotation.from_quat(np.roll(robot.root_quat_wxyz[rows], -1, axis=1)))(grid)
     forward = rot[0].apply([1.0, 0.0, 0.0])
     turn = Rotation.from_euler("z", -np.arctan2(forward[1], forward[0]))
@@ -39,8 +32,7 @@ def log_rollout(content: LogContent, robot: RobotTrack) -> Rollout:
     quat = np.roll((turn * rot).as_quat(), 1, axis=1)
     ball_t, ball_p = content.ball.time_s, content.ball.pos_world
     if len(ball_t) >= 2:
-        ball = np.column_stack([np.interp(grid, ball_t, ball_p[:, i]) for i in range(3)])
-        ball = turn.apply(ball - origin)
+        ball = turn.apply(resample(ball_t, ball_p, grid[0], grid[-1])[1] - origin)
     else:
         ball = np.tile([0.0, -5.0, 0.042], (len(grid), 1))
     qpos = np.hstack([pos, quat, q, ball, np.tile([1.0, 0.0, 0.0, 0.0], (len(grid), 1))])

@@ -6,7 +6,22 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..joints import joint_names
+from ..joints import CYCLE_S, joint_names
+
+
+def resample(time_s: np.ndarray, values: np.ndarray, t0: float | None = None, t1: float | None = None
+             ) -> tuple[np.ndarray, np.ndarray]:
+    """(grid, values on it): ``values`` (T, K) linearly interpolated every 20 ms from ``t0`` to
+    ``t1`` (default: the first and last time)."""
+    t0 = float(time_s[0]) if t0 is None else t0
+    t1 = float(time_s[-1]) if t1 is None else t1
+    grid = t0 + CYCLE_S * np.arange(int(np.floor((t1 - t0) / CYCLE_S + 1e-6)) + 1)
+    return grid, np.column_stack([np.interp(grid, time_s, values[:, k]) for k in range(values.shape[1])])
+
+
+def interpolation_label(step_s: float) -> str:
+    """The Trajectory's ``interpolation`` for motions cut from a log of this step."""
+    return "log" if step_s <= CYCLE_S + 1e-9 else f"log resampled from {step_s:g} s (linear)"
 
 
 def _frozen(a) -> np.ndarray:
@@ -54,6 +69,11 @@ class RobotTrack:
     @property
     def frames(self) -> int:
         return len(self.frame)
+
+    def runs(self) -> list[np.ndarray]:
+        """Row indices of each run of consecutive frames."""
+        f = self.frame.astype(int)
+        return np.split(np.arange(len(f)), np.flatnonzero(np.diff(f) != 1) + 1)
 
     @property
     def label(self) -> str:
