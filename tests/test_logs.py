@@ -12,7 +12,7 @@ import pytest
 from _logs_files import external_log, ut_kick_rollout
 
 from k2p.cli import main
-from k2p.motion import FormatError
+from k2p.motion import FormatError, K2PError
 from k2p.motion.logs import ImportOptions, LogWriteConfig, import_log, write_log
 from k2p.motion.logs.kicks import find_kicks
 from k2p.motion.logs.reader import parse_line, read_messages
@@ -242,3 +242,33 @@ def test_full_scenes_every_period_and_the_scene_shape_check(tmp_path):
     content = import_log(path)
     assert any("line 6: the delta does not fit the scene" in w for w in content.warnings)
     assert content.robots[0].frames == len(lines) - (26 - 5)  # lines 6-26 wait for the full scene on line 27
+
+
+def test_two_robots_of_two_teams(tmp_path):
+    ours, theirs = ut_kick_rollout(0), ut_kick_rollout(4)
+    path = tmp_path / "two.log"
+    write_log(ours, path, LogWriteConfig(team="Home"),
+              others=[(theirs, LogWriteConfig(side="right", unum=3, team="Away"))])
+    content = import_log(path)
+    assert content.teams == {"left": "Home", "right": "Away"}
+    left, right = content.robots
+    assert (left.side, left.unum, left.team, left.robot_type) == ("left", 9, "Home", 0)
+    assert (right.side, right.unum, right.team, right.robot_type, len(right.joint_names)) == ("right", 3, "Away", 4, 24)
+    assert np.abs(left.q_rad - ours.q_rad).mean() <= 1e-3 and np.abs(right.q_rad - theirs.q_rad).mean() <= 1e-3
+    (kick,) = find_kicks(content.robots, content.ball, content.step_s)
+    assert (kick.side, kick.unum, kick.foot) == ("left", 9, "right")
+    assert [r.unum for r in import_log(path, ImportOptions(team="Away")).robots] == [3]
+
+
+def test_viewer_replays_a_log(tmp_path):
+    from k2p.motion.viewer.sources import log_sources
+
+    path = tmp_path / "kick.log"
+    write_log(ut_kick_rollout(0), path, LogWriteConfig(side="right"))
+    (source,) = log_sources(path, team="right")
+    r = source.rollout
+    assert r.steps == ut_kick_rollout(0).steps and source.evaluate is None
+    np.testing.assert_allclose(r.torso_pos_world[0, :2], 0.0, atol=1e-9)  # moved to the origin, facing +x
+    np.testing.assert_allclose(r.q_rad, ut_kick_rollout(0).q_rad, atol=0.02)
+    with pytest.raises(K2PError, match="no robot"):
+        log_sources(path, team="left")

@@ -17,7 +17,7 @@ Body poses come from MuJoCo's kinematics of the rollout's qpos on the robot's ow
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -141,6 +141,7 @@ _STATIC_TOP_RSG = (
     "(sSc 2.5 1 2.5)(resetMaterials None_rcs-naofield.png None_rcs-naofield-lines.png)))"
 )
 _STATIC_TOP_RDS = delta_text(_STATIC_TOP_RSG)
+_AGENT_ROOT = "(nd TRF (SLT 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1)"  # AgentAspect<id>: identity in every sample
 _BALL_MESH_RSG = "(nd StaticMesh (setVisible 1) (load models/soccerball.obj) (sSc 0.042 0.042 0.042)" \
                  "(resetMaterials soccerball_rcs-soccerball.png))"
 
@@ -160,54 +161,81 @@ def part_transforms_ss(robot_type: int, qpos_robot: np.ndarray) -> np.ndarray:
     return out
 
 
-def log_lines(rollout: Rollout, config: LogWriteConfig = LogWriteConfig()) -> Iterator[str]:
-    """The lines of the log of ``rollout`` (without newlines)."""
+def _robot_frames(rollout: Rollout, config: LogWriteConfig, rows: np.ndarray) -> np.ndarray:
+    """(T, P, 4, 4) world part transforms of ``rollout`` at ``rows`` on ``config``'s side."""
+    qpos = np.asarray(rollout.qpos)[rows, : 7 + len(rollout.joint_names)]
+    return _side_turn(config) @ part_transforms_ss(rollout.robot_type, qpos)
+
+
+def _side_turn(config: LogWriteConfig) -> np.ndarray:
+    """The right team plays towards -x: its world is ours turned half a turn about z."""
+    return np.diag([-1.0, -1.0, 1.0, 1.0]) if config.side == "right" else np.eye(4)
+
+
+def log_lines(
+    rollout: Rollout,
+    config: LogWriteConfig = LogWriteConfig(),
+    others: Sequence[tuple[Rollout, LogWriteConfig]] = (),
+) -> Iterator[str]:
+    """The lines of the log of ``rollout`` (without newlines): its robot and ball, plus the robots
+    of ``others`` (each with its own side, number and team; the step, threshold and full-scene
+    period are ``config``'s), connected after it, as many lines as the shortest rollout."""
     every = config.step_s / rollout.dt_s
     if abs(every - round(every)) > 1e-6 or round(every) < 1:
         raise ConfigError(f"log step {config.step_s} s is not a whole number of rollout cycles ({rollout.dt_s} s)")
-    rows = np.arange(0, rollout.steps, int(round(every)))
-    nq = 7 + len(rollout.joint_names)
-    qpos = np.asarray(rollout.qpos)[rows]
-    parts = part_transforms_ss(rollout.robot_type, qpos[:, :nq])
+    keys = [(c.side, c.unum) for c in (config, *(c for _, c in others))]
+    if len(set(keys)) != len(keys):
+        raise ConfigError(f"two robots of the log have the same side and number: {keys}")
+    steps = min([rollout.steps] + [r.steps for r, _ in others])
+    rows = np.arange(0, steps, int(round(every)))
+    robots = [(_robot_frames(r, c, rows), _Tree(r.robot_type, c.side, c.unum)) for r, c in ((rollout, config), *others)]
     ball = np.tile(np.eye(4), (len(rows), 1, 1))
     ball[:, :3, 3] = np.asarray(rollout.ball_pos_world)[rows]
-    if config.side == "right":  # the right team plays towards -x: turn the world half a turn about z
-        turn = np.diag([-1.0, -1.0, 1.0, 1.0])
-        parts, ball = turn @ parts, turn @ ball
-    tree = _Tree(rollout.robot_type, config.side, config.unum)
-    sent: list[np.ndarray | None] = [None] * (1 + len(tree.parts))
+    ball = _side_turn(config) @ ball
+    teams = {c.side: c.team for c in (config, *(c for _, c in others))}
+    header_teams = "".join(f"(team_{side} {teams[side]})" for side in SIDES if side in teams)
+    sent: list[np.ndarray] = []
     last_full = -math.inf
     for k, row in enumerate(rows):
         time_s = float(rollout.time_s[row])
-        moving = [ball[k], *parts[k]]
-        full = time_s - last_full > config.full_every_s
-        if full:
+        moving = [ball[k]] + [m for parts, _ in robots for m in parts[k]]
+        if time_s - last_full > config.full_every_s:
             last_full = time_s
             sent = [m.copy() for m in moving]
-            team = f"(team_{config.side} {config.team})"
-            state = (f"({_FIELD_073}(play_modes {' '.join(PLAY_MODES_073)})(time {_g(time_s)}){team}(half 1)"
-                     f"(score_left 0)(score_right 0)(play_mode 3))")
-            nodes = [_STATIC_TOP_RSG, f"(nd TRF {slt_text(ball[k])}{_BALL_MESH_RSG})",
-                     "(nd TRF (SLT 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1)"]
-            for m, vis in zip(parts[k], tree.visuals):
-                nodes.append(f"(nd TRF {slt_text(m)}{''.join(vis)})")
-            yield f"{state}(RSG 0 1)({''.join(nodes)}))"
+            state = (f"({_FIELD_073}(play_modes {' '.join(PLAY_MODES_073)})(time {_g(time_s)}){header_teams}"
+                     f"(half 1)(score_left 0)(score_right 0)(play_mode 3))")
+            nodes = [_STATIC_TOP_RSG, f"(nd TRF {slt_text(ball[k])}{_BALL_MESH_RSG})"]
+            for parts, tree in robots:
+                nodes.append(_AGENT_ROOT)
+                nodes += [f"(nd TRF {slt_text(m)}{''.join(vis)})" for m, vis in zip(parts[k], tree.visuals)]
+                nodes.append(")")
+            yield f"{state}(RSG 0 1)({''.join(nodes)})"
             continue
         texts = []
         for i, m in enumerate(moving):
-            if np.max(np.abs(m - sent[i])) > config.threshold:  # type: ignore[operator]
+            if np.max(np.abs(m - sent[i])) > config.threshold:
                 sent[i] = m.copy()
                 texts.append(slt_text(m))
             else:
                 texts.append("")
-        nodes = [_STATIC_TOP_RDS, f"(nd {texts[0]}(nd StaticMesh))" if texts[0] else "(nd(nd StaticMesh))", "(nd"]
-        for text, delta in zip(texts[1:], tree.visual_deltas):
-            nodes.append(f"(nd {text}{delta})")
-        yield f"((time {_g(time_s)}))(RDS 0 1)({''.join(nodes)}))"
+        nodes = [_STATIC_TOP_RDS, f"(nd {texts[0]}(nd StaticMesh))" if texts[0] else "(nd(nd StaticMesh))"]
+        i = 1
+        for _, tree in robots:
+            nodes.append("(nd")
+            for delta in tree.visual_deltas:
+                nodes.append(f"(nd {texts[i]}{delta})" if texts[i] else f"(nd{delta})")
+                i += 1
+            nodes.append(")")
+        yield f"((time {_g(time_s)}))(RDS 0 1)({''.join(nodes)})"
 
 
-def write_log(rollout: Rollout, path: str | Path, config: LogWriteConfig = LogWriteConfig()) -> dict:
-    """Write the log of ``rollout`` to ``path`` atomically (gzip if the name ends in .gz)."""
+def write_log(
+    rollout: Rollout,
+    path: str | Path,
+    config: LogWriteConfig = LogWriteConfig(),
+    others: Sequence[tuple[Rollout, LogWriteConfig]] = (),
+) -> dict:
+    """Write `log_lines` to ``path`` atomically (gzip if the name ends in .gz)."""
     import gzip
 
     path = Path(path)
@@ -215,7 +243,7 @@ def write_log(rollout: Rollout, path: str | Path, config: LogWriteConfig = LogWr
     with atomic_path(path) as tmp:
         opener = gzip.open if path.name.endswith(".gz") else open
         with opener(tmp, "wt", encoding="ascii", newline="\n") as f:  # type: ignore[operator]
-            for line in log_lines(rollout, config):
+            for line in log_lines(rollout, config, others):
                 f.write(line + "\n")
                 lines += 1
                 full += "(RSG 0 1)" in line
