@@ -12,11 +12,13 @@ _BY_EXTENSION = {"skl": "ut", "xml": "fcp", "toml": "k2p", "kf.toml": "k2p", "na
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("checkpoint", type=Path, help="clone checkpoint (.pt, from `k2p clone`); with --to simspark-log a rollout (.npz)")
+    parser.add_argument("checkpoint", type=Path,
+                        help="clone checkpoint (.pt, from `k2p clone`); with --to simspark-log a rollout (.npz)")
     parser.add_argument("-o", "--output", type=Path, required=True,
                         help="output file: .onnx for ONNX, else a keyframe file (format from --to or the extension)")
     parser.add_argument("--to", metavar="FORMAT", default=None,
-                        help="format to write: k2p (kf.toml), ut (skl), fcp (xml) or onnx; default: from the extension; "
+                        help="format to write: k2p (kf.toml), ut (skl), fcp (xml) or onnx; default: from the "
+                        "extension; "
                         "simspark-log: a rollout (.npz) as a SimSpark monitor log (docs/logs.md)")
     parser.add_argument("--log-step", type=float, default=0.02, metavar="S",
                         help="--to simspark-log: seconds between log lines (default 0.02, every cycle)")

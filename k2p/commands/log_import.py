@@ -10,16 +10,19 @@ from pathlib import Path
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("log", type=Path, help="SimSpark monitor log (sparkmonitor.log, RoboViz recording; plain, .gz or .bz2)")
+    parser.add_argument("log", type=Path,
+                        help="SimSpark monitor log (sparkmonitor.log, RoboViz recording; plain, .gz or .bz2)")
     parser.add_argument("-o", "--output", type=Path, help="directory for the kicks' keyframe files and datasets")
-    parser.add_argument("--list", action="store_true", help="list the robots (side, team, number, body type, frames) and stop")
+    parser.add_argument("--list", action="store_true",
+                        help="list the robots (side, team, number, body type, frames) and stop")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     parser.add_argument("--team", help="only robots of this team (name, or left / right)")
     parser.add_argument("--unum", type=int, help="only the robot(s) with this uniform number")
     parser.add_argument("--kicks-only", action="store_true", help="write only the kicks, not every robot's whole track")
     parser.add_argument("--step", type=float, default=None, metavar="S",
                         help="log step [s] (default: from the log's game time or full-scene period)")
-    parser.add_argument("--before", type=float, default=4.0, metavar="S", help="longest cut before a kick [s] (default 4)")
+    parser.add_argument("--before", type=float, default=4.0, metavar="S",
+                        help="longest cut before a kick [s] (default 4)")
     parser.add_argument("--after", type=float, default=1.5, metavar="S", help="cut after a kick [s] (default 1.5)")
 
 

@@ -77,7 +77,8 @@ def export_log(content: LogContent, out_dir: str | Path, *, kicks_only: bool = F
             for i, rows in enumerate(r for r in robot.runs() if len(r) >= 2):
                 trajectory = run_trajectory(robot, rows, content.step_s, content.path)
                 written += _write_pair(trajectory, out / f"{label}_run{i}", content.path,
-                                       {"log": content.path, "frames": [int(robot.frame[rows[0]]), int(robot.frame[rows[-1]])]})
+                                       {"log": content.path,
+                                        "frames": [int(robot.frame[rows[0]]), int(robot.frame[rows[-1]])]})
     summary = {**content.describe(), "kicks": kick_rows, "files": written}
     write_atomic(out / "log.json", json.dumps(summary, indent=2) + "\n")
     return summary

@@ -24,7 +24,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from ..errors import ConfigError, FormatError
 from ..joints import CYCLE_S
@@ -63,9 +62,10 @@ class _Accumulator:
     """One robot's frames. A delta resends a part only once it has moved more than the threshold
     (0.005 per matrix entry), so a part that was not resent lags its true pose by up to that
     much. Its next resent pose is the truth at that later frame, so the frames in between are
-    held back and the part's pose in them interpolated (position linearly, rotation along the
-    shortest arc) between the two poses that were sent. Every full scene resends everything, so
-    at most ~3 s of frames wait; a robot that leaves, or the log's end, flushes them as read."""
+    held back and the part's pose in them interpolated (entry by entry) between the two poses
+    that were sent, never further from the first than the threshold. Every full scene resends
+    everything, so at most ~3 s of frames wait; a robot that leaves, or the log's end, flushes
+    them as read."""
 
     def __init__(self, robot: RobotNode, threshold: float) -> None:
         self.threshold = threshold
@@ -139,12 +139,9 @@ def _between(a: np.ndarray, b: np.ndarray, t: float, threshold: float) -> np.nda
     spread = float(np.max(np.abs(b - a)))
     if spread > threshold:
         t = min(t, threshold / spread)
-    ra = Rotation.from_matrix(a[:3, :3])
-    step = (ra.inv() * Rotation.from_matrix(b[:3, :3])).as_rotvec()
-    out = np.eye(4)
-    out[:3, :3] = (ra * Rotation.from_rotvec(t * step)).as_matrix()
-    out[:3, 3] = (1 - t) * a[:3, 3] + t * b[:3, 3]
-    return out
+    # Entry by entry: the result is within the threshold of ``a`` (or ``a`` and ``b`` are that
+    # close), so it is a rotation to O(threshold²) = 3e-5, far below what the lag costs.
+    return a + t * (b - a)
 
 
 class _Notes:
@@ -227,7 +224,8 @@ def import_log(path: str | Path, options: ImportOptions = ImportOptions()) -> Lo
             elif scene is not None:
                 apply_delta(scene, msg.nodes)
         except SceneShapeError as exc:
-            notes.add(f"line {number}: the delta does not fit the scene ({exc}): frames skipped until the next full scene")
+            notes.add(f"line {number}: the delta does not fit the scene ({exc}): "
+                      "frames skipped until the next full scene")
             scene, index = None, None
         except SceneError as exc:
             notes.add(f"line {number}: {exc}: frames skipped until the next full scene")
@@ -256,7 +254,8 @@ def import_log(path: str | Path, options: ImportOptions = ImportOptions()) -> Lo
     if lines == 0:
         raise FormatError(path, None, "empty file", "a SimSpark monitor log")
     if first_skip is not None:
-        notes.add(f"{skipped} line(s) skipped: a scene delta with no full scene to apply it to (first: line {first_skip})")
+        notes.add(f"{skipped} line(s) skipped: a scene delta with no full scene to apply it to "
+                  f"(first: line {first_skip})")
     step, source = _log_step(game_time, full_frames, options.step_s)
     if source == "default":
         notes.add(f"the log does not say its step (game time stands still, too few full scenes): "
@@ -266,7 +265,8 @@ def import_log(path: str | Path, options: ImportOptions = ImportOptions()) -> Lo
                   f"50 Hz (linear between the log's samples; what happened in between is not in the log)")
     for a in acc.values():
         if a.gap > GEOMETRY_TOLERANCE_M:
-            notes.add(f"{a.side} #{a.unum}: its joints sit up to {1000 * a.gap:.0f} mm from where the type-{a.robot_type} "
+            notes.add(f"{a.side} #{a.unum}: its joints sit up to {1000 * a.gap:.0f} mm from where the "
+                      f"type-{a.robot_type} "
                       "Nao has them (another robot model, e.g. the SPL Nao): angles are read about the model's axes, "
                       "positions of our model will differ")
     robots = tuple(a.track(step, teams.get(a.side, "")) for _, a in sorted(acc.items(), key=lambda kv: _order(kv[0])))

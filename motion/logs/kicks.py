@@ -4,11 +4,12 @@ Ball speed is the backward difference of its positions, ``|p_k − p_{k−1}| / 
 the first in which the ball has left its spot. A kick is a frame where the speed rises by at
 least ``min_jump_m_s`` to at least ``min_speed_m_s`` while the ball is within
 ``max_foot_distance_m`` of a foot (or toe) centre of the robot, at k or k−1; detections closer
-than ``merge_s`` are one kick; a ball faster than ``max_speed_m_s`` was moved, not kicked. `cut_kick` takes the robot's joint angles from ``before_s`` before
-to ``after_s`` after the kick, resampled to 50 Hz, as a Trajectory starting at t = 0; if the robot
-stood still (every joint slower than ``rest_speed_rad_s`` for ``rest_s``) in that time, the cut
-starts where it last began to move, so that the motion starts from a pose held at rest, as a
-keyframe kick does.
+than ``merge_s`` are one kick; a ball faster than ``max_speed_m_s`` was moved, not kicked.
+
+`cut_kick` takes the robot's joint angles from ``before_s`` before to ``after_s`` after the kick,
+resampled to 50 Hz, as a Trajectory starting at t = 0; if the robot stood still (every joint
+slower than ``rest_speed_rad_s`` for ``rest_s``) in that time, the cut starts where it last began
+to move, so that the motion starts from a pose held at rest, as a keyframe kick does.
 """
 
 from __future__ import annotations

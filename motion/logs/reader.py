@@ -88,7 +88,8 @@ def parse_line(text: str, path: str | Path = "<input>", line: int = 1) -> LogMes
         raise FormatError(path, line, "non-ASCII bytes", EXPECTED)
     text = _DRAW_PREFIX.sub("", text)
     try:
-        exprs: list[Sexp] = [e for e in parse_sexp(text, "log line") if isinstance(e, list)]  # atoms outside lists: ignored
+        # atoms outside lists are ignored, as RoboViz does
+        exprs: list[Sexp] = [e for e in parse_sexp(text, "log line") if isinstance(e, list)]
     except ServerError as exc:
         problem = "a list is not closed (truncated line?)" if "unclosed" in str(exc) else "a ')' without its '('"
         raise FormatError(path, line, problem, EXPECTED) from None

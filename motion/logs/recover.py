@@ -18,7 +18,6 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from ..joints import joint_names
 from ..robot.spec import robot_spec
@@ -85,23 +84,49 @@ def ours_from_ss(part_world_ss: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return part_world_ss[:, :3, :3] @ SS_TO_OURS.T, part_world_ss[:, :3, 3]
 
 
+def quat_wxyz(rot: np.ndarray) -> np.ndarray:
+    """Unit quaternions (N, 4) wxyz, w >= 0, of rotation matrices (N, 3, 3) (Shepperd's method:
+    from the largest of w, x, y, z, so it is well conditioned for every rotation)."""
+    m = rot
+    tr = m[:, 0, 0] + m[:, 1, 1] + m[:, 2, 2]
+    cands = np.stack([tr, m[:, 0, 0], m[:, 1, 1], m[:, 2, 2]], axis=1)
+    k = np.argmax(cands, axis=1)
+    out = np.empty((len(m), 4))
+    d21, d02, d10 = m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0], m[:, 1, 0] - m[:, 0, 1]
+    s01, s02, s12 = m[:, 0, 1] + m[:, 1, 0], m[:, 0, 2] + m[:, 2, 0], m[:, 1, 2] + m[:, 2, 1]
+    rows = (
+        (1 + tr, d21, d02, d10),
+        (d21, 1 + 2 * m[:, 0, 0] - tr, s01, s02),
+        (d02, s01, 1 + 2 * m[:, 1, 1] - tr, s12),
+        (d10, s02, s12, 1 + 2 * m[:, 2, 2] - tr),
+    )
+    for i, row in enumerate(rows):
+        sel = k == i
+        out[sel] = np.stack([r[sel] for r in row], axis=1)
+    out /= np.linalg.norm(out, axis=1, keepdims=True)
+    return out * np.where(out[:, :1] < 0, -1.0, 1.0)
+
+
 def recover_frame(robot_type: int, part_world_ss: np.ndarray) -> RecoveredFrame:
     """Root pose, joint angles and fit figures of one frame of (P, 4, 4) world part transforms."""
     jm = joint_map(robot_type)
     rot, pos = ours_from_ss(part_world_ss)
     r_rel = np.einsum("jki,jkl->jil", rot[jm.parent], rot[jm.child])
-    quat = Rotation.from_matrix(r_rel).as_quat()  # x y z w
-    along = np.einsum("ji,ji->j", quat[:, :3], jm.axis)
-    q = 2.0 * np.arctan2(along, quat[:, 3])
+    quat = quat_wxyz(r_rel)
+    w, v = quat[:, 0], quat[:, 1:]
+    along = np.einsum("ji,ji->j", v, jm.axis)
+    q = 2.0 * np.arctan2(along, w)
     q = (q + np.pi) % (2 * np.pi) - np.pi
-    twist = Rotation.from_rotvec(jm.axis * q[:, None])
-    residual = (Rotation.from_quat(quat) * twist.inv()).magnitude()
+    # The swing: what is left of the relative rotation once the twist about the axis is taken out.
+    c, s = np.cos(q / 2), np.sin(q / 2)
+    swing_w = w * c + along * s
+    swing_v = v * c[:, None] - w[:, None] * s[:, None] * jm.axis - s[:, None] * np.cross(v, jm.axis)
+    residual = 2.0 * np.arctan2(np.linalg.norm(swing_v, axis=1), np.abs(swing_w))
     from_parent = np.einsum("jik,jk->ji", rot[jm.parent], jm.anchor_in_parent_m) + pos[jm.parent]
     from_child = np.einsum("jik,jk->ji", rot[jm.child], jm.anchor_in_child_m) + pos[jm.child]
-    root_quat = Rotation.from_matrix(rot[jm.torso]).as_quat()
     return RecoveredFrame(
         root_pos_world=pos[jm.torso].copy(),
-        root_quat_wxyz=np.roll(root_quat, 1),
+        root_quat_wxyz=quat_wxyz(rot[jm.torso][None])[0],
         q_rad=q,
         residual_rad=residual,
         anchor_gap_m=np.linalg.norm(from_parent - from_child, axis=1),

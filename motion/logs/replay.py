@@ -42,7 +42,8 @@ def log_rollout(content: LogContent, robot: RobotTrack) -> Rollout:
         torso_pos_world=pos, torso_quat_wxyz=quat, ball_pos_world=ball,
         ball_vel_world=np.gradient(ball, grid, axis=0), foot_contacts=np.zeros((len(grid), 2), dtype=bool),
         robot_type=robot.robot_type, joint_names=robot.joint_names, dt_s=CYCLE_S,
-        source=f"{content.path} {robot.label}", extra={"log_frames": [int(robot.frame[rows[0]]), int(robot.frame[rows[-1]])]},
+        source=f"{content.path} {robot.label}",
+        extra={"log_frames": [int(robot.frame[rows[0]]), int(robot.frame[rows[-1]])]},
     )
 
 

@@ -11,8 +11,6 @@ match the current scene (a robot joined or left without a full message) raises
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from .reader import Expr
@@ -137,26 +135,6 @@ def _call(node: Node, item: Expr) -> None:
         node.materials = (args[0],)
     elif name == "setVisible" and args and isinstance(args[0], str):
         node.visible = args[0] not in ("0", "false")
-
-
-def world_transforms(root: Node) -> dict[int, np.ndarray]:
-    """id(node) -> world 4x4 of every transform (the product of the local chain)."""
-    out: dict[int, np.ndarray] = {}
-
-    def visit(node: Node, parent: np.ndarray) -> None:
-        world = parent @ node.local if node.kind == "TRF" else parent
-        out[id(node)] = world
-        for c in node.children:
-            visit(c, world)
-
-    for c in root.children:
-        visit(c, np.eye(4))
-    return out
-
-
-def is_rotation(m: np.ndarray, tol: float = 1e-3) -> bool:
-    r = m[:3, :3]
-    return bool(np.allclose(r.T @ r, np.eye(3), atol=tol) and math.isclose(float(np.linalg.det(r)), 1.0, abs_tol=tol))
 
 
 def _head(expr) -> str:

@@ -115,10 +115,6 @@ class LogContent:
     teams: dict = field(default_factory=dict)
     warnings: tuple[str, ...] = ()
 
-    def robot(self, side: str | None = None, unum: int | None = None, team: str | None = None) -> list[RobotTrack]:
-        return [r for r in self.robots if (side is None or r.side == side) and (unum is None or r.unum == unum)
-                and (team is None or team in (r.team, r.side))]
-
     def describe(self) -> dict:
         return {"path": self.path, "step_s": self.step_s, "step_source": self.step_source, "lines": self.lines,
                 "frames": self.frames, "full_frames": self.full_frames, "skipped_frames": self.skipped_frames,

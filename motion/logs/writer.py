@@ -99,7 +99,8 @@ class _Tree:
                       "(nd TRF (SLT 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1)(nd SMN (setVisible 0) (setTransparent) "
                       "(load StdUnitCylinder 1 1) (sSc 0.2 0.2 0.02) (sMat matSelect)))"],
             "neck": [smn("StdCapsule 0.015 0.08", "1 1 1", "matDarkGrey")],
-            "head": [f"(nd TRF (SLT {_FIXED_ROT}){mesh('naohead.obj', '0.1 0.1 0.1', f'{side_mat} naoblack naogrey naowhite')})"],
+            "head": [f"(nd TRF (SLT {_FIXED_ROT})"
+                     f"{mesh('naohead.obj', '0.1 0.1 0.1', f'{side_mat} naoblack naogrey naowhite')})"],
         }
         for s in "lr":
             visuals[f"{s}shoulder"] = [sphere("matYellow")]
