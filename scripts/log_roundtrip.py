@@ -1,6 +1,8 @@
 """Round trip of the log writer and importer on UT's kick, per body type (docs/logs.md).
 
-    .venv/bin/python scripts/log_roundtrip.py [--step 0.02]
+    .venv/bin/python scripts/log_roundtrip.py [--step 0.02] [--hold]
+
+``--hold``: read lagging parts as they were last sent, without the importer's interpolation.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from k2p.motion.episode import run_episode
-from k2p.motion.logs import LogWriteConfig, import_log, write_log
+from k2p.motion.logs import ImportOptions, LogWriteConfig, import_log, write_log
 from k2p.motion.logs.kicks import find_kicks
 from k2p.motion.world import WorldConfig
 from k2p.motion.world.kick_world import KickWorld
@@ -25,6 +27,7 @@ UT = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--step", type=float, default=0.02)
+    ap.add_argument("--hold", action="store_true")
     a = ap.parse_args()
     print("| type | exact log: max error [rad] | server log (0.005): max / mean [rad] | resent joints: max [rad] "
           "| kick frame (true) |")
@@ -42,7 +45,7 @@ def main() -> None:
             for threshold in (0.0, 0.005):
                 path = Path(tmp) / f"t{t}.log"
                 write_log(r, path, LogWriteConfig(step_s=a.step, threshold=threshold))
-                content = import_log(path)
+                content = import_log(path, ImportOptions(delta_threshold=0.0) if a.hold else ImportOptions())
                 robot = content.robots[0]
                 err = np.abs(robot.q_rad - truth)
                 cells.append((err, robot.exact, find_kicks(content.robots, content.ball, content.step_s)))
@@ -50,7 +53,8 @@ def main() -> None:
         moving = np.flatnonzero(np.linalg.norm(r.ball_vel_world, axis=1) > 0.5)
         true = f"{moving[0] // every}" if len(moving) else "no kick"
         found = ", ".join(str(k.frame) for k in kicks) or "none"
-        print(f"| {t} | {e0.max():.1e} | {e1.max():.4f} / {e1.mean():.5f} | {e1[exact].max():.1e} | {found} ({true}) |")
+        print(f"| {t} | {e0.max():.1e} | {e1.max():.4f} / {e1.mean():.5f} | {e1[exact].max():.1e} | {found} ({true}) |"
+              f"  > 1e-3: {100 * (e1 > 1e-3).mean():.0f} %")
 
 
 if __name__ == "__main__":
