@@ -272,3 +272,12 @@ def test_viewer_replays_a_log(tmp_path):
     np.testing.assert_allclose(r.q_rad, ut_kick_rollout(0).q_rad, atol=0.02)
     with pytest.raises(K2PError, match="no robot"):
         log_sources(path, team="left")
+
+
+def test_a_list_where_a_number_belongs(tmp_path):
+    """Found by the slow fuzz: ``(time (nd))`` is a warning, not a TypeError."""
+    lines = list(log_lines(ut_kick_rollout(0), LogWriteConfig(step_s=0.5)))
+    path = tmp_path / "t.log"
+    path.write_text("\n".join([lines[0], lines[1].replace("((time 0.5))", "((time (nd))(team_left (x)))")]) + "\n")
+    content = import_log(path)
+    assert "line 2: game time (a list) is not a number" in content.warnings and content.teams == {"left": "k2p"}

@@ -199,13 +199,14 @@ def import_log(path: str | Path, options: ImportOptions = ImportOptions()) -> Lo
             continue
         frame += 1
         for side in ("left", "right"):
-            if f"team_{side}" in msg.state and msg.state[f"team_{side}"]:
-                teams[side] = str(msg.state[f"team_{side}"][0])
+            name = msg.state.get(f"team_{side}")
+            if name and isinstance(name[0], str):
+                teams[side] = name[0]
         if msg.state.get("time"):
             try:
                 game_time[frame] = float(msg.state["time"][0])
-            except ValueError:
-                notes.add(f"line {number}: game time {msg.state['time'][0]!r} is not a number")
+            except (TypeError, ValueError):
+                notes.add(f"line {number}: game time {_atom(msg.state['time'][0])} is not a number")
         if msg.kind is None:
             continue
         full = msg.kind == "RSG"
@@ -274,6 +275,10 @@ def import_log(path: str | Path, options: ImportOptions = ImportOptions()) -> Lo
     ball = BallTrack(bf, bf * step, np.array(ball_pos).reshape(-1, 3))
     return LogContent(str(path), step, source, lines, frame + 1, len(full_frames), skipped, robots, ball,
                       dict(teams), notes.result())
+
+
+def _atom(value) -> str:
+    return repr(value[:20]) if isinstance(value, str) else "(a list)"
 
 
 def _order(key: tuple[str, int]) -> tuple[int, int]:
