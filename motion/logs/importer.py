@@ -174,107 +174,133 @@ def _selected(robot: RobotNode, options: ImportOptions, teams: dict) -> bool:
 def import_log(path: str | Path, options: ImportOptions = ImportOptions()) -> LogContent:
     """Read the whole log (see the module docstring)."""
     path = Path(path)
-    notes = _Notes()
-    teams: dict[str, str] = {}
-    acc: dict[tuple[str, int], _Accumulator] = {}
-    ball_frames: list[int] = []
-    ball_pos: list[np.ndarray] = []
-    game_time: dict[int, float] = {}
-    full_frames: list[int] = []
-    scene: Node | None = None
-    index: SceneIndex | None = None
-    frame = -1
-    lines = skipped = 0
-    first_skip: int | None = None
+    run = _Import(path, options)
     for number, text in read_lines(path):
-        lines += 1
+        run.line(number, text)
+    return run.finish()
+
+
+class _Import:
+    """The state of one pass over a log: the scene, the robots' frames, the ball, the notes."""
+
+    def __init__(self, path: Path, options: ImportOptions) -> None:
+        self.path, self.options = path, options
+        self.notes = _Notes()
+        self.teams: dict[str, str] = {}
+        self.acc: dict[tuple[str, int], _Accumulator] = {}
+        self.ball_frames: list[int] = []
+        self.ball_pos: list[np.ndarray] = []
+        self.game_time: dict[int, float] = {}
+        self.full_frames: list[int] = []
+        self.scene: Node | None = None
+        self.index: SceneIndex | None = None
+        self.frame = -1
+        self.lines = self.skipped = self.orphans = 0
+        self.first_orphan: int | None = None
+
+    def line(self, number: int, text: str) -> None:
+        self.lines += 1
         try:
-            msg = parse_line(text, path, number)
+            msg = parse_line(text, self.path, number)
         except FormatError as exc:
-            if frame < 0:
+            if self.frame < 0:
                 raise
-            notes.add(f"line {number}: skipped: {exc.message}")
-            frame += 1  # the logger wrote a line for this step; keep the clock right
-            skipped += 1
-            continue
-        frame += 1
+            self.notes.add(f"line {number}: skipped: {exc.message}")
+            self.frame += 1  # the logger wrote a line for this step; keep the clock right
+            self.skipped += 1
+            return
+        self.frame += 1
+        self._state(msg, number)
+        if msg.kind is None:
+            return
+        self._scene(msg, number)
+        if self.scene is None or self.index is None:
+            if msg.kind == "RDS":
+                self.skipped += 1
+                self.orphans += 1
+                self.first_orphan = self.first_orphan or number
+            return
+        self._record(msg.kind == "RSG", number)
+
+    def _state(self, msg, number: int) -> None:
         for side in ("left", "right"):
             name = msg.state.get(f"team_{side}")
             if name and isinstance(name[0], str):
-                teams[side] = name[0]
+                self.teams[side] = name[0]
         if msg.state.get("time"):
             try:
-                game_time[frame] = float(msg.state["time"][0])
+                self.game_time[self.frame] = float(msg.state["time"][0])
             except (TypeError, ValueError):
-                notes.add(f"line {number}: game time {_atom(msg.state['time'][0])} is not a number")
-        if msg.kind is None:
-            continue
-        full = msg.kind == "RSG"
+                self.notes.add(f"line {number}: game time {_atom(msg.state['time'][0])} is not a number")
+
+    def _scene(self, msg, number: int) -> None:
+        """Rebuild the scene from an RSG or apply an RDS; a misfit leaves no scene until the next RSG."""
         try:
-            if full:
-                full_frames.append(frame)
-                scene, index = None, None
+            if msg.kind == "RSG":
+                self.full_frames.append(self.frame)
+                self.scene, self.index = None, None
                 if msg.nodes:
-                    scene = build_scene(msg.nodes)
-                    index = index_scene(scene)
-                    for kind in unknown_kinds(scene):
-                        notes.add(f"line {number}: unknown node kind {kind!r} (known: {', '.join(NODE_KINDS)}): "
-                                  "kept as a plain node, not drawn or used")
-                    for p in index.problems:
-                        notes.add(f"line {number}: {p}")
-            elif scene is not None:
-                apply_delta(scene, msg.nodes)
+                    self.scene = build_scene(msg.nodes)
+                    self.index = index_scene(self.scene)
+                    for kind in unknown_kinds(self.scene):
+                        self.notes.add(f"line {number}: unknown node kind {kind!r} (known: {', '.join(NODE_KINDS)}): "
+                                       "kept as a plain node, not drawn or used")
+                    for p in self.index.problems:
+                        self.notes.add(f"line {number}: {p}")
+            elif self.scene is not None:
+                apply_delta(self.scene, msg.nodes)
         except SceneShapeError as exc:
-            notes.add(f"line {number}: the delta does not fit the scene ({exc}): "
-                      "frames skipped until the next full scene")
-            scene, index = None, None
+            self.notes.add(f"line {number}: the delta does not fit the scene ({exc}): "
+                           "frames skipped until the next full scene")
+            self.scene, self.index = None, None
         except SceneError as exc:
-            notes.add(f"line {number}: {exc}: frames skipped until the next full scene")
-            scene, index = None, None
-        if scene is None or index is None:
-            if not full:
-                skipped += 1
-                first_skip = first_skip or number
-            continue
-        for robot in index.robots:
-            if not _selected(robot, options, teams):
+            self.notes.add(f"line {number}: {exc}: frames skipped until the next full scene")
+            self.scene, self.index = None, None
+
+    def _record(self, full: bool, number: int) -> None:
+        assert self.index is not None
+        for robot in self.index.robots:
+            if not _selected(robot, self.options, self.teams):
                 continue
-            a = acc.get(robot.key)
+            a = self.acc.get(robot.key)
             if a is None or a.robot_type != robot.robot_type:
                 if a is not None:
-                    notes.add(f"line {number}: {robot.side} #{robot.unum} came back as type {robot.robot_type}; "
-                              "the earlier frames are dropped")
-                a = acc[robot.key] = _Accumulator(robot, options.delta_threshold)
-            a.add(frame, robot, full)
-        if index.ball_path:
+                    self.notes.add(f"line {number}: {robot.side} #{robot.unum} came back as type {robot.robot_type}; "
+                                   "the earlier frames are dropped")
+                a = self.acc[robot.key] = _Accumulator(robot, self.options.delta_threshold)
+            a.add(self.frame, robot, full)
+        if self.index.ball_path:
             m = np.eye(4)
-            for node in index.ball_path:
+            for node in self.index.ball_path:
                 m = m @ node.local
-            ball_frames.append(frame)
-            ball_pos.append(m[:3, 3].copy())
-    if lines == 0:
-        raise FormatError(path, None, "empty file", "a SimSpark monitor log")
-    if first_skip is not None:
-        notes.add(f"{skipped} line(s) skipped: a scene delta with no full scene to apply it to "
-                  f"(first: line {first_skip})")
-    step, source = _log_step(game_time, full_frames, options.step_s)
-    if source == "default":
-        notes.add(f"the log does not say its step (game time stands still, too few full scenes): "
-                  f"assumed {DEFAULT_STEP_S} s, the server's default; set it with --step")
-    if step > CYCLE_S + 1e-9:
-        notes.add(f"log step {step:g} s is coarser than the 20 ms cycle: motions cut from it are resampled to "
-                  f"50 Hz (linear between the log's samples; what happened in between is not in the log)")
-    for a in acc.values():
-        if a.gap > GEOMETRY_TOLERANCE_M:
-            notes.add(f"{a.side} #{a.unum}: its joints sit up to {1000 * a.gap:.0f} mm from where the "
-                      f"type-{a.robot_type} "
-                      "Nao has them (another robot model, e.g. the SPL Nao): angles are read about the model's axes, "
-                      "positions of our model will differ")
-    robots = tuple(a.track(step, teams.get(a.side, "")) for _, a in sorted(acc.items(), key=lambda kv: _order(kv[0])))
-    bf = np.array(ball_frames, dtype=float)
-    ball = BallTrack(bf, bf * step, np.array(ball_pos).reshape(-1, 3))
-    return LogContent(str(path), step, source, lines, frame + 1, len(full_frames), skipped, robots, ball,
-                      dict(teams), notes.result())
+            self.ball_frames.append(self.frame)
+            self.ball_pos.append(m[:3, 3].copy())
+
+    def finish(self) -> LogContent:
+        notes = self.notes
+        if self.lines == 0:
+            raise FormatError(self.path, None, "empty file", "a SimSpark monitor log")
+        if self.first_orphan is not None:
+            notes.add(f"{self.orphans} line(s) skipped: a scene delta with no full scene to apply it to "
+                      f"(first: line {self.first_orphan})")
+        step, source = _log_step(self.game_time, self.full_frames, self.options.step_s)
+        if source == "default":
+            notes.add(f"the log does not say its step (game time stands still, too few full scenes): "
+                      f"assumed {DEFAULT_STEP_S} s, the server's default; set it with --step")
+        if step > CYCLE_S + 1e-9:
+            notes.add(f"log step {step:g} s is coarser than the 20 ms cycle: motions cut from it are resampled to "
+                      f"50 Hz (linear between the log's samples; what happened in between is not in the log)")
+        for a in self.acc.values():
+            if a.gap > GEOMETRY_TOLERANCE_M:
+                notes.add(f"{a.side} #{a.unum}: its joints sit up to {1000 * a.gap:.0f} mm from where the "
+                          f"type-{a.robot_type} Nao has them (another robot model, e.g. the SPL Nao): angles are "
+                          "read about the model's axes, positions of our model will differ")
+        ordered = sorted(self.acc.items(), key=lambda kv: _order(kv[0]))
+        robots = tuple(a.track(step, self.teams.get(a.side, "")) for _, a in ordered)
+        bf = np.array(self.ball_frames, dtype=float)
+        ball = BallTrack(bf, bf * step, np.array(self.ball_pos).reshape(-1, 3))
+        return LogContent(str(self.path), step, source, self.lines, self.frame + 1, len(self.full_frames),
+                          self.skipped, robots, ball, dict(self.teams), notes.result())
 
 
 def _atom(value) -> str:
