@@ -15,6 +15,7 @@ import re
 from dataclasses import dataclass
 
 from ..joints import check_robot_type
+from ..simspark.scene import part_names
 from .scene import Node
 
 _BODY_MESH = re.compile(r"(?:^|/)naobody(\d?)\.obj$")
@@ -23,12 +24,9 @@ SIDES = ("left", "right")
 
 
 def ss_part_order(robot_type: int) -> tuple[str, ...]:
-    """The body names of the part transforms, in the order the server emits them."""
-    toe = check_robot_type(robot_type) == 4
-    arm = ("shoulder", "upperarm", "elbow", "lowerarm")
-    leg = ("hip1", "hip2", "thigh", "shank", "ankle", "foot") + (("toe",) if toe else ())
-    return ("torso", "neck", "head", *("r" + b for b in arm), *("l" + b for b in arm),
-            *("r" + b for b in leg), *("l" + b for b in leg))
+    """The body names of the part transforms, in the order the server emits them (the SimSpark
+    client's table, `motion/simspark/scene.py`)."""
+    return part_names(check_robot_type(robot_type))
 
 
 @dataclass(frozen=True)
