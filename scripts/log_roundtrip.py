@@ -51,7 +51,7 @@ def main() -> None:
                 cells.append((err, robot.exact, find_kicks(content.robots, content.ball, content.step_s)))
         (e0, _, _), (e1, exact, kicks) = cells
         moving = np.flatnonzero(np.linalg.norm(r.ball_vel_world, axis=1) > 0.5)
-        true = f"{moving[0] // every}" if len(moving) else "no kick"
+        true = f"{-(-moving[0] // every)}" if len(moving) else "no kick"  # the first log frame showing it
         found = ", ".join(str(k.frame) for k in kicks) or "none"
         print(f"| {t} | {e0.max():.1e} | {e1.max():.4f} / {e1.mean():.5f} | {e1[exact].max():.1e} | {found} ({true}) |"
               f"  > 1e-3: {100 * (e1 > 1e-3).mean():.0f} %")

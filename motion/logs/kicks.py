@@ -4,7 +4,8 @@ Ball speed is the backward difference of its positions, ``|p_k − p_{k−1}| / 
 the first in which the ball has left its spot. A kick is a frame where the speed rises by at
 least ``min_jump_m_s`` to at least ``min_speed_m_s`` while the ball is within
 ``max_foot_distance_m`` of a foot (or toe) centre of the robot, at k or k−1; detections closer
-than ``merge_s`` are one kick; a ball faster than ``max_speed_m_s`` was moved, not kicked.
+than ``merge_s`` are one kick; a ball faster than ``max_speed_m_s`` was moved, not kicked. The
+kick's frame is where the ball began to move (`_onset`: a contact can start within a log step).
 
 `cut_kick` takes the robot's joint angles from ``before_s`` before to ``after_s`` after the kick,
 resampled to 50 Hz, as a Trajectory starting at t = 0; if the robot stood still (every joint
@@ -23,6 +24,10 @@ from ..errors import ConfigError
 from ..joints import CYCLE_S
 from ..trajectory import Trajectory
 from .tracks import BallTrack, RobotTrack, interpolation_label, resample
+
+
+ONSET_SPEED_M_S = 0.2
+"""A ball this fast in the frames before a jump was already being kicked."""
 
 
 @dataclass(frozen=True)
@@ -87,7 +92,7 @@ def find_kicks(robots: tuple[RobotTrack, ...] | list[RobotTrack], ball: BallTrac
     ball_at = {int(f): p for f, p in zip(ball.frame.astype(int), ball.pos_world)}
     kicks: list[Kick] = []
     for i in candidates:
-        k = int(frames[i])
+        k = int(frames[_onset(i, speed, contiguous)])
         best: tuple[float, RobotTrack, str] | None = None
         for robot in robots:
             rows = {int(f): n for n, f in enumerate(robot.frame.astype(int))}
@@ -103,6 +108,15 @@ def find_kicks(robots: tuple[RobotTrack, ...] | list[RobotTrack], ball: BallTrac
             continue
         kicks.append(Kick(best[1].side, best[1].unum, best[2], k, k * step_s, float(speed[i]), best[0]))
     return kicks
+
+
+def _onset(i: int, speed: np.ndarray, contiguous: np.ndarray) -> int:
+    """The frame where the ball began to move: up to 2 frames before the jump at ``i`` when those
+    already show it moving (a contact that began within a log step), else ``i``."""
+    j = i
+    while j > 0 and i - j < 2 and contiguous[j] and speed[j - 1] >= max(ONSET_SPEED_M_S, 0.1 * speed[i]):
+        j -= 1
+    return j
 
 
 def cut_kick(robot: RobotTrack, kick: Kick, step_s: float, config: KickConfig = KickConfig(),
