@@ -35,7 +35,10 @@ LOCAL_HOSTS = ("127.0.0.1", "localhost", "::1")
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("sources", type=Path, nargs="+", metavar="SOURCE",
-                        help=f"{SOURCE_HELP}, or a recorded rollout .npz")
+                        help=f"{SOURCE_HELP}, a recorded rollout .npz, or a SimSpark monitor log (.log, .log.gz, "
+                        ".log.bz2: its robots replayed)")
+    parser.add_argument("--team", help="SimSpark log sources: only this team's robots (name, left or right)")
+    parser.add_argument("--unum", type=int, help="SimSpark log sources: only this uniform number")
     parser.add_argument("--host", default="127.0.0.1",
                         help="address to bind (default 127.0.0.1: this machine only; others get a warning)")
     parser.add_argument("--port", type=int, default=8080, help="port (default 8080; 0: any free port)")
@@ -61,7 +64,8 @@ def load_sources(args: argparse.Namespace) -> list:
     from tqdm import tqdm
 
     from k2p.motion.evaluate import prepare
-    from k2p.motion.viewer.sources import rollout_source, simulate_source
+    from k2p.motion.logs.replay import is_log_path
+    from k2p.motion.viewer.sources import log_sources, rollout_source, simulate_source
 
     protocol = protocol_from(args)
     out = []
@@ -70,6 +74,8 @@ def load_sources(args: argparse.Namespace) -> list:
         for path in args.sources:
             if path.suffix.lower() == ".npz":
                 out.append(rollout_source(path))
+            elif is_log_path(path):
+                out += log_sources(path, args.team, args.unum)
             else:
                 source = load_kick_source(args, "view", path)
                 setup = prepare(source.make_policy, protocol)
