@@ -16,7 +16,7 @@ from k2p.motion.episode import run_episode
 from k2p.motion.logs import LogWriteConfig, write_log
 from k2p.motion.world import WorldConfig
 from k2p.motion.world.kick_world import KickWorld
-from k2p.sources import load_source
+from k2p.motion.sources import SourceOptions, load_source
 
 UT = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes" / "utaustinvilla"
 
@@ -38,7 +38,7 @@ def main() -> None:
     out.mkdir(parents=True, exist_ok=True)
     kick = UT / "skills" / "kick.skl"
     params = [str(UT / "paramfiles" / "defaultParams.txt"), str(UT / "paramfiles" / f"defaultParams_t{t}.txt")]
-    _, make, _ = load_source(kick, t, params=tuple(params), skill="SKILL_KICK_RIGHT_LEG")
+    make = load_source(kick, SourceOptions(robot_type=t, params=tuple(params), skill="SKILL_KICK_RIGHT_LEG")).make_policy
     rollout = run_episode(KickWorld(WorldConfig(robot_type=t)), make(), max_time_s=a.rollout_s, source=str(kick))
     rollout.save(out / "ut.rollout.npz")
     log = out / f"ut_t{t}.log"

@@ -19,7 +19,7 @@ from k2p.motion.logs import ImportOptions, LogWriteConfig, import_log, write_log
 from k2p.motion.logs.kicks import find_kicks
 from k2p.motion.world import WorldConfig
 from k2p.motion.world.kick_world import KickWorld
-from k2p.sources import load_source
+from k2p.motion.sources import SourceOptions, load_source
 
 UT = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes" / "utaustinvilla"
 
@@ -36,7 +36,8 @@ def main() -> None:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             params = (UT / "paramfiles" / "defaultParams.txt", UT / "paramfiles" / f"defaultParams_t{t}.txt")
-            _, make, _ = load_source(UT / "skills" / "kick.skl", t, params=params, skill="SKILL_KICK_RIGHT_LEG")
+            make = load_source(UT / "skills" / "kick.skl",
+                               SourceOptions(robot_type=t, params=params, skill="SKILL_KICK_RIGHT_LEG")).make_policy
         r = run_episode(KickWorld(WorldConfig(robot_type=t)), make(), max_time_s=3.0)
         every = int(round(a.step / r.dt_s))
         truth = r.q_rad[::every]

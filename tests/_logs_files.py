@@ -22,10 +22,10 @@ def ut_kick_rollout(robot_type: int, seconds: float = 3.0):
     from k2p.motion.episode import run_episode
     from k2p.motion.world import WorldConfig
     from k2p.motion.world.kick_world import KickWorld
-    from k2p.sources import load_source
+    from k2p.motion.sources import SourceOptions, load_source
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        _, make, _ = load_source(external("utaustinvilla/skills/kick.skl"), robot_type,
-                                 params=tuple(ut_params(robot_type)), skill="SKILL_KICK_RIGHT_LEG")
+        make = load_source(external("utaustinvilla/skills/kick.skl"), SourceOptions(
+            robot_type=robot_type, params=tuple(ut_params(robot_type)), skill="SKILL_KICK_RIGHT_LEG")).make_policy
     return run_episode(KickWorld(WorldConfig(robot_type=robot_type)), make(), max_time_s=seconds)

@@ -29,7 +29,7 @@ def _play_ut_kick(tmp_path, monkeypatch):
     from k2p.motion.simspark.monitor import MonitorConnection
     from k2p.motion.world import WorldConfig
     from k2p.motion.world.stand import hold_velocity_rad_s, standing_pose_rad
-    from k2p.sources import load_source
+    from k2p.motion.sources import SourceOptions, load_source
 
     write_scripts = srv.write_scripts
 
@@ -42,8 +42,8 @@ def _play_ut_kick(tmp_path, monkeypatch):
     monkeypatch.setattr(srv, "write_scripts", recording)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        _, make, _ = load_source(external("utaustinvilla/skills/kick.skl"), 0, params=tuple(ut_params(0)),
-                                 skill="SKILL_KICK_RIGHT_LEG")
+        make = load_source(external("utaustinvilla/skills/kick.skl"),
+                           SourceOptions(robot_type=0, params=tuple(ut_params(0)), skill="SKILL_KICK_RIGHT_LEG")).make_policy
     stand = standing_pose_rad(0)
     config = WorldConfig()
     percepts: dict[float, np.ndarray] = {}
