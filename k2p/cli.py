@@ -21,6 +21,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "clone": ("clone", "clone a kick into the 75-50-23 network"),
     "export": ("export", "export a clone as ONNX or as a keyframe file"),
     "view": ("view", "web viewer: kicks side by side"),
+    "tune": ("tune", "search a keyframe kick's parameters (simulated annealing, DE, CMA-ES)"),
+    "kick-table": ("kick_table", "kick look-up table: build a grid of kick variants, query it for a target"),
 }
 
 

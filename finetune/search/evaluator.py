@@ -1,0 +1,116 @@
+"""Protocol trials of candidate motions, spread over worker processes.
+
+A candidate's trials are the protocol's (``motion.evaluate.run_trial`` from the ball offsets
+``trial_ball_offset(seed, i, range)``), so a candidate scored here is scored as ``k2p eval``
+would score it with that seed and number of trials. Jobs are (candidate, trial) pairs, so a
+search that asks for one candidate at a time (dual annealing) still uses every worker. Worker
+processes, not threads: the per-cycle Python of a trial holds the GIL. Each process keeps one
+simulator per (simulator, world configuration) for its life (a world is built and settled
+once, as ``evaluate`` does per worker) and closes it when the process ends.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+
+from k2p.motion.errors import ConfigError
+from k2p.motion.evaluate import Protocol, run_trial, trial_ball_offset
+from k2p.motion.keyframe import KeyframeMotion
+from k2p.motion.player import KeyframePlayer
+from k2p.motion.report import TrialResult
+from k2p.motion.simulator import WorldFactory
+from k2p.motion.world import WorldConfig
+
+SIMULATORS: tuple[str, ...] = ("mujoco", "simspark")
+
+
+def world_factory(sim: str) -> WorldFactory:
+    """The simulator of a name: our MuJoCo kick world, or the league's server (one local
+    rcssserver3d per worker process)."""
+    if sim == "mujoco":
+        from k2p.motion.world.kick_world import KickWorld
+
+        return KickWorld
+    if sim == "simspark":
+        from k2p.motion.simspark import SimSparkWorld
+
+        return SimSparkWorld
+    raise ConfigError(f"simulator {sim!r}; valid: {', '.join(SIMULATORS)}")
+
+
+Job = tuple[KeyframeMotion, str, WorldConfig, tuple[float, float], Protocol]
+
+_worlds: dict[tuple[str, WorldConfig], object] = {}
+"""This process's simulators (see the module docstring); filled by ``run_job`` only."""
+
+
+def run_job(job: Job) -> TrialResult:
+    """One protocol trial of one motion (in a worker process or in-process)."""
+    motion, sim, config, offset, protocol = job
+    key = (sim, config)
+    world = _worlds.get(key)
+    if world is None:
+        world = _worlds[key] = world_factory(sim)(config)
+        multiprocessing.util.Finalize(world, world.close, exitpriority=10)
+    return run_trial(world, KeyframePlayer(motion), offset, protocol)
+
+
+def close_worlds() -> None:
+    """Close this process's simulators (the in-process ones at the end of a command)."""
+    while _worlds:
+        _, world = _worlds.popitem()
+        world.close()
+
+
+class TrialRunner:
+    """Runs every candidate of a batch on the same ``trials`` ball offsets (common random
+    numbers: candidates differ by their motion only)."""
+
+    def __init__(self, world_config: WorldConfig, *, sim: str = "mujoco", trials: int, trial_seed: int,
+                 workers: int = 1, protocol: Protocol = Protocol()) -> None:
+        world_factory(sim)  # a bad name fails here, not in a worker
+        if workers < 1:
+            raise ConfigError(f"workers must be >= 1, got {workers}")
+        self.world_config = world_config
+        self.sim = sim
+        self.protocol = protocol
+        self.offsets = [trial_ball_offset(trial_seed, i, world_config.ball_offset_range_m) for i in range(trials)]
+        self.workers = workers
+        self._pool: ProcessPoolExecutor | None = None
+
+    def run(self, motions: Sequence[KeyframeMotion], progress: Callable[[int], None] | None = None,
+            offsets: Sequence[tuple[float, float]] | None = None) -> list[list[TrialResult]]:
+        """The trials of each motion, in order: ``result[k][i]`` is motion k's trial i."""
+        offsets = list(self.offsets if offsets is None else offsets)
+        jobs: list[Job] = [(m, self.sim, self.world_config, o, self.protocol) for m in motions for o in offsets]
+        if self.workers > 1 and len(jobs) > 1:
+            if self._pool is None:
+                self._pool = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"))
+            futures = [self._pool.submit(run_job, j) for j in jobs]
+            flat = []
+            for f in futures:
+                flat.append(f.result())
+                if progress is not None:
+                    progress(1)
+        else:
+            flat = []
+            for j in jobs:
+                flat.append(run_job(j))
+                if progress is not None:
+                    progress(1)
+        n = len(offsets)
+        return [flat[k * n:(k + 1) * n] for k in range(len(motions))]
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(cancel_futures=True)
+            self._pool = None
+        close_worlds()
+
+    def __enter__(self) -> TrialRunner:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
