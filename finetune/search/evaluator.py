@@ -81,27 +81,33 @@ class TrialRunner:
         self._pool: ProcessPoolExecutor | None = None
 
     def run(self, motions: Sequence[KeyframeMotion], progress: Callable[[int], None] | None = None,
-            offsets: Sequence[tuple[float, float]] | None = None) -> list[list[TrialResult]]:
-        """The trials of each motion, in order: ``result[k][i]`` is motion k's trial i."""
+            offsets: Sequence[tuple[float, float]] | None = None,
+            configs: Sequence[WorldConfig] | None = None) -> list[list[TrialResult]]:
+        """The trials of each motion, in order: ``result[k][i]`` is motion k's trial i; motion k
+        runs in a world of ``configs[k]`` (default: the runner's) from each of ``offsets``
+        (default: the runner's)."""
         offsets = list(self.offsets if offsets is None else offsets)
-        jobs: list[Job] = [(m, self.sim, self.world_config, o, self.protocol) for m in motions for o in offsets]
+        configs = list(configs) if configs is not None else [self.world_config] * len(motions)
+        flat = self.run_trials([(m, c, o) for m, c in zip(motions, configs) for o in offsets], progress)
+        n = len(offsets)
+        return [flat[k * n:(k + 1) * n] for k in range(len(motions))]
+
+    def run_trials(self, trials: Sequence[tuple[KeyframeMotion, WorldConfig, tuple[float, float]]],
+                   progress: Callable[[int], None] | None = None) -> list[TrialResult]:
+        """One protocol trial per (motion, world configuration, ball offset), in order."""
+        jobs: list[Job] = [(m, self.sim, c, o, self.protocol) for m, c, o in trials]
+        flat: list[TrialResult] = []
         if self.workers > 1 and len(jobs) > 1:
             if self._pool is None:
                 self._pool = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"))
-            futures = [self._pool.submit(run_job, j) for j in jobs]
-            flat = []
-            for f in futures:
-                flat.append(f.result())
-                if progress is not None:
-                    progress(1)
+            results = (f.result() for f in [self._pool.submit(run_job, j) for j in jobs])
         else:
-            flat = []
-            for j in jobs:
-                flat.append(run_job(j))
-                if progress is not None:
-                    progress(1)
-        n = len(offsets)
-        return [flat[k * n:(k + 1) * n] for k in range(len(motions))]
+            results = (run_job(j) for j in jobs)
+        for r in results:
+            flat.append(r)
+            if progress is not None:
+                progress(1)
+        return flat
 
     def close(self) -> None:
         if self._pool is not None:

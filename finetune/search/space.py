@@ -217,8 +217,10 @@ class FrameSpace(SearchSpace):
             f, what = self._parse(name)
             frame = frames[f]
             if what == "duration_s":
-                frames[f] = replace(frame, duration_s=max(1, round(float(value) / CYCLE_S)) * CYCLE_S)
+                frames[f] = replace(frame, duration_s=round(max(1, round(float(value) / CYCLE_S)) * CYCLE_S, 6))
                 continue
+            if value == 0 and what not in frame.targets_rad:
+                continue  # the carried-over target, unchanged
             info = joint_info(self.base_motion.robot_type, what)
             start = frame.targets_rad.get(what, self._carried[f, index[what]])
             target = min(info.max_rad, max(info.min_rad, start + math.radians(float(value))))
