@@ -194,7 +194,8 @@ def test_resume_refuses_another_run(tmp_path):
         synthetic_run(tmp_path / "h.json", tmp_path / "o.txt", "sa", 4, resume=True)
 
 
-@pytest.mark.parametrize("name", ["cma", "ga", "sa"])
+@pytest.mark.parametrize("name", ["cma", pytest.param("ga", marks=pytest.mark.slow),
+                                  pytest.param("sa", marks=pytest.mark.slow)])
 def test_resume_after_sigkill_ends_where_an_uninterrupted_run_does(name, tmp_path):
     """Kill the search with SIGKILL part-way, resume it, and compare with a run never killed."""
     budget = 16

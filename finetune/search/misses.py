@@ -66,7 +66,8 @@ def measure_misses(query: TableQuery, motions: Sequence[KeyframeMotion], runner:
     frames = t.header["kick_frames"]
     jobs = []
     for k, c in enumerate(choices):
-        motion = scaled_kick(motions[c.source_index], c.strength, frames[c.source_index] - 1)
+        first, last = frames[c.source_index]
+        motion = scaled_kick(motions[c.source_index], c.strength, first - 1, last - 1)
         config = dataclasses.replace(runner.world_config, ball_lateral_m=c.offset_m)
         jobs.append((motion, config, runner.offsets[k % len(runner.offsets)]))
     results = runner.run_trials(jobs, progress)

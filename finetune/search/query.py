@@ -94,16 +94,21 @@ class TableQuery:
                 choice = (key, i, pts[k], si[k], oi[k])
         _, i, start, si, oi = choice
         t = self.table
-        bounds = [(t.strength[si], t.strength[si + 1]), (t.offset_m[oi], t.offset_m[oi + 1])]
+        good = _good_cells(t.success[i] >= 1.0)
+        # Refine within the candidate's cell and its neighbours, over good cells only.
+        bounds = [(t.strength[max(0, si - 1)], t.strength[min(len(t.strength) - 1, si + 2)]),
+                  (t.offset_m[max(0, oi - 1)], t.offset_m[min(len(t.offset_m) - 1, oi + 2)])]
+        lo, hi = np.array([b[0] for b in bounds]), np.array([b[1] for b in bounds])
 
         def loss(x: np.ndarray) -> float:
-            x = np.clip(x, [b[0] for b in bounds], [b[1] for b in bounds])
+            x = np.clip(x, lo, hi)
+            if not _in_good_cell(good, t.strength, t.offset_m, x):
+                return 1e6
             return float(self.miss(self._rest[i](x[None, :])[0], target))
 
         res = minimize(loss, start, method="Nelder-Mead", bounds=bounds,
-                       options={"xatol": 1e-7, "fatol": 1e-9, "maxiter": 400})
-        x = res.x if res.fun <= loss(start) else start
-        x = np.clip(x, [b[0] for b in bounds], [b[1] for b in bounds])
+                       options={"xatol": 1e-7, "fatol": 1e-9, "maxiter": 600})
+        x = np.clip(res.x, lo, hi) if res.fun <= loss(start) else start
         p = self._rest[i](x[None, :])[0]
         a = float(self.angle_for(p, target))
         rest = turned(p, a)
@@ -121,6 +126,13 @@ class TableQuery:
 def _fine(axis: np.ndarray, resolution: int) -> np.ndarray:
     parts = [np.linspace(a, b, resolution + 1)[:-1] for a, b in zip(axis[:-1], axis[1:])]
     return np.concatenate([*parts, axis[-1:]])
+
+
+def _in_good_cell(good: np.ndarray, strength: np.ndarray, offset_m: np.ndarray, x: np.ndarray) -> bool:
+    """Does (strength, offset) ``x`` lie in a good cell (on a shared edge: in any of them)?"""
+    si = [i for i in range(len(strength) - 1) if strength[i] <= x[0] <= strength[i + 1]]
+    oi = [j for j in range(len(offset_m) - 1) if offset_m[j] <= x[1] <= offset_m[j + 1]]
+    return any(good[i, j] for i in si for j in oi)
 
 
 def _good_cells(ok: np.ndarray) -> np.ndarray:

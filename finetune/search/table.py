@@ -10,7 +10,8 @@ successful trials (counted, robot upright).
 
 File: a k2p ``.npz`` of kind ``kick_table`` (``motion.npz_file``): arrays ``strength`` (n_s,),
 ``offset_m`` (n_o,), ``rest_xy_m`` (n_src, n_s, n_o, 2), ``spread_m``, ``height_m``, ``success``
-(n_src, n_s, n_o); the header names the sources, kick frames, angle range and settings.
+(n_src, n_s, n_o); the header names the sources, their kick phases (``kick_frames``: first and
+last frame, from 1), the angle range and settings.
 """
 
 from __future__ import annotations
@@ -98,16 +99,19 @@ class KickTable:
 
 
 def build_table(sources: Sequence[tuple[str, KeyframeMotion]], grid: GridSpec, runner: TrialRunner,
-                progress: Callable[[int], None] | None = None, header: dict | None = None) -> KickTable:
-    """Measure every (source, strength, offset) of the grid with the runner's trials."""
+                progress: Callable[[int], None] | None = None, header: dict | None = None,
+                kick_frames: Sequence[tuple[int, int] | None] | None = None) -> KickTable:
+    """Measure every (source, strength, offset) of the grid with the runner's trials.
+    ``kick_frames[i]``: source i's kick phase (first, last from 0); None: the detected frame."""
     shape = (len(sources), len(grid.strength), len(grid.offset_m))
     motions, configs, frames = [], [], []
-    for _, motion in sources:
-        k = kick_frame(motion)
-        frames.append(k + 1)
+    for i, (_, motion) in enumerate(sources):
+        phase = kick_frames[i] if kick_frames is not None else None
+        first, last = phase if phase is not None else (kick_frame(motion),) * 2
+        frames.append([first + 1, last + 1])
         for s in grid.strength:
             for o in grid.offset_m:
-                motions.append(scaled_kick(motion, s, k))
+                motions.append(scaled_kick(motion, s, first, last))
                 configs.append(dataclasses.replace(runner.world_config, ball_lateral_m=o))
     trials = runner.run(motions, progress=progress, configs=configs)
     rest = np.array([[(r.distance_m, r.lateral_m) for r in t] for t in trials])  # (points, trials, 2)

@@ -1,11 +1,11 @@
 """The three kick parameters of a look-up table, defined precisely.
 
-* strength ``s`` (no unit): a scale on the kick phase's joint excursions. The kick phase is one
-  frame (by default the frame whose targets move the kicking leg the most: the largest sum of
-  |target − the target carried from the frame before| over the right leg's joints, or the left
-  leg's for a left kick). Each target of that frame becomes prev + s·(target − prev), clamped to
-  the joint range; s = 1 is the file's kick, s < 1 a shorter swing (and, where the runtime ties
-  speed to distance, a slower one).
+* strength ``s`` (no unit): a scale on the kick phase's joint excursions. The kick phase is a
+  run of frames (``--kick-frames F-G``; by default the one frame whose targets move the kicking
+  leg the most: the largest sum of |target − the target carried from the frame before| over the
+  right leg's joints). Each target t of those frames becomes p + s·(t − p), p the joint's target
+  carried into the phase, clamped to the joint range; s = 1 is the file's kick, s < 1 a shorter
+  swing (and, where the runtime ties speed to distance, a slower one).
 * offset ``o`` [m]: the ball's lateral offset from the kicking foot's centre line, + to the left
   (``WorldConfig.ball_lateral_m``; the protocol's random ± offset comes on top).
 * approach angle ``a`` [rad]: the robot's yaw relative to the x axis of the target frame (+ turned
@@ -47,22 +47,38 @@ def kick_frame(motion: KeyframeMotion, leg: str = "right") -> int:
     return int(np.argmax(excursion))
 
 
-def scaled_kick(motion: KeyframeMotion, strength: float, frame: int) -> KeyframeMotion:
-    """The motion with frame ``frame``'s excursions scaled by ``strength`` (module docstring)."""
+def scaled_kick(motion: KeyframeMotion, strength: float, frame: int, last: int | None = None) -> KeyframeMotion:
+    """The motion with the kick phase, frames ``frame``..``last`` (from 0, inclusive; default
+    the one frame), scaled by ``strength``: each of their targets t becomes p + s·(t − p), p the
+    target carried into the phase (module docstring), clamped to the joint range."""
+    last = frame if last is None else last
     if not (math.isfinite(strength) and strength >= 0):
         raise ConfigError(f"strength must be a number >= 0, got {strength!r}")
-    if not 0 <= frame < len(motion.frames):
-        raise ConfigError(f"kick frame {frame + 1} is not in 1..{len(motion.frames)}")
+    if not 0 <= frame <= last < len(motion.frames):
+        raise ConfigError(f"kick frames {frame + 1}-{last + 1} are not in 1..{len(motion.frames)}")
     prev = _carried(motion)[frame]
     index = {j: i for i, j in enumerate(motion.joint_names)}
-    targets = {}
-    for joint, target in motion.frames[frame].targets_rad.items():
-        info = joint_info(motion.robot_type, joint)
-        p = prev[index[joint]]
-        targets[joint] = min(info.max_rad, max(info.min_rad, p + strength * (target - p)))
     frames = list(motion.frames)
-    frames[frame] = replace(frames[frame], targets_rad=targets)
+    for k in range(frame, last + 1):
+        targets = {}
+        for joint, target in motion.frames[k].targets_rad.items():
+            info = joint_info(motion.robot_type, joint)
+            p = prev[index[joint]]
+            targets[joint] = min(info.max_rad, max(info.min_rad, (1.0 - strength) * p + strength * target))
+        frames[k] = replace(frames[k], targets_rad=targets)
     return replace(motion, frames=tuple(frames))
+
+
+def parse_frames(text: str, n_frames: int) -> tuple[int, int]:
+    """``F`` or ``F-G`` (from 1, inclusive) -> (first, last) from 0."""
+    try:
+        a, _, b = text.partition("-")
+        first, last = int(a), int(b or a)
+    except ValueError:
+        raise ConfigError(f"--kick-frames {text!r}: expected F or F-G (frame numbers from 1)") from None
+    if not 1 <= first <= last <= n_frames:
+        raise ConfigError(f"--kick-frames {text!r}: frames must be in 1..{n_frames}, first <= last")
+    return first - 1, last - 1
 
 
 def turned(point_xy: np.ndarray, angle_rad: np.ndarray | float) -> np.ndarray:

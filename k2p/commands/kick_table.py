@@ -20,6 +20,7 @@ from k2p.finetune.search.evaluator import SIMULATORS, TrialRunner
 from k2p.finetune.search.misses import measure_misses, random_targets
 from k2p.finetune.search.query import TableQuery
 from k2p.finetune.search.table import GridSpec, KickTable, build_table
+from k2p.finetune.search.variants import parse_frames
 from k2p.motion.errors import ConfigError
 from k2p.motion.formats import load_motion
 from k2p.motion.world import WorldConfig
@@ -36,6 +37,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-o", "--out", type=Path, help="build: the table (.npz)")
     parser.add_argument("--params", nargs="+", type=Path, default=[], help="build: UT parameter files for .skl sources")
     parser.add_argument("--skill", help="build: UT skill (default: the first in the file)")
+    parser.add_argument("--kick-frames", metavar="F[-G]",
+                        help="build: the kick phase whose excursions strength scales, frames from 1 (default: the "
+                             "frame that moves the kicking leg the most); the same for every source")
     parser.add_argument("--trials", type=int, default=3, help="build: protocol kicks per grid point (default 3)")
     parser.add_argument("--seed", type=int, default=0,
                         help="seed of the ball offsets (build) and of the random targets (misses) (default 0)")
@@ -86,11 +90,13 @@ def _build(args: argparse.Namespace) -> int:
     types = {m.robot_type for m in motions}
     if len(types) != 1:
         raise ConfigError(f"kick-table: the sources are for different robot types ({sorted(types)}); one table per type")
+    phases = [parse_frames(args.kick_frames, len(m.frames)) for m in motions] if args.kick_frames else None
     n = len(motions) * len(grid.strength) * len(grid.offset_m) * args.trials
     with _runner(args, types.pop(), args.trials, args.seed) as runner, \
             tqdm(total=n, desc="kick-table", unit="kick", file=sys.stderr, disable=None) as bar:
         table = build_table(list(zip(args.items, motions)), grid, runner, bar.update,
-                            header={"source_files": files, "grid": args.grid, "seed": args.seed})
+                            header={"source_files": files, "grid": args.grid, "seed": args.seed},
+                            kick_frames=phases)
     table.save(args.out)
     ok = int((table.success >= 1).sum())
     print(f"wrote {args.out}: {len(motions)} source(s) × {len(grid.strength)} strengths × {len(grid.offset_m)} offsets, "
