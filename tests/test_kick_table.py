@@ -15,8 +15,9 @@ from k2p.finetune.search.query import TableQuery
 from k2p.finetune.search.table import GridSpec, KickTable
 from k2p.finetune.search.variants import kick_frame, parse_frames, scaled_kick, turned
 from k2p.motion.errors import ConfigError
-from k2p.motion.formats import load_motion
 from k2p.motion.keyframe import Execution, Keyframe, KeyframeMotion
+
+from _cli_errors import cli_error
 
 REPO = Path(__file__).resolve().parents[1]
 NATIVE = REPO / "keyframes" / "k2p_kick_right.kf.toml"
@@ -136,24 +137,15 @@ def test_table_file_round_trip(tmp_path):
     assert np.array_equal(again.rest_xy_m, table.rest_xy_m) and again.header["kick_frames"] == [[2, 2], [2, 2]]
 
 
-def _cli_error(argv, capsys) -> str:
-    from k2p.cli import main
-
-    assert main(argv) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1, err
-    return err[0]
-
-
 def test_cli_errors_are_one_line(tmp_path, capsys):
     _linear_table().save(tmp_path / "t.npz")
-    assert "LO < HI" in _cli_error(["kick-table", str(NATIVE), "--grid", "strength=1:0:3,offset=0:0.01:2,angle=0:0",
+    assert "LO < HI" in cli_error(["kick-table", str(NATIVE), "--grid", "strength=1:0:3,offset=0:0.01:2,angle=0:0",
                                     "-o", str(tmp_path / "x.npz")], capsys)
-    assert "needs --grid" in _cli_error(["kick-table", str(NATIVE)], capsys)
-    assert "no such file" in _cli_error(["kick-table", "query", str(tmp_path / "none.npz"), "--target", "1", "1"], capsys)
-    assert "needs --target" in _cli_error(["kick-table", "query", str(tmp_path / "t.npz")], capsys)
+    assert "needs --grid" in cli_error(["kick-table", str(NATIVE)], capsys)
+    assert "no such file" in cli_error(["kick-table", "query", str(tmp_path / "none.npz"), "--target", "1", "1"], capsys)
+    assert "needs --target" in cli_error(["kick-table", "query", str(tmp_path / "t.npz")], capsys)
     (tmp_path / "bad.npz").write_text("not a table")
-    assert "bad.npz" in _cli_error(["kick-table", "query", str(tmp_path / "bad.npz"), "--target", "1", "1"], capsys)
+    assert "bad.npz" in cli_error(["kick-table", "query", str(tmp_path / "bad.npz"), "--target", "1", "1"], capsys)
 
 
 def test_small_real_table(tmp_path, capsys):

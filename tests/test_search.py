@@ -22,6 +22,7 @@ from k2p.motion.errors import ConfigError
 from k2p.motion.formats import load_motion
 from k2p.motion.report import TrialResult
 
+from _cli_errors import cli_error
 from _formats_files import external, ut_params
 from _search_synthetic import run as synthetic_run
 
@@ -226,25 +227,16 @@ def test_resume_after_sigkill_ends_where_an_uninterrupted_run_does(name, tmp_pat
 
 # ---- the command line --------------------------------------------------------------------
 
-def _cli_error(argv, capsys) -> str:
-    from k2p.cli import main
-
-    assert main(argv) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1, err
-    return err[0]
-
-
 def test_cli_errors_are_one_line(tmp_path, capsys):
     skl = str(external(KICK_SKL))
     params = [str(p) for p in ut_params(0)]
-    assert "does not use $kick_p99" in _cli_error(["tune", skl, "--params", *params, "--search", "kick_p99",
+    assert "does not use $kick_p99" in cli_error(["tune", skl, "--params", *params, "--search", "kick_p99",
                                                   "-o", str(tmp_path / "o.txt")], capsys)
-    assert "--search: name the frame parameters" in _cli_error(
+    assert "--search: name the frame parameters" in cli_error(
         ["tune", str(NATIVE), "-o", str(tmp_path / "o.kf.toml")], capsys).replace("--params", "--search")
-    assert "budget must be" in _cli_error(["tune", str(NATIVE), "--search", "2.rlj3", "--budget", "0",
+    assert "budget must be" in cli_error(["tune", str(NATIVE), "--search", "2.rlj3", "--budget", "0",
                                           "-o", str(tmp_path / "o.kf.toml")], capsys)
-    assert "no such file" in _cli_error(["tune", str(tmp_path / "none.skl"), "-o", str(tmp_path / "o")], capsys)
+    assert "no such file" in cli_error(["tune", str(tmp_path / "none.skl"), "-o", str(tmp_path / "o")], capsys)
 
 
 def test_tune_cli_end_to_end_small(tmp_path, capsys):

@@ -35,7 +35,7 @@ from k2p.motion.formats.ut import choose_skill, parse_skills, resolve_skill
 from k2p.motion.formats.ut_params import load_params, substitute, used_params
 from k2p.motion.fileio import write_atomic
 from k2p.motion.joints import CYCLE_S, joint_info
-from k2p.motion.keyframe import Keyframe, KeyframeMotion
+from k2p.motion.keyframe import KeyframeMotion
 
 
 @dataclass(frozen=True)
