@@ -251,3 +251,68 @@ def test_tune_cli_end_to_end_small(tmp_path, capsys):
     assert load_motion(out).robot_type == 0
     history = json.loads(Path(f"{out}.history.json").read_text())
     assert len(history["evaluations"]) == 3
+
+
+@pytest.mark.simspark
+def test_tune_in_simspark_smallest(tmp_path, capsys):
+    """The same search loop in the league's server: the base and one candidate, one kick each."""
+    from k2p.cli import main
+    from k2p.motion.errors import ServerError
+    from k2p.motion.simspark import find_server
+
+    try:
+        find_server()
+    except ServerError as exc:
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"CI needs the server: {exc}")
+        pytest.skip(str(exc))
+
+    out = tmp_path / "tuned.txt"
+    argv = ["tune", str(external(KICK_SKL)), "--params", *map(str, ut_params(0)), "--skill", "SKILL_KICK_RIGHT_LEG",
+            "--search", "kick_p1", "--optimizer", "sa", "--budget", "1", "--trials-per-eval", "1", "--workers", "1",
+            "--sim", "simspark", "-o", str(out), "--json"]
+    assert main(argv) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["evaluations"] == 1 and summary["base"]["distance_mean_m"] > 2.0
+    assert json.loads(Path(f"{out}.history.json").read_text())["header"]["sim"] == "simspark"
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            out.append(int(stat.parent.name))
+    return out
+
+
+@pytest.mark.slow
+def test_cli_resume_after_sigkill_with_worker_processes(tmp_path):
+    """The real command with 2 worker processes, killed and resumed, against an unkilled run;
+    the killed run's workers go away with it."""
+    base = [sys.executable, "-m", "k2p.cli", "tune", str(NATIVE), "--search", "4.rlj3=-4:4", "4.rlj5=-6:6",
+            "--optimizer", "cma", "--popsize", "4", "--budget", "8", "--trials-per-eval", "2", "--workers", "2"]
+    subprocess.run([*base, "-o", str(tmp_path / "whole.kf.toml")], check=True, capture_output=True)
+    out = tmp_path / "killed.kf.toml"
+    history = Path(f"{out}.history.json")
+    proc = subprocess.Popen([*base, "-o", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and not (history.exists()
+                                               and len(json.loads(history.read_text())["evaluations"]) >= 5):
+        time.sleep(0.05)
+    workers = _children(proc.pid)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert len(json.loads(history.read_text())["evaluations"]) < 9
+    subprocess.run([*base, "-o", str(out), "--resume"], check=True, capture_output=True)
+    whole = json.loads((tmp_path / "whole.kf.toml.history.json").read_text())
+    resumed = json.loads(history.read_text())
+    assert resumed["evaluations"] == whole["evaluations"]
+    assert out.read_text() == (tmp_path / "whole.kf.toml").read_text()
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and any(Path(f"/proc/{w}").exists() for w in workers):
+        time.sleep(0.1)
+    assert not any(Path(f"/proc/{w}").exists() for w in workers)
