@@ -43,7 +43,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trials", type=int, default=3, help="build: protocol kicks per grid point (default 3)")
     parser.add_argument("--seed", type=int, default=0,
                         help="seed of the ball offsets (build) and of the random targets (misses) (default 0)")
-    parser.add_argument("--ball-offset", type=float, default=None, help="build: random ball offset ± metres (default 0.02)")
+    parser.add_argument("--ball-offset", type=float, default=None, help="random ball offset ± metres (build: default 0.02; misses: default the table's)")
     parser.add_argument("--sim", choices=SIMULATORS, default="mujoco", help="simulator (default mujoco)")
     parser.add_argument("--workers", type=int, default=0, help="worker processes (default: all cores)")
     parser.add_argument("--target", nargs=2, type=float, metavar=("X", "Y"),
