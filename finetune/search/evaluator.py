@@ -12,6 +12,9 @@ once, as ``evaluate`` does per worker) and closes it when the process ends.
 from __future__ import annotations
 
 import multiprocessing
+import os
+import threading
+import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 
@@ -57,6 +60,22 @@ def run_job(job: Job) -> TrialResult:
     return run_trial(world, KeyframePlayer(motion), offset, protocol)
 
 
+def _watch_parent(parent_pid: int) -> None:
+    """Worker initializer: end this worker (closing its simulators, so no server is left behind)
+    when the parent process is gone, e.g. killed with SIGKILL. A pool worker would otherwise
+    wait for work forever: it holds both ends of its job queue, so it never sees the parent go."""
+
+    def watch() -> None:
+        while os.getppid() == parent_pid:
+            time.sleep(0.5)
+        try:
+            close_worlds()
+        finally:
+            os._exit(1)
+
+    threading.Thread(target=watch, daemon=True, name="k2p-parent-watch").start()
+
+
 def close_worlds() -> None:
     """Close this process's simulators (the in-process ones at the end of a command)."""
     while _worlds:
@@ -99,7 +118,8 @@ class TrialRunner:
         flat: list[TrialResult] = []
         if self.workers > 1 and len(jobs) > 1:
             if self._pool is None:
-                self._pool = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"))
+                self._pool = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"),
+                                                 initializer=_watch_parent, initargs=(os.getpid(),))
             results = (f.result() for f in [self._pool.submit(run_job, j) for j in jobs])
         else:
             results = (run_job(j) for j in jobs)
