@@ -23,6 +23,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "export": ("export", "export a clone as ONNX or as a keyframe file"),
     "view": ("view", "web viewer: kicks side by side"),
     "log-import": ("log_import", "robots, joint angles and kicks from a SimSpark monitor log"),
+    "tune": ("tune", "search a keyframe kick's parameters (simulated annealing, DE, CMA-ES)"),
+    "kick-table": ("kick_table", "kick look-up table: build a grid of kick variants, query it for a target"),
 }
 
 

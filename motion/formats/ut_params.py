@@ -112,3 +112,7 @@ def substitute_tracked(
     out.append(text[pos:])
     return "".join(out), spans
 
+
+def used_params(text: str) -> list[str]:
+    """The ``$name`` parameters a skill file uses, sorted (``k2p tune`` searches them)."""
+    return sorted(set(_PARAM.findall(text)))
