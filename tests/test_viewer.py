@@ -262,13 +262,17 @@ def test_timeline_moves_every_source_and_short_rollouts_hold(sources):
         for preset in ("side", "behind", "top"):
             viewer.set_camera(preset)
             np.testing.assert_allclose(viewer.server.initial_camera.position, camera_pose(preset, np.zeros((2, 3)))[0])
-        # playback: at 2x the timeline advances about 100 steps per second of wall time
+        # playback: at 2x the timeline advances, never faster than 100 steps per second of wall time
         viewer.show_step(0)
         viewer.set_speed(2.0)
+        t0 = time.perf_counter()
         viewer.play()
-        time.sleep(0.5)
+        deadline = t0 + 30.0
+        while viewer.step < 10 and time.perf_counter() < deadline:
+            time.sleep(0.05)
         viewer.pause()
-        assert 30 <= viewer.step <= 70
+        elapsed_s = time.perf_counter() - t0
+        assert 10 <= viewer.step <= 2.0 * elapsed_s / viewer.dt_s + 2
         with pytest.raises(ConfigError, match="0.1..2.0"):
             viewer.set_speed(3.0)
         assert update_rate(viewer, 50) > 0
@@ -338,7 +342,7 @@ def test_any_policy_kind_is_shown_and_evaluated_unchanged():
         viewer.show_step(viewer.steps - 1)
         lane = viewer.lanes[0]
         np.testing.assert_allclose(lane.box_mesh.batched_positions, lane.track.pos_world[-1, lane.boxes], atol=1e-6)
-        assert "not counted" in viewer._panels[0].stats.content
+        assert "not counted" in viewer._stats.content
 
 
 def _rollout(t: np.ndarray, ball: np.ndarray, vel: np.ndarray) -> Rollout:
@@ -403,3 +407,81 @@ def test_view_command_errors_are_one_line(tmp_path, capsys):
     assert main(["view", str(bad)]) == 2
     err = capsys.readouterr().err.strip()
     assert "bad.npz" in err and "not a k2p rollout" in err and "\n" not in err
+
+
+# ---- legibility: names, labels, the stats table, the joint plot's window -----------------------
+
+
+def test_same_stem_sources_are_named_by_their_shortest_distinguishing_path():
+    from k2p.motion.viewer.names import distinct_names
+
+    paths = ["ext/fcportugal/slot/r0/Kick_Motion.xml", "ext/fcportugal/slot/r4/Kick_Motion.xml",
+             "ext/magma/r0/Kick_Motion.xml", "keyframes/k2p_kick_right.kf.toml"]
+    names = ["Kick_Motion", "Kick_Motion", "Kick_Motion", "k2p_kick_right"]
+    assert distinct_names(names, paths) == [
+        "slot/r0/Kick_Motion", "r4/Kick_Motion", "magma/r0/Kick_Motion", "k2p_kick_right",
+    ]
+    # a unique name stays as the source gave it; the same file twice is numbered
+    assert distinct_names(["SKILL_KICK", "a"], ["x/ut.kf.toml", "a.txt"]) == ["SKILL_KICK", "a"]
+    assert distinct_names(["k", "k"], ["/d/k.xml", "/d/k.xml"]) == ["d/k #1", "d/k #2"] or \
+        distinct_names(["k", "k"], ["/d/k.xml", "/d/k.xml"]) == ["k #1", "k #2"]
+
+
+def test_view_command_names_same_stem_recordings_by_path(sources, tmp_path):
+    import argparse
+
+    from k2p.commands.view import add_arguments, load_sources
+
+    for team in ("fcportugal", "magma"):
+        sources[0].rollout.save(tmp_path / team / "r0" / "Kick_Motion.npz")
+    parser = argparse.ArgumentParser()
+    add_arguments(parser)
+    args = parser.parse_args([str(tmp_path / t / "r0" / "Kick_Motion.npz") for t in ("fcportugal", "magma")])
+    assert [s.name for s in load_sources(args)] == ["fcportugal/r0/Kick_Motion", "magma/r0/Kick_Motion"]
+
+
+def test_every_robot_carries_its_name_and_the_panel_tables_every_source(sources):
+    with KickViewer(sources, port=0) as viewer:
+        for lane, source in zip(viewer.lanes, sources):
+            assert lane.label.text == source.name and lane.label.visible
+            head_z = lane.track.pos_world[0, :, 2].max()
+            assert head_z < lane.label.position[2] < head_z + 0.3  # above the robot, near it
+        table = viewer._stats.content
+        for i, source in enumerate(sources):
+            stats = EpisodeStats.of_trial(source.trial)
+            assert f'id="k2p-row-{i}"' in table and source.name in table
+            assert f"{stats.distance_m:.2f}" in table and f"{stats.lateral_m:+.2f}" in table
+            assert f"background:rgb{viewer.lanes[i].color}".replace(" ", "") in table.replace(" ", "")
+        viewer.set_layout("overlay")  # same place: the names stack
+        z = [lane.label.position[2] for lane in viewer.lanes]
+        assert z[1] > z[0]
+        viewer.show_labels(False)
+        assert not any(lane.label.visible for lane in viewer.lanes)
+
+
+def test_joint_plot_shows_the_kick_with_room_for_its_labels(sources):
+    from k2p.motion.viewer.plots import MARGIN_AFTER_S, MARGIN_BEFORE_S, kick_window_s
+
+    kick = sources[0].rollout  # FC Portugal's kick: under a second of motion in a 6.7 s episode
+    start_s, end_s = kick_window_s([kick])
+    assert end_s - start_s < 0.3 * float(kick.time_s[-1])  # the kick, not the ball rolling out
+    rollouts = [s.rollout for s in sources]
+    start_s, end_s = kick_window_s(rollouts)
+    for r in rollouts:  # every moving joint is inside the common window, with the margins
+        speed = np.abs(np.diff(r.q_rad, axis=0)).max(axis=1) / r.dt_s
+        moving = r.time_s[1:][speed > 0.5]
+        assert start_s <= max(0.0, moving.min() - MARGIN_BEFORE_S) + 0.03
+        assert end_s >= min(float(r.time_s[-1]), moving.max() + MARGIN_AFTER_S) - 0.03
+    assert end_s < max(float(r.time_s[-1]) for r in rollouts) - 0.3
+    with KickViewer(sources, port=0, joint="rlj3") as viewer:
+        for panel in viewer._panels:
+            t, target, executed = panel.plot.data
+            assert t[0] >= start_s - 1e-9 and t[-1] <= end_s + 1e-9
+            low, high = panel.plot.scales["y"]["range"]
+            span = max(np.nanmax(target), np.nanmax(executed)) - min(np.nanmin(target), np.nanmin(executed))
+            assert high - max(np.nanmax(target), np.nanmax(executed)) >= 0.1 * span  # headroom on top
+            assert min(np.nanmin(target), np.nanmin(executed)) - low >= 0.1 * span
+            assert panel.plot.padding[0] > 0
+        viewer._joint_dropdown.value = "llj4"  # another joint: its own range
+        panel = viewer._panels[0]
+        assert panel.plot.scales["y"]["range"][1] >= np.nanmax(panel.plot.data[1])

@@ -13,6 +13,7 @@ import argparse
 import json
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 from k2p.motion.errors import K2PError
@@ -53,32 +54,36 @@ def load_sources(args: argparse.Namespace) -> list:
     """ViewerSources for the command line's files, simulated or loaded, in order."""
     from tqdm import tqdm
 
+    from k2p.motion.viewer.names import distinct_names
     from k2p.motion.viewer.sources import rollout_source, simulate_source
     from k2p.motion.world import WorldConfig
     from k2p.sources import load_source
 
+    loaded = []  # (name, rollout source) or (name, (make_policy, robot_type)), before any simulation
+    for path in args.sources:
+        if path.suffix.lower() == ".npz":
+            recorded = rollout_source(path)
+            loaded.append((recorded.name, recorded))
+        else:
+            (name, make_policy, robot_type), record = call_collecting(
+                lambda p=path: load_source(p, args.robot_type, params=tuple(args.params), skill=args.skill)
+            )
+            print_warnings("view", record)
+            loaded.append((name, (make_policy, robot_type)))
+    names = distinct_names([name for name, _ in loaded], args.sources)
     out = []
-    with tqdm(total=len(args.sources), desc="view: simulating", unit="source", file=sys.stderr,
+    with tqdm(total=len(loaded), desc="view: simulating", unit="source", file=sys.stderr,
               disable=None, leave=False) as bar:
-        for path in args.sources:
-            if path.suffix.lower() == ".npz":
-                out.append(rollout_source(path))
-            else:
-                (name, make_policy, robot_type), record = call_collecting(
-                    lambda p=path: load_source(p, args.robot_type, params=tuple(args.params), skill=args.skill)
-                )
-                print_warnings("view", record)
+        for name, (_, what) in zip(names, loaded):
+            if isinstance(what, tuple):
+                make_policy, robot_type = what
                 kw: dict = {"robot_type": robot_type}
                 if args.ball_offset is not None:
                     kw["ball_offset_range_m"] = args.ball_offset
                 out.append(simulate_source(name, make_policy, WorldConfig(**kw), seed=args.seed))
+            else:
+                out.append(replace(what, name=name))
             bar.update(1)
-    names = [s.name for s in out]
-    for i, s in enumerate(out):  # same name twice (one kick, two robot types): number them
-        if names.count(s.name) > 1:
-            from dataclasses import replace
-
-            out[i] = replace(s, name=f"{s.name} #{names[: i + 1].count(s.name)}")
     return out
 
 

@@ -39,7 +39,17 @@ from .geometry import (
     unit_box_mesh,
     unit_sphere_mesh,
 )
-from .layout import GHOST_OPACITY, camera_pose, check_layout, lane_offsets_m, source_color
+from .layout import (
+    BACKGROUND_RGB,
+    GHOST_OPACITY,
+    LABEL_LIFT_M,
+    LABEL_ROW_M,
+    camera_pose,
+    check_layout,
+    lane_offsets_m,
+    source_color,
+)
+from .plots import kick_window_s, padded_range
 from .sources import EpisodeStats, ViewerSource, world_config_for
 
 SPEEDS = (0.1, 2.0)
@@ -83,6 +93,12 @@ class _Lane:
         self.trail = scene.add_line_segments(
             f"/sources/{index}/trail", points=self._trail_points(0), colors=self.color, thickness=3.0,
             thickness_units="screen",
+        )
+        start = self.track.pos_world[0]
+        self._label_base = np.array([start[:, 0].mean(), start[:, 1].mean(), start[:, 2].max() + LABEL_LIFT_M])
+        self.label = scene.add_label(
+            f"/sources/{index}/label", source.name, position=self._label_base, anchor="bottom-center",
+            font_screen_scale=1.3,
         )
 
     def _add_bodies(self) -> None:
@@ -143,8 +159,10 @@ class _Lane:
         self.trail.points = self._trail_points(t)
         self.step = t
 
-    def set_offset(self, offset_m: np.ndarray, ghost: bool) -> None:
+    def set_offset(self, offset_m: np.ndarray, ghost: bool, label_row: int = 0) -> None:
+        """Move the lane to ``offset_m``; overlaid sources stack their labels (row 0 lowest)."""
         self.root.position = tuple(float(x) for x in offset_m)
+        self.label.position = self._label_base + np.array([0.0, 0.0, LABEL_ROW_M * label_row])
         opacity = GHOST_OPACITY if ghost else None
         if opacity != self.opacity:
             # viser 1.1.1's client loses a batched mesh whose opacity changes after creation:
@@ -183,18 +201,23 @@ class KickViewer:
         try:
             self.server.scene.set_up_direction("+z")
             self.server.gui.configure_theme(control_width="large", show_share_button=False)
+            # the field's green beyond the field, so that no white strip shows above the horizon
+            self.server.scene.set_background_image(np.full((4, 4, 3), BACKGROUND_RGB, dtype=np.uint8), format="png")
             self._lock = threading.RLock()
             self._models: dict = {}
-            self._field()
-            self.lanes = [_Lane(self.server, i, s, self._models) for i, s in enumerate(self.sources)]
-            self.steps = max(lane.steps for lane in self.lanes)
+            self.colors = [source_color(i) for i in range(len(self.sources))]
+            self.steps = max(s.rollout.steps for s in self.sources)
             self.dt_s = float(self.sources[0].rollout.dt_s or CYCLE_S)
             self.step = 0
             self.playing = False
             self.speed = 1.0
             self.camera = camera
             self.updates = 0
+            self.labels = True
+            # the panel first: a browser that connects gets the numbers before the (larger) scene
             self._gui(joint)
+            self._field()
+            self.lanes = [_Lane(self.server, i, s, self._models) for i, s in enumerate(self.sources)]
             self.set_layout(layout)
             self.set_camera(camera)
         except BaseException:
@@ -258,10 +281,20 @@ class KickViewer:
         offsets = lane_offsets_m(len(self.lanes), layout)
         with self.server.atomic():
             for i, lane in enumerate(self.lanes):
-                lane.set_offset(offsets[i], ghost=(layout == "overlay" and i > 0))
+                overlay = layout == "overlay"
+                lane.set_offset(offsets[i], ghost=overlay and i > 0, label_row=i if overlay else 0)
         if self._layout_dropdown.value != layout:
             self._layout_dropdown.value = layout
         self.set_camera(self.camera)
+
+    def show_labels(self, shown: bool) -> None:
+        """Show or hide the source names above the robots."""
+        self.labels = bool(shown)
+        with self.server.atomic():
+            for lane in self.lanes:
+                lane.label.visible = self.labels
+        if self._labels_checkbox.value != self.labels:
+            self._labels_checkbox.value = self.labels
 
     def set_camera(self, preset: str) -> None:
         pos, look = camera_pose(preset, lane_offsets_m(len(self.lanes), self.layout))
@@ -334,13 +367,7 @@ class KickViewer:
 
     def _gui(self, joint: str) -> None:
         gui = self.server.gui
-        legend = "".join(
-            f'<div style="display:flex;align-items:center;gap:8px;margin:2px 0">'
-            f'<span style="display:inline-block;width:14px;height:14px;border-radius:3px;'
-            f'background:rgb{lane.color}"></span><span>{html.escape(lane.source.name)}</span></div>'
-            for lane in self.lanes
-        )
-        gui.add_html(f'<div style="padding:4px 12px;font-size:0.9em">{legend}</div>')
+        self._stats = gui.add_html(_stats_table(self.sources, self.colors))
         with gui.add_folder("Playback"):
             self._time_md = gui.add_markdown("t = 0.00 s")
             self._slider = gui.add_slider("step", min=0, max=max(self.steps - 1, 1), step=1, initial_value=0)
@@ -349,6 +376,7 @@ class KickViewer:
             self._speed_slider = gui.add_slider("speed ×", min=SPEEDS[0], max=SPEEDS[1], step=0.1, initial_value=1.0)
             self._layout_dropdown = gui.add_dropdown("layout", options=("lanes", "overlay"), initial_value=self.layout)
             cameras = gui.add_button_group("camera", options=("side", "behind", "top"))
+            self._labels_checkbox = gui.add_checkbox("names in the scene", initial_value=True)
 
         @self._slider.on_update
         def _(_event) -> None:
@@ -377,9 +405,18 @@ class KickViewer:
         def _(event) -> None:
             self.set_camera(event.target.value)
 
+        @self._labels_checkbox.on_update
+        def _(_event) -> None:
+            if self._labels_checkbox.value != self.labels:
+                self.show_labels(self._labels_checkbox.value)
+
         with gui.add_folder("Joint plots"):
             self._joint_dropdown = gui.add_dropdown("joint", options=_joint_names(self.sources), initial_value=joint)
-        self._panels = [_SourcePanel(self, lane, self._joint_dropdown.value) for lane in self.lanes]
+        window_s = kick_window_s([s.rollout for s in self.sources])
+        self._panels = [
+            _SourcePanel(self, source, color, self._joint_dropdown.value, window_s)
+            for source, color in zip(self.sources, self.colors)
+        ]
 
         @self._joint_dropdown.on_update
         def _(_event) -> None:
@@ -388,20 +425,18 @@ class KickViewer:
 
 
 class _SourcePanel:
-    """One source's folder: protocol numbers, the evaluate button and the joint plot."""
+    """One source's folder: the evaluate button, its report and the joint plot over the kick."""
 
-    def __init__(self, viewer: KickViewer, lane: _Lane, joint: str) -> None:
-        self.viewer, self.lane = viewer, lane
+    def __init__(self, viewer: KickViewer, source: ViewerSource, color: tuple[int, int, int], joint: str,
+                 window_s: tuple[float, float]) -> None:
+        self.viewer, self.source, self.color = viewer, source, color
+        rollout = source.rollout
+        t = np.asarray(rollout.time_s, dtype=float)
+        self._window = np.flatnonzero((t >= window_s[0] - 1e-9) & (t <= window_s[1] + 1e-9))
         gui = viewer.server.gui
-        source = lane.source
-        r, g, b = lane.color
+        r, g, b = color
         with gui.add_folder(source.name):
             gui.add_html(f'<div style="height:4px;margin:0 12px;background:rgb({r},{g},{b})"></div>')
-            if source.trial is not None:
-                stats, label = EpisodeStats.of_trial(source.trial), "this kick (protocol trial 0)"
-            else:
-                stats, label = EpisodeStats.of(source.rollout), "this recording"
-            self.stats = gui.add_markdown(_episode_markdown(stats, label))
             self.report = gui.add_markdown("")
             self.trials = gui.add_number("trials", initial_value=100, min=1, max=10000, step=1)
             self.button = gui.add_button(
@@ -409,15 +444,15 @@ class _SourcePanel:
                 hint=None if source.evaluate else "a recorded rollout cannot be re-run",
             )
             self.progress = gui.add_progress_bar(0.0, visible=False)
+            data = self._plot_data(joint)
             self.plot = gui.add_uplot(
-                data=self._plot_data(joint), series=self._series(joint), height=180, aspect=2.0,
-                scales={"x": {"time": False}}, axes=({"label": "t [s]"}, {"label": "deg"}),
-                title=f"{joint} [deg]",
+                data=data, series=self._series(), height=180, aspect=2.0, scales=self._scales(data),
+                axes=({"label": "t [s]"}, {"label": "deg"}), title=f"{joint} [deg]", padding=(16, 16, 0, 0),
             )
         self.button.on_click(lambda _e: self._start_evaluation())
 
-    def _series(self, joint: str) -> tuple:
-        r, g, b = self.lane.color
+    def _series(self) -> tuple:
+        r, g, b = self.color
         return (
             {"label": "t [s]"},
             {"label": "target", "stroke": "rgb(90,90,90)", "width": 1.5, "dash": [6, 4]},
@@ -425,20 +460,28 @@ class _SourcePanel:
         )
 
     def _plot_data(self, joint: str) -> tuple[np.ndarray, ...]:
-        rollout = self.lane.source.rollout
-        t = np.asarray(rollout.time_s, dtype=float)
+        """Time, target and executed angle [deg] of ``joint`` inside the kick window."""
+        rollout, w = self.source.rollout, self._window
+        t = np.asarray(rollout.time_s, dtype=float)[w]
         if joint not in rollout.joint_names:
             nan = np.full(len(t), np.nan)
             return (t, nan, nan)
         j = rollout.joint_names.index(joint)
-        return (t, np.degrees(rollout.q_target_rad[:, j]), np.degrees(rollout.q_rad[:, j]))
+        return (t, np.degrees(rollout.q_target_rad[w, j]), np.degrees(rollout.q_rad[w, j]))
+
+    @staticmethod
+    def _scales(data: tuple[np.ndarray, ...]) -> dict:
+        low, high = padded_range(data[1:])
+        return {"x": {"time": False}, "y": {"auto": False, "range": [low, high]}}
 
     def plot_joint(self, joint: str) -> None:
-        self.plot.data = self._plot_data(joint)
+        data = self._plot_data(joint)
+        self.plot.data = data
+        self.plot.scales = self._scales(data)
         self.plot.title = f"{joint} [deg]"
 
     def _start_evaluation(self) -> None:
-        evaluate = self.lane.source.evaluate
+        evaluate = self.source.evaluate
         if evaluate is None or self.button.disabled:
             return
         trials = int(self.trials.value)
@@ -472,11 +515,32 @@ def _joint_names(sources: Sequence[ViewerSource]) -> list[str]:
     return names
 
 
-def _episode_markdown(s: EpisodeStats, label: str) -> str:
-    counted = "counted" if s.counted else "not counted"
+def _source_stats(source: ViewerSource) -> EpisodeStats:
+    """The protocol's numbers of the shown kick (measured on the recording when it cannot act)."""
+    return EpisodeStats.of_trial(source.trial) if source.trial is not None else EpisodeStats.of(source.rollout)
+
+
+def _stats_table(sources: Sequence[ViewerSource], colors: Sequence[tuple[int, int, int]]) -> str:
+    """Every source in one row of the panel's top table: its colour, name and the kick's numbers."""
+    cell = "padding:1px 4px;text-align:right;white-space:nowrap"
+    head = "".join(f'<th style="{cell}">{h}</th>' for h in ("dist m", "lat m", "height m", "launch m/s", ""))
+    rows = []
+    for i, (source, (r, g, b)) in enumerate(zip(sources, colors)):
+        s = _source_stats(source)
+        values = (f"{s.distance_m:.2f}", f"{s.lateral_m:+.2f}", f"{s.height_max_m:.2f}",
+                  f"{s.launch_speed_m_s:.2f}", "counted" if s.counted else "not counted")
+        rows.append(
+            f'<tr id="k2p-row-{i}"><td style="padding:1px 4px"><span id="k2p-swatch-{i}" style="display:inline-block;'
+            f'width:14px;height:14px;border-radius:3px;vertical-align:middle;background:rgb({r},{g},{b})"></span></td>'
+            f'<td style="padding:1px 4px;word-break:break-all">{html.escape(source.name)}</td>'
+            + "".join(f'<td style="{cell}">{v}</td>' for v in values) + "</tr>"
+        )
+    note = ("protocol trial 0 of each kick (a recording: measured on it); "
+            "the folders below evaluate N trials")
     return (
-        f"**{label}** ({counted}, launch {s.launch_speed_m_s:.2f} m/s)  \n"
-        f"distance {s.distance_m:.2f} m · lateral {s.lateral_m:+.2f} m · height {s.height_max_m:.2f} m"
+        f'<div style="padding:2px 8px;font-size:0.8em"><table id="k2p-stats" style="border-collapse:collapse;'
+        f'width:100%"><tr><th></th><th style="padding:1px 4px;text-align:left">source</th>{head}</tr>'
+        f'{"".join(rows)}</table><div style="opacity:0.7;margin-top:2px">{note}</div></div>'
     )
 
 

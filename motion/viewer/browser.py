@@ -29,6 +29,9 @@ import websockets
 from ..errors import K2PError
 
 CHROMIUM_NAMES: tuple[str, ...] = ("chromium", "chromium-browser", "google-chrome", "chrome")
+CALL_TIMEOUT_S: float = 120.0
+"""Longest wait for one DevTools answer: a screenshot of a WebGL page under software rendering
+takes seconds when the machine is loaded."""
 _HIDE_NOTIFICATIONS = (
     "(() => { const s = document.createElement('style');"
     " s.textContent = '.mantine-Notifications-root { display: none !important; }';"
@@ -145,7 +148,7 @@ class HeadlessChromium:
         async def go() -> dict:
             await self._ws.send(json.dumps({"id": request_id, "method": method, "params": params}))
             while True:
-                message = json.loads(await asyncio.wait_for(self._ws.recv(), timeout=30))
+                message = json.loads(await asyncio.wait_for(self._ws.recv(), timeout=CALL_TIMEOUT_S))
                 if message.get("id") == request_id:
                     if "error" in message:
                         raise K2PError(f"DevTools {method}: {message['error'].get('message')}")

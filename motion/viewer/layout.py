@@ -29,7 +29,16 @@ PALETTE: tuple[tuple[int, int, int], ...] = (
     (140, 90, 40),  # brown
     (120, 120, 120),  # grey
 )
-"""Source colours, far in hue from each other, from the field's green and the ball's white."""
+"""Source colours, far in hue from each other, from the field's green and the ball's white. The
+legend and the robots use these same numbers; each keeps its hue on the lit robot in the browser
+(tests/test_viewer_browser.py compares the legend's swatch with the robot's pixels)."""
+BACKGROUND_RGB: tuple[int, int, int] = (149, 209, 143)
+"""Behind the scene: the field's green as the browser draws it at the horizon, so that the field
+seems to go on instead of ending in a white strip."""
+LABEL_LIFT_M: float = 0.12
+"""A source's name floats this far above its robot's highest geom at the start."""
+LABEL_ROW_M: float = 0.1
+"""Overlaid sources stack their names this far apart."""
 
 
 def source_color(index: int) -> tuple[int, int, int]:
