@@ -22,6 +22,7 @@ from k2p.motion.world import WorldConfig
 from k2p.sources import load_source
 
 EXTERNAL = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes"
+FCP_KICK_T4 = EXTERNAL / "fcportugal" / "slot" / "r4" / "Kick_Motion.xml"
 KICKS = (
     EXTERNAL / "fcportugal" / "slot" / "r0" / "Kick_Motion.xml",
     EXTERNAL / "dreamwing3d" / "Apollo_Open_Motion" / "Kick_15M_t0_Right.txt",
@@ -82,6 +83,93 @@ def test_viewer_in_headless_chromium():
 
         rate = update_rate(viewer, 200)  # with a real client connected
         assert rate > 0
+
+
+@pytest.mark.filterwarnings("ignore::UserWarning")
+def test_viewer_is_legible_at_1280x720():
+    """Four sources (two with the same file name): the panel is there with the first picture of
+    the scene, every source's numbers are visible at once, the legend's colour is the robot's,
+    every robot carries its name and no white strip shows above the field."""
+    from k2p.motion.viewer.names import distinct_names
+
+    paths = (*KICKS, FCP_KICK_T4)
+    loaded = [load_source(path, 4 if path == FCP_KICK_T4 else 0) for path in paths]
+    names = distinct_names([name for name, _, _ in loaded], paths)
+    sources = [simulate_source(n, make, WorldConfig(robot_type=rt), seed=0) for n, (_, make, rt) in zip(names, loaded)]
+    assert names[0] != names[3] and names[0].endswith("Kick_Motion")
+    with KickViewer(sources, port=0) as viewer, HeadlessChromium(1280, 720) as browser:
+        browser.open(viewer.url)
+        # the panel's table is in the page no later than the first picture that shows the scene
+        seen: list[int] = []
+
+        def scene_shown(image: np.ndarray) -> bool:
+            seen.append(int(browser.evaluate("document.querySelectorAll('#k2p-stats tr[id]').length") or 0))
+            return scene_drawn(image, viewer)
+
+        browser.wait_for(scene_shown, timeout_s=120)
+        assert seen[-1] == len(sources), seen
+        shot = _settled(browser)
+
+        # every source's row of numbers is on screen, not scrolled away or covered
+        for i in range(len(sources)):
+            assert browser.evaluate(_ROW_VISIBLE.replace("ROW", f"k2p-row-{i}")), i
+
+        # the legend's swatch and the robot have the same hue
+        for i, lane in enumerate(viewer.lanes):
+            x, y = browser.evaluate(_CENTRE.replace("ID", f"k2p-swatch-{i}"))
+            swatch_hue = _hue(shot[int(y), int(x)].reshape(1, 1, 3))[0, 0]
+            scene = scene_region(shot)
+            hue = _hue(scene)
+            near = _hue_distance(hue, swatch_hue) < 20
+            robot = near & color_mask(scene, lane.color, hue_tol_deg=20)
+            assert robot.sum() > 150, (i, robot.sum())
+            robot_hue = swatch_hue + float(np.median(_signed_hue_difference(hue[robot], swatch_hue)))
+            assert _hue_distance(np.array(robot_hue), swatch_hue) < 8, (i, lane.color, swatch_hue, robot_hue)
+
+        # no white strip: the top rows of the scene are the field's green
+        top = scene_region(shot)[:12]
+        assert color_mask(top, (60, 160, 60), hue_tol_deg=20).mean() > 0.95
+
+        # the names: hiding them changes the picture in one place per robot, where dark text was
+        viewer.show_labels(False)
+        bare = browser.wait_for(lambda image: _changed(shot, image) > 0.0005, timeout_s=30)
+        bare = _settled(browser)
+        text_before, text_after = _text_pixels(shot), _text_pixels(bare)
+        assert text_before.sum() > 40 * len(sources) and text_after.sum() < 0.2 * text_before.sum()
+        from scipy import ndimage
+
+        blobs, n = ndimage.label(ndimage.binary_dilation(text_before & ~text_after, iterations=6))
+        sizes = np.bincount(blobs.ravel())[1:]
+        assert (sizes > 200).sum() >= len(sources), sorted(sizes)
+
+
+_ROW_VISIBLE = """(() => { const e = document.getElementById('ROW'); if (!e) return false;
+  const r = e.getBoundingClientRect();
+  if (r.top < 0 || r.bottom > window.innerHeight || r.height === 0) return false;
+  const hit = document.elementFromPoint(r.left + r.width / 2, r.top + r.height / 2);
+  return hit !== null && e.contains(hit); })()"""
+_CENTRE = """(() => { const r = document.getElementById('ID').getBoundingClientRect();
+  return [r.left + r.width / 2, r.top + r.height / 2]; })()"""
+
+
+def _hue(image: np.ndarray) -> np.ndarray:
+    from k2p.motion.viewer.browser import _hsv
+
+    return _hsv(np.asarray(image, dtype=float) / 255.0)[0]
+
+
+def _signed_hue_difference(hue: np.ndarray, ref: float) -> np.ndarray:
+    return (np.asarray(hue) - ref + 180.0) % 360.0 - 180.0
+
+
+def _hue_distance(hue: np.ndarray, ref: float) -> np.ndarray:
+    return np.abs(_signed_hue_difference(hue, ref))
+
+
+def _text_pixels(image: np.ndarray) -> np.ndarray:
+    """Dark grey pixels of the scene: the labels' black text (shadows and dark shades keep a hue)."""
+    img = scene_region(image).astype(int)
+    return (img.max(axis=-1) < 90) & (img.max(axis=-1) - img.min(axis=-1) < 25)
 
 
 def _settled(browser: HeadlessChromium, timeout_s: float = 30.0) -> np.ndarray:

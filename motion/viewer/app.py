@@ -532,7 +532,7 @@ def _stats_table(sources: Sequence[ViewerSource], colors: Sequence[tuple[int, in
         rows.append(
             f'<tr id="k2p-row-{i}"><td style="padding:1px 4px"><span id="k2p-swatch-{i}" style="display:inline-block;'
             f'width:14px;height:14px;border-radius:3px;vertical-align:middle;background:rgb({r},{g},{b})"></span></td>'
-            f'<td style="padding:1px 4px;word-break:break-all">{html.escape(source.name)}</td>'
+            f'<td style="padding:1px 4px;overflow-wrap:anywhere">{html.escape(source.name)}</td>'
             + "".join(f'<td style="{cell}">{v}</td>' for v in values) + "</tr>"
         )
     note = ("protocol trial 0 of each kick (a recording: measured on it); "

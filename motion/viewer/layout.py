@@ -23,7 +23,7 @@ PALETTE: tuple[tuple[int, int, int], ...] = (
     (228, 26, 28),  # red
     (40, 110, 220),  # blue
     (160, 60, 200),  # purple
-    (255, 150, 0),  # orange
+    (200, 105, 50),  # orange (a fully saturated orange turns yellow under the browser's lighting)
     (0, 190, 200),  # cyan
     (240, 80, 170),  # pink
     (140, 90, 40),  # brown
