@@ -11,6 +11,7 @@ import pytest
 from k2p.motion.viewer import KickViewer, simulate_source, update_rate
 from k2p.motion.viewer.browser import (
     HeadlessChromium,
+    changed_fraction,
     color_mask,
     find_chromium,
     scene_drawn,
@@ -172,18 +173,9 @@ def _text_pixels(image: np.ndarray) -> np.ndarray:
     return (img.max(axis=-1) < 90) & (img.max(axis=-1) - img.min(axis=-1) < 25)
 
 
-def _settled(browser: HeadlessChromium, timeout_s: float = 30.0) -> np.ndarray:
-    """A screenshot equal (to 0.1 % of the scene pixels) to the one taken just before it."""
-    shots = [browser.screenshot()]
-
-    def unchanged(image: np.ndarray) -> bool:
-        shots.append(image)
-        return _changed(shots[-2], image) < 0.001
-
-    return browser.wait_for(unchanged, timeout_s)
+def _settled(browser: HeadlessChromium, timeout_s: float = 60.0) -> np.ndarray:
+    return browser.settled(timeout_s)
 
 
 def _changed(a: np.ndarray, b: np.ndarray) -> float:
-    """Fraction of scene pixels that changed by more than a little."""
-    d = np.abs(scene_region(a).astype(int) - scene_region(b).astype(int)).sum(axis=-1)
-    return float((d > 40).mean())
+    return changed_fraction(a, b)

@@ -153,9 +153,8 @@ def _screenshot(viewer, path: Path, size: tuple[int, int]) -> None:
 
     with HeadlessChromium(*size) as browser:
         browser.open(viewer.url)
-        browser.wait_for(lambda image: scene_drawn(image, viewer), timeout_s=60)
-        time.sleep(1.0)  # let the last updates and shadows settle
-        save_png(path, browser.screenshot())
+        browser.wait_for(lambda image: scene_drawn(image, viewer), timeout_s=180)
+        save_png(path, browser.settled(timeout_s=120))
 
 
 def _bench(viewer, updates: int = 500) -> dict:
@@ -167,7 +166,7 @@ def _bench(viewer, updates: int = 500) -> dict:
     if find_chromium():
         with HeadlessChromium() as browser:
             browser.open(viewer.url)
-            browser.wait_for(lambda image: scene_drawn(image, viewer), timeout_s=60)
+            browser.wait_for(lambda image: scene_drawn(image, viewer), timeout_s=180)
             figures["updates_per_s_with_browser"] = update_rate(viewer, updates)
             figures["playback_updates_per_s_with_browser"] = _playback_rate(viewer)
     return figures

@@ -188,6 +188,24 @@ class HeadlessChromium:
             time.sleep(poll_s)
 
 
+    def settled(self, timeout_s: float = 60.0, changed_max: float = 0.001) -> np.ndarray:
+        """A screenshot that differs from the one taken just before it in under ``changed_max`` of
+        the scene's pixels (the last updates, shadows and shader compiles have landed)."""
+        shots = [self.screenshot()]
+
+        def unchanged(image: np.ndarray) -> bool:
+            shots.append(image)
+            return changed_fraction(shots[-2], image) < changed_max
+
+        return self.wait_for(unchanged, timeout_s)
+
+
+def changed_fraction(a: np.ndarray, b: np.ndarray) -> float:
+    """Fraction of the scene's pixels that differ by more than a little between two screenshots."""
+    d = np.abs(scene_region(a).astype(int) - scene_region(b).astype(int)).sum(axis=-1)
+    return float((d > 40).mean())
+
+
 def color_mask(image: np.ndarray, rgb: tuple[int, int, int], hue_tol_deg: float = 14.0) -> np.ndarray:
     """Pixels drawn in ``rgb`` under lighting: hue within ``hue_tol_deg``, saturated, not dark.
 
