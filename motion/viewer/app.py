@@ -214,6 +214,7 @@ class KickViewer:
             self.camera = camera
             self.updates = 0
             self.labels = True
+            self._played_at = 0.0
             # the panel first: a browser that connects gets the numbers before the (larger) scene
             self._gui(joint)
             self._field()
@@ -260,6 +261,7 @@ class KickViewer:
             self.updates += 1
 
     def play(self) -> None:
+        self._played_at = time.perf_counter()  # the playback clock counts from here, not from its last tick
         self.playing = True
         self._play_button.label = "Pause"
         self._play_button.icon = viser.Icon.PLAYER_PAUSE
@@ -354,7 +356,7 @@ class KickViewer:
             now = time.perf_counter()
             if now - next_tick > 0.25:  # fell far behind (suspended, overloaded): do not catch up
                 next_tick = now
-            elapsed, clock = now - clock, now
+            elapsed, clock = max(0.0, now - max(clock, self._played_at)), now
             if not self.playing:
                 t_s = self.step * self.dt_s
                 continue
