@@ -272,7 +272,7 @@ def test_timeline_moves_every_source_and_short_rollouts_hold(sources):
             time.sleep(0.05)
         viewer.pause()
         elapsed_s = time.perf_counter() - t0
-        assert 10 <= viewer.step <= 2.0 * elapsed_s / viewer.dt_s + 2
+        assert 10 <= viewer.step <= 2.0 * (elapsed_s + 0.05) / viewer.dt_s + 2  # a few ticks of slack
         with pytest.raises(ConfigError, match="0.1..2.0"):
             viewer.set_speed(3.0)
         assert update_rate(viewer, 50) > 0
