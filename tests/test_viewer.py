@@ -423,8 +423,7 @@ def test_same_stem_sources_are_named_by_their_shortest_distinguishing_path():
     ]
     # a unique name stays as the source gave it; the same file twice is numbered
     assert distinct_names(["SKILL_KICK", "a"], ["x/ut.kf.toml", "a.txt"]) == ["SKILL_KICK", "a"]
-    assert distinct_names(["k", "k"], ["/d/k.xml", "/d/k.xml"]) == ["d/k #1", "d/k #2"] or \
-        distinct_names(["k", "k"], ["/d/k.xml", "/d/k.xml"]) == ["k #1", "k #2"]
+    assert distinct_names(["k", "k"], ["/d/k.xml", "/d/k.xml"]) == ["k #1", "k #2"]
 
 
 def test_view_command_names_same_stem_recordings_by_path(sources, tmp_path):
