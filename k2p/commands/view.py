@@ -13,6 +13,7 @@ import argparse
 import json
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 from k2p.motion.errors import K2PError
@@ -65,30 +66,34 @@ def load_sources(args: argparse.Namespace) -> list:
 
     from k2p.motion.evaluate import prepare
     from k2p.motion.logs.replay import is_log_path
+    from k2p.motion.sources import KickSource
+    from k2p.motion.viewer.names import distinct_names
     from k2p.motion.viewer.sources import log_sources, rollout_source, simulate_source
 
     protocol = protocol_from(args)
+    loaded: list = []  # (name, a recorded ViewerSource or a KickSource, path), before any simulation
+    for path in args.sources:
+        if path.suffix.lower() == ".npz":
+            recorded = rollout_source(path)
+            loaded.append((recorded.name, recorded, path))
+        elif is_log_path(path):
+            loaded += [(s.name, s, path) for s in log_sources(path, args.team, args.unum)]
+        else:
+            source = load_kick_source(args, "view", path)
+            loaded.append((source.name, source, path))
+    names = distinct_names([name for name, _, _ in loaded], [path for _, _, path in loaded])
     out = []
-    with tqdm(total=len(args.sources), desc="view: simulating", unit="source", file=sys.stderr,
+    with tqdm(total=len(loaded), desc="view: simulating", unit="source", file=sys.stderr,
               disable=None, leave=False) as bar:
-        for path in args.sources:
-            if path.suffix.lower() == ".npz":
-                out.append(rollout_source(path))
-            elif is_log_path(path):
-                out += log_sources(path, args.team, args.unum)
-            else:
-                source = load_kick_source(args, "view", path)
-                setup = prepare(source.make_policy, protocol)
-                say_foot("view", source.name, setup, protocol)
-                out.append(simulate_source(source.name, source.make_policy, world_config_from(args, source.robot_type),
+        for name, (_, what, _) in zip(names, loaded):
+            if isinstance(what, KickSource):
+                setup = prepare(what.make_policy, protocol)
+                say_foot("view", name, setup, protocol)
+                out.append(simulate_source(name, what.make_policy, world_config_from(args, what.robot_type),
                                            seed=args.seed, protocol=protocol, setup=setup))
+            else:
+                out.append(replace(what, name=name))
             bar.update(1)
-    names = [s.name for s in out]
-    for i, s in enumerate(out):  # same name twice (one kick, two robot types): number them
-        if names.count(s.name) > 1:
-            from dataclasses import replace
-
-            out[i] = replace(s, name=f"{s.name} #{names[: i + 1].count(s.name)}")
     return out
 
 
@@ -162,9 +167,8 @@ def _screenshot(viewer, path: Path, size: tuple[int, int]) -> None:
 
     with HeadlessChromium(*size) as browser:
         browser.open(viewer.url)
-        browser.wait_for(lambda image: scene_drawn(image, viewer), timeout_s=60)
-        time.sleep(1.0)  # let the last updates and shadows settle
-        save_png(path, browser.screenshot())
+        browser.wait_for(lambda image: scene_drawn(image, viewer), timeout_s=180)
+        save_png(path, browser.settled(timeout_s=120))
 
 
 def _bench(viewer, updates: int = 500) -> dict:
@@ -176,7 +180,7 @@ def _bench(viewer, updates: int = 500) -> dict:
     if find_chromium():
         with HeadlessChromium() as browser:
             browser.open(viewer.url)
-            browser.wait_for(lambda image: scene_drawn(image, viewer), timeout_s=60)
+            browser.wait_for(lambda image: scene_drawn(image, viewer), timeout_s=180)
             figures["updates_per_s_with_browser"] = update_rate(viewer, updates)
             figures["playback_updates_per_s_with_browser"] = _playback_rate(viewer)
     return figures

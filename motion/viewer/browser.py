@@ -31,6 +31,9 @@ from ..errors import K2PError
 from ..ports import free_port
 
 CHROMIUM_NAMES: tuple[str, ...] = ("chromium", "chromium-browser", "google-chrome", "chrome")
+CALL_TIMEOUT_S: float = 120.0
+"""Longest wait for one DevTools answer: a screenshot of a WebGL page under software rendering
+takes seconds when the machine is loaded."""
 _HIDE_NOTIFICATIONS = (
     "(() => { const s = document.createElement('style');"
     " s.textContent = '.mantine-Notifications-root { display: none !important; }';"
@@ -142,7 +145,7 @@ class HeadlessChromium:
         async def go() -> dict:
             await self._ws.send(json.dumps({"id": request_id, "method": method, "params": params}))
             while True:
-                message = json.loads(await asyncio.wait_for(self._ws.recv(), timeout=30))
+                message = json.loads(await asyncio.wait_for(self._ws.recv(), timeout=CALL_TIMEOUT_S))
                 if message.get("id") == request_id:
                     if "error" in message:
                         raise K2PError(f"DevTools {method}: {message['error'].get('message')}")
@@ -180,6 +183,24 @@ class HeadlessChromium:
             if time.monotonic() > deadline:
                 raise K2PError(f"the page did not show what was expected within {timeout_s:.0f} s")
             time.sleep(poll_s)
+
+
+    def settled(self, timeout_s: float = 60.0, changed_max: float = 0.001) -> np.ndarray:
+        """A screenshot that differs from the one taken just before it in under ``changed_max`` of
+        the scene's pixels (the last updates, shadows and shader compiles have landed)."""
+        shots = [self.screenshot()]
+
+        def unchanged(image: np.ndarray) -> bool:
+            shots.append(image)
+            return changed_fraction(shots[-2], image) < changed_max
+
+        return self.wait_for(unchanged, timeout_s)
+
+
+def changed_fraction(a: np.ndarray, b: np.ndarray) -> float:
+    """Fraction of the scene's pixels that differ by more than a little between two screenshots."""
+    d = np.abs(scene_region(a).astype(int) - scene_region(b).astype(int)).sum(axis=-1)
+    return float((d > 40).mean())
 
 
 def color_mask(image: np.ndarray, rgb: tuple[int, int, int], hue_tol_deg: float = 14.0) -> np.ndarray:
