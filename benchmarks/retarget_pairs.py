@@ -17,9 +17,9 @@ from pathlib import Path
 
 from k2p.motion.errors import FormatError
 from k2p.motion.formats import load_motion
+from k2p.motion.interpolate import interpolate
 from k2p.motion.joints import joint_names
 from k2p.motion.keyframe import Keyframe, KeyframeMotion
-from k2p.motion.interpolate import interpolate
 from k2p.motion.retarget import nao_adapter, retarget
 
 COLUMNS = (

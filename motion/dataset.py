@@ -26,7 +26,8 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ConfigError, FormatError
-from .joints import check_robot_type, joint_names as canonical_joint_names
+from .joints import check_robot_type
+from .joints import joint_names as canonical_joint_names
 from .npz_file import read_npz, write_npz
 from .trajectory import Trajectory
 

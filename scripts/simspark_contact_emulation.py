@@ -33,13 +33,13 @@ import mujoco
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from team_kick_sweep import VARIANTS, ball_gap_for_spot, kicks, load_ut_kick  # noqa: E402
+from team_kick_sweep import VARIANTS, ball_gap_for_spot, kicks, load_ut_kick
 
-from k2p.motion.evaluate import trial_ball_offset  # noqa: E402
-from k2p.motion.player import KeyframePlayer  # noqa: E402
-from k2p.motion.world import WorldConfig  # noqa: E402
-from k2p.motion.world.ball import BALL_MASS_KG, BALL_RADIUS_M  # noqa: E402
-from k2p.motion.world.kick_world import KickWorld  # noqa: E402
+from k2p.motion.evaluate import trial_ball_offset
+from k2p.motion.player import KeyframePlayer
+from k2p.motion.world import WorldConfig
+from k2p.motion.world.ball import BALL_MASS_KG, BALL_RADIUS_M
+from k2p.motion.world.kick_world import KickWorld
 
 G = np.array([0.0, 0.0, -9.81])
 M = BALL_MASS_KG

@@ -22,7 +22,7 @@ from k2p.motion.errors import ConfigError, FormatError
 from k2p.motion.formats import save_motion
 from k2p.motion.interpolate import interpolate
 from k2p.motion.keyframe import Execution, Keyframe, KeyframeMotion
-from k2p.motion.robot import com_pin, pinocchio_model, body_positions_pin
+from k2p.motion.robot import body_positions_pin, com_pin, pinocchio_model
 
 D = math.radians
 MOTION = KeyframeMotion(

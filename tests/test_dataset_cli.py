@@ -6,7 +6,6 @@ import json
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 from k2p.cli import main
 from k2p.motion.dataset import file_sha256, load_dataset

@@ -468,14 +468,14 @@ def test_the_clone_of_the_default_kick_kicks_like_it():
     default targets (mean <= 0.0001, largest <= 0.005 rad) or trains all 20,000 epochs: seed 1
     stops at 5,875 epochs (largest 0.0048 rad); seeds 0 and 2 end at a largest error of 0.0069 and
     0.0055 rad."""
+    from k2p.imitation.data import samples_from_training_arrays
+    from k2p.imitation.policy import ClonePolicy
+    from k2p.imitation.targets import training_arrays
     from k2p.motion.dataset import build_dataset
     from k2p.motion.evaluate import evaluate as run_protocol
     from k2p.motion.formats import load_motion
     from k2p.motion.interpolate import interpolate
     from k2p.motion.player import KeyframePlayer
-    from k2p.imitation.data import samples_from_training_arrays
-    from k2p.imitation.policy import ClonePolicy
-    from k2p.imitation.targets import training_arrays
 
     path = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right.kf.toml"
     motion = load_motion(path)

@@ -11,7 +11,7 @@ import pytest
 
 from k2p.motion.errors import ConfigError
 from k2p.motion.interpolate import interpolate
-from k2p.motion.joints import joint_names, limits_rad, mirror_name, MIRROR_NEGATED
+from k2p.motion.joints import MIRROR_NEGATED, joint_names, limits_rad, mirror_name
 from k2p.motion.keyframe import Execution, Keyframe, KeyframeMotion
 from k2p.motion.retarget import (
     JointCorrespondence,

@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from k2p.motion.errors import ConfigError, K2PError
-from k2p.motion.policy import Action, Observation
 from k2p.motion.evaluate import evaluate, trial_ball_offset
+from k2p.motion.policy import Action, Observation
 from k2p.motion.robot import robot_spec
 from k2p.motion.rollout import Rollout
 from k2p.motion.viewer import (
@@ -335,7 +335,7 @@ def test_evaluate_button_runs_the_protocol(sources):
         assert panel.progress.value == pytest.approx(100.0)
         name, make_policy, robot_type = load_source(FCP_KICK)
         report = evaluate(make_policy, WorldConfig(robot_type=robot_type), trials=2, seed=3)
-        assert f"**2 trials, seed 3**" in panel.report.content
+        assert "**2 trials, seed 3**" in panel.report.content
         assert f"accuracy {100 * report.accuracy:.0f} %" in panel.report.content
         assert f"distance {report.distance_mean_m:.2f} ± {report.distance_std_m:.2f} m" in panel.report.content
         assert not panel.button.disabled
@@ -380,7 +380,7 @@ class HoldStill:
 def test_any_policy_kind_is_shown_and_evaluated_unchanged():
     from k2p.motion.joints import joint_names
 
-    make = lambda: HoldStill(0, joint_names(0))  # noqa: E731
+    make = lambda: HoldStill(0, joint_names(0))
     source = simulate_source("hold", make, WorldConfig(robot_type=0), seed=1)
     assert source.trial is not None and not source.trial.counted and source.trial.distance_m == pytest.approx(0)
     assert source.rollout.steps == round(1.0 / 0.02) + 1  # done at once: fall check, ball at rest, stop

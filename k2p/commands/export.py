@@ -6,7 +6,6 @@ import argparse
 import json
 from pathlib import Path
 
-
 # ``--to`` also takes the extension of a format (the issue says ``--to skl`` / ``--to xml``).
 _BY_EXTENSION = {"skl": "ut", "xml": "fcp", "toml": "k2p", "kf.toml": "k2p", "native": "k2p"}
 

@@ -51,7 +51,7 @@ class _Handler(ContentHandler):
         self.root_seen = False
         self._where: Locator | None = None
 
-    def setDocumentLocator(self, locator: Locator) -> None:  # noqa: N802 (SAX API)
+    def setDocumentLocator(self, locator: Locator) -> None:
         self._where = locator
 
     def _line(self) -> int | None:
@@ -60,7 +60,7 @@ class _Handler(ContentHandler):
     def _fail(self, message: str, expected: str) -> None:
         raise FormatError(self.path, self._line(), message, expected)
 
-    def startElement(self, name, attrs) -> None:  # noqa: N802 (SAX API)
+    def startElement(self, name, attrs) -> None:
         self.depth += 1
         line = self._line()
         if self.depth == 1:
@@ -97,7 +97,7 @@ class _Handler(ContentHandler):
         else:
             self._fail(f"<{name}> inside <move>", "<move> elements without children")
 
-    def endElement(self, name) -> None:  # noqa: N802
+    def endElement(self, name) -> None:
         if self.depth == 2 and self.slot is not None:
             s = self.slot
             self.frames.append(Keyframe(s["delta"], s["targets"], source_line=s["line"]))

@@ -20,8 +20,8 @@ if TYPE_CHECKING:
     from .correspondence import JointCorrespondence, JointLink
     from .model import Features, FramePoint, RobotModelAdapter
     from .nao import nao_adapter
-    from .report import GOALS, RetargetReport, RetargetResult
     from .pipeline import RetargetConfig, SupportWorld, retarget, support_world
+    from .report import GOALS, RetargetReport, RetargetResult
 
 __all__ = [
     "GOALS",

@@ -8,7 +8,7 @@ hip centre (the llj1 / rlj1 anchor) to sole centre at the zero pose (0.27 m on t
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 from ..joints import check_robot_type, joint_names, limits_rad, max_speed_rad_s
 from ..robot import pinocchio_model, robot_spec
@@ -22,7 +22,7 @@ def _bottom_corners(body) -> tuple[tuple[float, float, float], ...]:
     return tuple((x * sx / 2, y * sy / 2, -sz / 2) for x in (-1, 1) for y in (-1, 1))
 
 
-@lru_cache(maxsize=None)
+@cache
 def _nao_adapter_cached(robot_type: int) -> RobotModelAdapter:
     spec = robot_spec(robot_type)
     sole, contacts, hips = {}, {}, {}

@@ -19,7 +19,7 @@ Pinocchio read the same numbers and no geom density is involved.
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 from xml.sax.saxutils import quoteattr
 
 from .spec import BodySpec, JointSpec, RobotSpec, robot_spec
@@ -84,7 +84,7 @@ def _body(spec: RobotSpec, b: BodySpec, depth: int, out: list[str]) -> None:
     out.append(f"{pad}</body>")
 
 
-@lru_cache(maxsize=None)
+@cache
 def robot_mjcf(robot_type: int) -> str:
     """Standalone MJCF (robot only) of body type 0-4; the soles touch z = 0 at the zero pose."""
     spec = robot_spec(robot_type)

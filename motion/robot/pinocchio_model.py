@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import os
 import tempfile
-from functools import lru_cache
+from functools import cache
 
 import mujoco
 import numpy as np
@@ -33,7 +33,7 @@ from .spec import robot_spec
 FREE_NQ = 7
 
 
-@lru_cache(maxsize=None)
+@cache
 def _pinocchio_model_cached(robot_type: int) -> pin.Model:
     xml = robot_mjcf(robot_type)
     fd, path = tempfile.mkstemp(prefix=f"k2p_nao{robot_type}_", suffix=".xml")
@@ -72,7 +72,7 @@ def mujoco_model(robot_type: int) -> mujoco.MjModel:
     return mujoco.MjModel.from_xml_string(robot_mjcf(check_robot_type(robot_type)))
 
 
-@lru_cache(maxsize=None)
+@cache
 def _pin_index(robot_type: int) -> tuple[tuple[str, int], ...]:
     model = _pinocchio_model_cached(robot_type)
     out = []
@@ -107,7 +107,7 @@ def mujoco_qpos_address(robot_type_or_model: int | mujoco.MjModel) -> dict[str, 
     return out
 
 
-@lru_cache(maxsize=None)
+@cache
 def _mujoco_model_cached(robot_type: int) -> mujoco.MjModel:
     return mujoco_model(robot_type)
 
@@ -122,7 +122,7 @@ def _type_for_nq(nq: int, robot_type: int | None) -> int:
     raise ConfigError(f"a Nao configuration has {FREE_NQ + 22} or {FREE_NQ + 24} entries, got {nq}")
 
 
-@lru_cache(maxsize=None)
+@cache
 def _perm(robot_type: int) -> tuple[np.ndarray, np.ndarray]:
     """(mujoco addresses, pinocchio indices) of the hinges, canonical order."""
     mj = mujoco_qpos_address(robot_type)

@@ -11,9 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
-
-import numpy as np
+from functools import cache
 
 from ..errors import ConfigError
 from ..joints import joint_info, joint_names
@@ -205,7 +203,7 @@ def _body_order(bodies: list[BodySpec]) -> list[BodySpec]:
     return out
 
 
-@lru_cache(maxsize=None)
+@cache
 def robot_spec(robot_type: int) -> RobotSpec:
     """The robot of body type 0-4 in our frame (immutable; cached)."""
     table = nao_table(robot_type)

@@ -25,8 +25,8 @@ from ..policy import Action, Observation
 from .actuation import Actuation
 from .ball import BALL_RADIUS_M, drag_coefficient
 from .config import WorldConfig
-from .scene import BALL_BODY, BALL_FLOOR_PAIR, FLOOR_GEOM, TORSO_BODY, build_model
 from .placement import box_corners_world, place_on_ground
+from .scene import BALL_BODY, BALL_FLOOR_PAIR, FLOOR_GEOM, TORSO_BODY, build_model
 from .stand import hold_velocity_rad_s, standing_pose_rad
 
 BALL_AIRBORNE_M: float = 0.001
