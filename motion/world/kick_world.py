@@ -29,8 +29,8 @@ from ..simulator import trial_ball_offset
 from .actuation import Actuation
 from .ball import BALL_RADIUS_M
 from .config import WorldConfig
-from .scene import BALL_BODY, BALL_FLOOR_PAIR, FLOOR_GEOM, TORSO_BODY, build_model
 from .placement import box_corners_world, place_on_ground
+from .scene import BALL_BODY, BALL_FLOOR_PAIR, FLOOR_GEOM, TORSO_BODY, build_model
 from .stand import hold_velocity_rad_s, standing_pose_rad
 
 MAX_ACTIVE_SET_PASSES: int = 4
