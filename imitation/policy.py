@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from k2p.motion.command import UTHold, reach_velocity
-from k2p.motion.errors import ConfigError, FormatError, exception_reason
+from k2p.motion.errors import FormatError, exception_reason
 from k2p.motion.joints import limits_rad, max_speed_rad_s
 from k2p.motion.policy import Action, Observation
 

@@ -13,7 +13,7 @@ mirrored motion gets the mirrored answer exactly (the model is left/right symmet
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import mujoco
 import numpy as np
@@ -62,7 +62,7 @@ class FootEstimate:
         return self.margin_m >= CLEAR_MARGIN_M
 
 
-@lru_cache(maxsize=None)
+@cache
 def _robot_model(robot_type: int) -> mujoco.MjModel:
     from .robot.mjcf import robot_mjcf
 

@@ -35,8 +35,8 @@ from k2p.motion.joints import CYCLE_S, joint_info
 from k2p.motion.keyframe import Execution, Keyframe, KeyframeMotion
 from k2p.motion.player import KeyframePlayer
 from k2p.motion.policy import Action, Observation
-from k2p.motion.world import WorldConfig
 from k2p.motion.sources import keyframe_source
+from k2p.motion.world import WorldConfig
 from k2p.motion.world.kick_world import KickWorld, tilt_rad
 
 REPO = Path(__file__).resolve().parents[1]

@@ -41,7 +41,7 @@ def main(argv: list[str]) -> int:
             counts["compared"] += 1
             counts["after"] += bool(new.agrees())
             counts["before"] += bool(old is not None and old.agrees())
-        mark = lambda fig: "" if fig is None or fig.agrees() is None else (" ✓" if fig.agrees() else " ✗")  # noqa: E731
+        mark = lambda fig: "" if fig is None or fig.agrees() is None else (" ✓" if fig.agrees() else " ✗")
         rows.append("| " + " | ".join([
             f["experiment"], f["figure"], f["unit"], T._fmt(new.values["simspark"], f["unit"]),
             T._fmt(old.values["mujoco"], f["unit"]) if old else "—", (T._difference(old) + mark(old)) if old else "—",

@@ -17,9 +17,9 @@ import numpy as np
 from k2p.motion.episode import run_episode
 from k2p.motion.logs import ImportOptions, LogWriteConfig, import_log, write_log
 from k2p.motion.logs.kicks import find_kicks
+from k2p.motion.sources import SourceOptions, load_source
 from k2p.motion.world import WorldConfig
 from k2p.motion.world.kick_world import KickWorld
-from k2p.motion.sources import SourceOptions, load_source
 
 UT = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes" / "utaustinvilla"
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import warnings
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 from _formats_files import external, ut_params
@@ -16,13 +16,13 @@ def external_log() -> Path:
     return EXTERNAL_LOG
 
 
-@lru_cache(maxsize=None)
+@cache
 def ut_kick_rollout(robot_type: int, seconds: float = 3.0):
     """A rollout of UT's kick.skl right-leg kick (with its type's parameters) in the kick world."""
     from k2p.motion.episode import run_episode
+    from k2p.motion.sources import SourceOptions, load_source
     from k2p.motion.world import WorldConfig
     from k2p.motion.world.kick_world import KickWorld
-    from k2p.motion.sources import SourceOptions, load_source
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

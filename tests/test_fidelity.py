@@ -13,7 +13,6 @@ from k2p.cli import main
 from k2p.motion.errors import ConfigError
 from k2p.motion.fidelity import Figure, MujocoSimulator
 from k2p.motion.fidelity import experiments as E
-from k2p.motion.fidelity import table as T
 from k2p.motion.fidelity.kicks import select_kicks
 
 

@@ -392,8 +392,8 @@ def test_checkpoint_onnx_and_keyframes_kick_alike_in_the_world(tmp_path, trained
     from k2p.imitation.keyframe_export import clone_to_motion
     from k2p.motion.episode import run_episode
     from k2p.motion.formats import save_motion
-    from k2p.motion.world.kick_world import KickWorld
     from k2p.motion.sources import load_source
+    from k2p.motion.world.kick_world import KickWorld
 
     ckpt = tmp_path / "clone.pt"
     save_checkpoint(ckpt, trained.net)
@@ -402,7 +402,7 @@ def test_checkpoint_onnx_and_keyframes_kick_alike_in_the_world(tmp_path, trained
     paths = []
     for path in (ckpt, onnx_file, tmp_path / "kick.kf.toml"):
         source = load_source(path)
-        name, make_policy, robot_type = source.name, source.make_policy, source.robot_type
+        make_policy, robot_type = source.make_policy, source.robot_type
         assert robot_type == 0
         paths.append(run_episode(world, make_policy(), max_time_s=2.0, ball_offset_m=(0.0, 0.0)).q_rad)
     assert np.abs(paths[0][-1] - paths[0][0]).max() > 0.5  # it moved

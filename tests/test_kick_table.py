@@ -10,14 +10,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _cli_errors import cli_error
 
 from k2p.finetune.search.query import TableQuery
 from k2p.finetune.search.table import GridSpec, KickTable
 from k2p.finetune.search.variants import kick_frame, parse_frames, scaled_kick, turned
 from k2p.motion.errors import ConfigError
 from k2p.motion.keyframe import Execution, Keyframe, KeyframeMotion
-
-from _cli_errors import cli_error
 
 REPO = Path(__file__).resolve().parents[1]
 NATIVE = REPO / "keyframes" / "k2p_kick_right.kf.toml"
@@ -82,10 +81,10 @@ def test_turned():
 def _linear_table(success=None) -> KickTable:
     s = np.array([0.5, 1.0, 1.5])
     o = np.array([-0.02, 0.0, 0.02])
-    S, O = np.meshgrid(s, o, indexing="ij")
-    rest = np.stack([4.0 * S + 10.0 * O, 5.0 * O + 0.1], axis=-1)  # linear in each axis
+    s_grid, o_grid = np.meshgrid(s, o, indexing="ij")
+    rest = np.stack([4.0 * s_grid + 10.0 * o_grid, 5.0 * o_grid + 0.1], axis=-1)  # linear in each axis
     rest = np.stack([rest, rest * 0.9])
-    height = np.stack([np.full(S.shape, 0.05), np.full(S.shape, 0.5)])
+    height = np.stack([np.full(s_grid.shape, 0.05), np.full(s_grid.shape, 0.5)])
     ok = np.ones((2, 3, 3)) if success is None else success
     return KickTable(("low", "lob"), s, o, (math.radians(-40), math.radians(40)), rest, np.zeros((2, 3, 3)),
                      height, ok, {"kick_frames": [[2, 2], [2, 2]]})

@@ -13,12 +13,12 @@ from _logs_files import external_log, ut_kick_rollout
 
 from k2p.cli import main
 from k2p.motion import FormatError, K2PError
+from k2p.motion.joints import joint_names
 from k2p.motion.logs import ImportOptions, LogWriteConfig, import_log, write_log
 from k2p.motion.logs.kicks import KickConfig, find_kicks
 from k2p.motion.logs.reader import parse_line, read_messages
 from k2p.motion.logs.recover import recover_frame
 from k2p.motion.logs.writer import log_lines, part_transforms_ss, slt_text
-from k2p.motion.joints import joint_names
 from k2p.motion.robot import mujoco_qpos_address, standing_qpos
 
 
@@ -160,7 +160,7 @@ def test_the_shared_server_log():
     assert robot.frames == 46 + 13 + 11 + 48  # lines 120-165, 231-243, 254-264, 271-318 (SOURCES.md)
     assert robot.residual_max_rad < 1e-3  # every relative rotation is one about the hinge axis
     moved = np.ptp(robot.q_rad, axis=0) > np.radians(5)
-    assert {n for n, m in zip(robot.joint_names, moved) if m} <= {"hj1", "hj2", "laj1", "laj2", "laj3", "laj4"}
+    assert {n for n, m in zip(robot.joint_names, moved, strict=True) if m} <= {"hj1", "hj2", "laj1", "laj2", "laj3", "laj4"}
     assert moved.any()
     warnings = " ".join(content.warnings)
     assert "first: line 2" in warnings and "SPL" in warnings and "resampled" in warnings

@@ -27,9 +27,9 @@ def _play_ut_kick(tmp_path, monkeypatch):
     from k2p.motion.simspark import server as srv
     from k2p.motion.simspark.agent import AgentConnection
     from k2p.motion.simspark.monitor import MonitorConnection
+    from k2p.motion.sources import SourceOptions, load_source
     from k2p.motion.world import WorldConfig
     from k2p.motion.world.stand import hold_velocity_rad_s, standing_pose_rad
-    from k2p.motion.sources import SourceOptions, load_source
 
     write_scripts = srv.write_scripts
 

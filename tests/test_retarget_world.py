@@ -20,8 +20,8 @@ pytestmark = pytest.mark.slow
 def baseline():
     from k2p.motion.evaluate import evaluate
     from k2p.motion.formats import load_motion
-    from k2p.motion.world import WorldConfig
     from k2p.motion.sources import keyframe_source
+    from k2p.motion.world import WorldConfig
 
     motion = load_motion(KICK)
     assert motion.robot_type == 0
@@ -35,8 +35,8 @@ def test_retargeted_default_kick_kicks(baseline, target_type):
     from k2p.motion.interpolate import default_start_pose, interpolate
     from k2p.motion.retarget import nao_adapter, retarget
     from k2p.motion.sampled import keyframes_from_trajectory
-    from k2p.motion.world import WorldConfig
     from k2p.motion.sources import keyframe_source
+    from k2p.motion.world import WorldConfig
 
     motion, base = baseline
     result = retarget(interpolate(motion), nao_adapter(0), nao_adapter(target_type))

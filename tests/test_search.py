@@ -14,6 +14,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _cli_errors import cli_error
+from _formats_files import external, ut_params
+from _search_synthetic import run as synthetic_run
 
 from k2p.finetune.search.fitness import FitnessConfig, fitness, trial_score
 from k2p.finetune.search.optimizers import OPTIMIZERS, BudgetSpent, OptimizerConfig, optimize
@@ -21,10 +24,6 @@ from k2p.finetune.search.space import FrameSpace, UtSpace, parse_spec
 from k2p.motion.errors import ConfigError
 from k2p.motion.formats import load_motion
 from k2p.motion.report import TrialResult
-
-from _cli_errors import cli_error
-from _formats_files import external, ut_params
-from _search_synthetic import run as synthetic_run
 
 REPO = Path(__file__).resolve().parents[1]
 KICK_SKL = "utaustinvilla/skills/kick.skl"
@@ -90,7 +89,7 @@ def test_ut_parameter_changes_the_targets_it_names(ut_space):
     j = next(i for i, f in enumerate(moved.frames) if "rlj2" in f.targets_rad
              and f.targets_rad["rlj2"] == pytest.approx(math.radians(-10.0)))
     assert base.frames[j].targets_rad["rlj2"] == pytest.approx(math.radians(-(12 - 4.139927460294173)))
-    changed = [i for i, (a, b) in enumerate(zip(base.frames, moved.frames)) if a != b]
+    changed = [i for i, (a, b) in enumerate(zip(base.frames, moved.frames, strict=True)) if a != b]
     assert changed == sorted({k, j})
 
 
@@ -219,7 +218,7 @@ def test_resume_after_sigkill_ends_where_an_uninterrupted_run_does(name, tmp_pat
                    env=env, check=True)
     whole = json.loads((tmp_path / "whole.json").read_text())
     resumed = json.loads(history.read_text())
-    strip = lambda d: [{k: v for k, v in e.items()} for e in d["evaluations"]]  # noqa: E731
+    strip = lambda d: [{k: v for k, v in e.items()} for e in d["evaluations"]]
     assert strip(resumed) == strip(whole)
     assert resumed["best"] == whole["best"]
     assert (tmp_path / "killed.txt").read_text() == (tmp_path / "whole.txt").read_text()

@@ -40,11 +40,10 @@ def server(install):
 
 
 def _ut_kick():
-    from k2p.motion.sources import SourceOptions, load_source
-
-    from tests._formats_files import external, ut_params
-
     import warnings
+
+    from k2p.motion.sources import SourceOptions, load_source
+    from tests._formats_files import external, ut_params
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # UT's kick has targets beyond the joint ranges (clipped)

@@ -18,6 +18,7 @@ from k2p.motion.evaluate import evaluate, trial_ball_offset
 from k2p.motion.policy import Action, Observation
 from k2p.motion.robot import robot_spec
 from k2p.motion.rollout import Rollout
+from k2p.motion.sources import load_source
 from k2p.motion.viewer import (
     EpisodeStats,
     KickViewer,
@@ -44,7 +45,6 @@ from k2p.motion.viewer.geometry import (
 from k2p.motion.viewer.layout import GHOST_OPACITY, LANE_SPACING_M, PALETTE
 from k2p.motion.viewer.sources import world_config_for
 from k2p.motion.world import WorldConfig, build_model
-from k2p.motion.sources import load_source
 
 EXTERNAL = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes"
 FCP_KICK = EXTERNAL / "fcportugal" / "slot" / "r0" / "Kick_Motion.xml"
@@ -214,7 +214,7 @@ def test_shown_kick_is_trial_zero_of_the_protocol(sources):
     """The kick on screen starts where `evaluate`'s trial 0 of the same seed starts, and the
     numbers beside it are that trial's; the recorded roll agrees with the protocol's distance."""
     s = load_source(FCP_KICK)
-    name, make_policy, robot_type = s.name, s.make_policy, s.robot_type
+    make_policy, robot_type = s.make_policy, s.robot_type
     config = WorldConfig(robot_type=robot_type)
     report = evaluate(make_policy, config, trials=1, seed=3)
     assert sources[0].trial == report.results[0]
@@ -336,7 +336,7 @@ def test_evaluate_button_runs_the_protocol(sources):
             time.sleep(0.05)
         assert panel.progress.value == pytest.approx(100.0)
         s = load_source(FCP_KICK)
-        name, make_policy, robot_type = s.name, s.make_policy, s.robot_type
+        make_policy, robot_type = s.make_policy, s.robot_type
         report = evaluate(make_policy, WorldConfig(robot_type=robot_type), trials=2, seed=3)
         assert "**2 trials, seed 3**" in panel.report.content
         assert f"accuracy {100 * report.accuracy:.0f} %" in panel.report.content
@@ -493,7 +493,7 @@ def test_view_command_names_same_stem_recordings_by_path(sources, tmp_path):
 
 def test_every_robot_carries_its_name_and_the_panel_tables_every_source(sources):
     with KickViewer(sources, port=0) as viewer:
-        for lane, source in zip(viewer.lanes, sources):
+        for lane, source in zip(viewer.lanes, sources, strict=True):
             assert lane.label.text == source.name and lane.label.visible
             head_z = lane.track.pos_world[0, :, 2].max()
             assert head_z < lane.label.position[2] < head_z + 0.3  # above the robot, near it

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from k2p.motion.sources import SourceOptions, load_source
 from k2p.motion.viewer import KickViewer, simulate_source, update_rate
 from k2p.motion.viewer.browser import (
     HeadlessChromium,
@@ -19,7 +20,6 @@ from k2p.motion.viewer.browser import (
 )
 from k2p.motion.viewer.layout import PALETTE
 from k2p.motion.world import WorldConfig
-from k2p.motion.sources import SourceOptions, load_source
 
 EXTERNAL = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes"
 FCP_KICK_T4 = EXTERNAL / "fcportugal" / "slot" / "r4" / "Kick_Motion.xml"
@@ -93,7 +93,7 @@ def test_viewer_is_legible_at_1280x720():
     paths = (*KICKS, FCP_KICK_T4)
     loaded = [load_source(path, 4 if path == FCP_KICK_T4 else 0) for path in paths]
     names = distinct_names([name for name, _, _ in loaded], paths)
-    sources = [simulate_source(n, make, WorldConfig(robot_type=rt), seed=0) for n, (_, make, rt) in zip(names, loaded)]
+    sources = [simulate_source(n, make, WorldConfig(robot_type=rt), seed=0) for n, (_, make, rt) in zip(names, loaded, strict=True)]
     assert names[0] != names[3] and names[0].endswith("Kick_Motion")
     with KickViewer(sources, port=0) as viewer, HeadlessChromium(1280, 720) as browser:
         browser.open(viewer.url)

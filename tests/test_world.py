@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 
 from k2p.motion.errors import ConfigError
-from k2p.motion.joints import CYCLE_S, MAX_SPEED_RAD_S, joint_names
+from k2p.motion.fidelity.backend import MujocoSimulator
+from k2p.motion.fidelity.experiments import ball_rollout, drop_apexes
+from k2p.motion.joints import MAX_SPEED_RAD_S, joint_names
 from k2p.motion.world import KickWorld, WorldConfig
 from k2p.motion.world import ball as B
 from k2p.motion.world.actuation import Actuation
-from k2p.motion.fidelity.backend import MujocoSimulator
-from k2p.motion.fidelity.experiments import ball_rollout, drop_apexes
 from k2p.motion.world.stand import hold_velocity_rad_s
 
 DEFAULT_KICK = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right.kf.toml"

@@ -88,13 +88,13 @@ class TrialRunner:
     numbers: candidates differ by their motion only)."""
 
     def __init__(self, world_config: WorldConfig, *, sim: str = "mujoco", trials: int, trial_seed: int,
-                 workers: int = 1, protocol: Protocol = Protocol()) -> None:
+                 workers: int = 1, protocol: Protocol | None = None) -> None:
         world_factory(sim)  # a bad name fails here, not in a worker
         if workers < 1:
             raise ConfigError(f"workers must be >= 1, got {workers}")
         self.world_config = world_config
         self.sim = sim
-        self.protocol = protocol
+        self.protocol = Protocol() if protocol is None else protocol
         self.offsets = [trial_ball_offset(trial_seed, i, world_config.ball_offset_range_m) for i in range(trials)]
         self.workers = workers
         self._pool: ProcessPoolExecutor | None = None
@@ -107,7 +107,7 @@ class TrialRunner:
         (default: the runner's)."""
         offsets = list(self.offsets if offsets is None else offsets)
         configs = list(configs) if configs is not None else [self.world_config] * len(motions)
-        flat = self.run_trials([(m, c, o) for m, c in zip(motions, configs) for o in offsets], progress)
+        flat = self.run_trials([(m, c, o) for m, c in zip(motions, configs, strict=False) for o in offsets], progress)
         n = len(offsets)
         return [flat[k * n:(k + 1) * n] for k in range(len(motions))]
 

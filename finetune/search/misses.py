@@ -72,7 +72,7 @@ def measure_misses(query: TableQuery, motions: Sequence[KeyframeMotion], runner:
         jobs.append((motion, config, runner.offsets[k % len(runner.offsets)]))
     results = runner.run_trials(jobs, progress)
     rows, misses = [], []
-    for x, c, r in zip(targets, choices, results):
+    for x, c, r in zip(targets, choices, results, strict=True):
         rest = turned(np.array([r.distance_m, r.lateral_m]), c.angle_rad)
         miss = float(np.linalg.norm(rest - x))
         misses.append(miss)

@@ -124,7 +124,7 @@ class TableQuery:
 
 
 def _fine(axis: np.ndarray, resolution: int) -> np.ndarray:
-    parts = [np.linspace(a, b, resolution + 1)[:-1] for a, b in zip(axis[:-1], axis[1:])]
+    parts = [np.linspace(a, b, resolution + 1)[:-1] for a, b in zip(axis[:-1], axis[1:], strict=True)]
     return np.concatenate([*parts, axis[-1:]])
 
 

@@ -29,11 +29,11 @@ from pathlib import Path
 import numpy as np
 
 from k2p.motion.errors import ConfigError
+from k2p.motion.fileio import write_atomic
 from k2p.motion.formats import load_motion, read_bytes, save_motion
 from k2p.motion.formats.common import decode_text
 from k2p.motion.formats.ut import choose_skill, parse_skills, resolve_skill
 from k2p.motion.formats.ut_params import ParamValue, load_param_values, substitute_tracked, used_params
-from k2p.motion.fileio import write_atomic
 from k2p.motion.joints import CYCLE_S, joint_info
 from k2p.motion.keyframe import KeyframeMotion
 
@@ -97,7 +97,7 @@ class SearchSpace:
         return (np.asarray(values, dtype=float) - self.low) / (self.high - self.low)
 
     def named(self, values: np.ndarray) -> dict[str, float]:
-        return {n: float(v) for n, v in zip(self.names, values)}
+        return {n: float(v) for n, v in zip(self.names, values, strict=True)}
 
     def motion(self, values: np.ndarray) -> KeyframeMotion:
         raise NotImplementedError
@@ -153,7 +153,7 @@ class UtSpace(SearchSpace):
 
     def motion(self, values: np.ndarray) -> KeyframeMotion:
         merged = dict(self._params)
-        merged.update({n: repr(float(v)) for n, v in zip(self.names, values)})
+        merged.update({n: repr(float(v)) for n, v in zip(self.names, values, strict=True)})
         values = {name: ParamValue(value, Path("<k2p tune>"), 0) for name, value in merged.items()}
         text, _ = substitute_tracked(self._raw, values, self.skill_path, self.param_files)
         skill = choose_skill(parse_skills(text, self.skill_path), self._skill_name, self.skill_path)
@@ -164,7 +164,7 @@ class UtSpace(SearchSpace):
     def save(self, values: np.ndarray, path: Path, note: str) -> None:
         lines = [f"# {line}" for line in note.splitlines()]
         lines.append(f"# put after: {' '.join(str(p) for p in self.param_files)}")
-        lines += [f"{n}\t{float(v)!r}" for n, v in zip(self.names, values)]
+        lines += [f"{n}\t{float(v)!r}" for n, v in zip(self.names, values, strict=True)]
         write_atomic(path, "\n".join(lines) + "\n")
 
     def describe(self) -> dict:
@@ -214,7 +214,7 @@ class FrameSpace(SearchSpace):
     def motion(self, values: np.ndarray) -> KeyframeMotion:
         frames = list(self.base_motion.frames)
         index = {j: i for i, j in enumerate(self.base_motion.joint_names)}
-        for name, value in zip(self.names, values):
+        for name, value in zip(self.names, values, strict=True):
             f, what = self._parse(name)
             frame = frames[f]
             if what == "duration_s":

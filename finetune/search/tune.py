@@ -61,7 +61,7 @@ def tune(space: SearchSpace, fitness_config: FitnessConfig, optimizer: Optimizer
             start = time.perf_counter()
             values = [space.values(units[k]) for k in new]
             trials = runner.run([space.motion(v) for v in values])
-            for k, v, results in zip(new, values, trials):
+            for k, v, results in zip(new, values, trials, strict=True):
                 entries[k] = {
                     "i": first + k, "role": role, "unit": [float(x) for x in units[k]], "values": space.named(v),
                     "fitness": fitness(results, fitness_config).to_dict(),

@@ -8,7 +8,6 @@ import dataclasses
 import inspect
 import sys
 from pathlib import Path
-
 from typing import TYPE_CHECKING
 
 from k2p.motion.sources import KickSource, SourceOptions, load_source

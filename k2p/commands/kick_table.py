@@ -95,7 +95,7 @@ def _build(args: argparse.Namespace) -> int:
     n = len(motions) * len(grid.strength) * len(grid.offset_m) * args.trials
     with _runner(args, types.pop(), args.trials, args.seed) as runner, \
             tqdm(total=n, desc="kick-table", unit="kick", file=sys.stderr, disable=None) as bar:
-        table = build_table(list(zip(args.items, motions)), grid, runner, bar.update,
+        table = build_table(list(zip(args.items, motions, strict=True)), grid, runner, bar.update,
                             header={"source_files": files, "grid": args.grid, "seed": args.seed},
                             kick_frames=phases)
     table.save(args.out)

@@ -85,7 +85,7 @@ def load_sources(args: argparse.Namespace) -> list:
     out = []
     with tqdm(total=len(loaded), desc="view: simulating", unit="source", file=sys.stderr,
               disable=None, leave=False) as bar:
-        for name, (_, what, _) in zip(names, loaded):
+        for name, (_, what, _) in zip(names, loaded, strict=True):
             if isinstance(what, KickSource):
                 setup = prepare(what.make_policy, protocol)
                 say_foot("view", name, setup, protocol)

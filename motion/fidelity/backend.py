@@ -13,11 +13,12 @@ from typing import Protocol
 import mujoco
 import numpy as np
 
+from ..evaluate import Protocol as EvalProtocol
+from ..evaluate import run_trial
 from ..joints import CYCLE_S
 from ..policy import Policy
 from ..report import TrialResult
 from ..simulator import KickSimulator
-from ..evaluate import Protocol as EvalProtocol, run_trial
 from ..world.config import WorldConfig
 from ..world.kick_world import KickWorld
 from ..world.scene import TORSO_BODY, build_model, build_spec

@@ -205,7 +205,7 @@ def run_experiments(
             put("joint response", name, "rad", "rms", 0.02, sim.name, trace[-1], trace)
         say(f"{sim.name}: standing {STAND_S:g} s")
         for name, value, bound in zip(("max torso tilt", "drift", "height change"),
-                                      [v for _n, v in standing(sim)], (0.5, 0.01, 0.005)):
+                                      [v for _n, v in standing(sim)], (0.5, 0.01, 0.005), strict=True):
             put(f"standing {STAND_S:g} s", name, "deg" if name == "max torso tilt" else "m", "absolute", bound,
                 sim.name, value)
         for kick in kicks:

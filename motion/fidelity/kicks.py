@@ -12,9 +12,9 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..evaluate import Protocol
-from ..simulator import trial_ball_offset
 from ..formats import load_motion
 from ..player import KeyframePlayer
+from ..simulator import trial_ball_offset
 from ..world.config import WorldConfig
 
 REPO_ROOT = Path(__file__).resolve().parents[2]

@@ -58,7 +58,7 @@ HEADER = ["experiment", "figure", "unit", "MuJoCo", "SimSpark", "difference", "b
 def text_table(figures: Sequence[Figure]) -> str:
     table = [HEADER, *rows(figures)]
     widths = [max(len(r[i]) for r in table) for i in range(len(HEADER))]
-    return "\n".join("  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in table)
+    return "\n".join("  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() for r in table)
 
 
 def markdown_table(figures: Sequence[Figure]) -> str:
@@ -87,7 +87,7 @@ def png(figures: Sequence[Figure]) -> bytes:
     paired = [f for f in figures if all(np.isfinite(f.values.get(s, np.nan)) for s in SIMS)]
     fig, ax = plt.subplots(figsize=(7.5, 7.5), dpi=110)
     kinds = sorted({f.experiment.split(" ")[0] for f in paired})
-    markers = dict(zip(kinds, "osD^vP*Xh<>"))
+    markers = dict(zip(kinds, "osD^vP*Xh<>", strict=False))
     for kind in kinds:
         pts = [f for f in paired if f.experiment.split(" ")[0] == kind]
         x = np.array([f.values[SIMS[1]] for f in pts])

@@ -76,9 +76,10 @@ def load_motion(
     return spec.read(data, path, opts)
 
 
-def format_of(path: Path, data: bytes, fmt: str | None = None, opts: ReadOptions = ReadOptions()) -> FormatSpec:
+def format_of(path: Path, data: bytes, fmt: str | None = None, opts: ReadOptions | None = None) -> FormatSpec:
     """The format ``fmt`` names, else the one extension and content say (``resolve_format``:
     an ambiguity is settled by which candidate reads the file)."""
+    opts = ReadOptions() if opts is None else opts
     if fmt is not None:
         return get_format(fmt)
     return resolve_format(path, data, lambda spec: spec.read(data, path, opts))

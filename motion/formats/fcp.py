@@ -40,7 +40,6 @@ from .common import (
     target_rad,
 )
 
-
 WRITTEN_BY = " (written by k2p)"
 """The end of the description k2p writes; the reader takes the motion's name from the rest."""
 

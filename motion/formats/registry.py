@@ -133,7 +133,6 @@ def detect_format(path: str | Path, data: bytes | None = None) -> FormatSpec:
             return sniffed[0]
         if sniffed:
             pool = sniffed
-    names = ", ".join(s.name for s in pool)
     if data is not None and _looks_like_ut_params(data):
         raise FormatError(path, None, "this is a UT parameter file (name<TAB>value lines), not a motion",
                           "a skill file (.skl) with this file in --params")

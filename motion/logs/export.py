@@ -55,8 +55,9 @@ def run_trajectory(robot: RobotTrack, rows: np.ndarray, step_s: float, source: s
 
 
 def export_log(content: LogContent, out_dir: str | Path, *, kicks_only: bool = False,
-               config: KickConfig = KickConfig()) -> dict:
+               config: KickConfig | None = None) -> dict:
     """Write the kicks (and, unless ``kicks_only``, every run) of ``content``'s robots to ``out_dir``."""
+    config = KickConfig() if config is None else config
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise ConfigError(f"output {out} exists and is not a directory")

@@ -319,7 +319,7 @@ def _log_step(game_time: dict[int, float], full_frames: list[int], option: float
     if diffs:
         step = max(diffs.items(), key=lambda kv: (kv[1], -kv[0]))[0]
         return float(step), "game time"
-    gaps = Counter(b - a for a, b in zip(full_frames, full_frames[1:]) if b - a >= 3)
+    gaps = Counter(b - a for a, b in zip(full_frames, full_frames[1:], strict=False) if b - a >= 3)
     if gaps:
         gap = max(gaps.items(), key=lambda kv: (kv[1], kv[0]))[0]
         if gaps[gap] >= 2:

@@ -25,7 +25,6 @@ from ..joints import CYCLE_S
 from ..trajectory import Trajectory
 from .tracks import BallTrack, RobotTrack, interpolation_label, resample
 
-
 ONSET_SPEED_M_S = 0.2
 """A ball this fast in the frames before a jump was already being kicked."""
 
@@ -89,7 +88,7 @@ def find_kicks(robots: tuple[RobotTrack, ...] | list[RobotTrack], ball: BallTrac
     before = np.where(contiguous, before, 0.0)
     candidates = np.flatnonzero((speed >= config.min_speed_m_s) & (speed <= config.max_speed_m_s)
                                 & (speed - before >= config.min_jump_m_s) & (before <= config.max_speed_m_s))
-    ball_at = {int(f): p for f, p in zip(ball.frame.astype(int), ball.pos_world)}
+    ball_at = {int(f): p for f, p in zip(ball.frame.astype(int), ball.pos_world, strict=True)}
     kicks: list[Kick] = []
     for i in candidates:
         k = int(frames[_onset(i, speed, contiguous)])

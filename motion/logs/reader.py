@@ -17,8 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import IO
 
-from ..errors import FormatError
-from ..errors import ServerError
+from ..errors import FormatError, ServerError
 from ..simspark.wire import Sexp, parse_sexp
 
 Expr = list  # a list of atoms (str) and lists

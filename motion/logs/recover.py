@@ -15,7 +15,7 @@ the world frame is the field's (x towards the right goal, z up) in both.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
@@ -44,7 +44,7 @@ class JointMap:
     foot_side: tuple[str, ...]
 
 
-@lru_cache(maxsize=None)
+@cache
 def joint_map(robot_type: int) -> JointMap:
     spec = robot_spec(robot_type)
     order = ss_part_order(robot_type)

@@ -95,7 +95,7 @@ def apply_delta(root: Node, nodes: list[Expr]) -> None:
         raise SceneShapeError(f"RDS has {len(nodes)} top-level nodes, the scene {len(root.children)}")
     for node in root.walk():
         node.fresh = False
-    for node, expr in zip(root.children, nodes):
+    for node, expr in zip(root.children, nodes, strict=True):
         _update(node, expr)
 
 

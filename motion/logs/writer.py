@@ -28,9 +28,9 @@ from ..errors import ConfigError
 from ..fileio import atomic_path
 from ..robot import mujoco_model
 from ..rollout import Rollout
+from ..simspark.wire import parse_sexp
 from .bodies import SIDES, ss_part_order
 from .recover import SS_TO_OURS
-from ..simspark.wire import parse_sexp
 
 PLAY_MODES_073: tuple[str, ...] = (
     "BeforeKickOff", "KickOff_Left", "KickOff_Right", "PlayOn", "KickIn_Left", "KickIn_Right",
@@ -71,7 +71,7 @@ class LogWriteConfig:
 
 
 def _g(x: float) -> str:
-    return "%g" % x
+    return f"{x:g}"
 
 
 def slt_text(m: np.ndarray) -> str:
@@ -93,7 +93,7 @@ class _Tree:
         def smn(load: str, scale: str, mat: str) -> str:
             return f"(nd SMN (setVisible 1) (load {load}) (sSc {scale}) (sMat {mat}))"
 
-        sphere = lambda mat: smn("StdUnitSphere", "0.01 0.01 0.01", mat)  # noqa: E731
+        sphere = lambda mat: smn("StdUnitSphere", "0.01 0.01 0.01", mat)
         visuals: dict[str, list[str]] = {
             "torso": [f"(nd TRF (SLT {_FIXED_ROT}){mesh(f'naobody{t}.obj', '0.1 0.1 0.1', body_mats)})",
                       "(nd TRF (SLT 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1)(nd SMN (setVisible 0) (setTransparent) "
@@ -208,7 +208,7 @@ def log_lines(
             nodes = [_STATIC_TOP_RSG, f"(nd TRF {slt_text(ball[k])}{_BALL_MESH_RSG})"]
             for parts, tree in robots:
                 nodes.append(_AGENT_ROOT)
-                nodes += [f"(nd TRF {slt_text(m)}{''.join(vis)})" for m, vis in zip(parts[k], tree.visuals)]
+                nodes += [f"(nd TRF {slt_text(m)}{''.join(vis)})" for m, vis in zip(parts[k], tree.visuals, strict=False)]
                 nodes.append(")")
             yield f"{state}(RSG 0 1)({''.join(nodes)})"
             continue

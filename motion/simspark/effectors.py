@@ -46,7 +46,7 @@ def joint_velocity_message(effectors: tuple[str, ...], velocity_rad_s: np.ndarra
     v = np.asarray(velocity_rad_s, dtype=float)
     if v.shape != (len(effectors),) or not np.all(np.isfinite(v)):
         raise ConfigError(f"joint velocity command must be {len(effectors)} finite numbers, got {v!r}")
-    return "".join(f"({e} {_num(x)})" for e, x in zip(effectors, v.tolist()))
+    return "".join(f"({e} {_num(x)})" for e, x in zip(effectors, v.tolist(), strict=True))
 
 
 def _num(x: float) -> str:

@@ -15,9 +15,8 @@ Frames here stay the server's: ``frames.py`` turns a torso matrix into our torso
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import re
+from dataclasses import dataclass
 
 import numpy as np
 

@@ -10,11 +10,10 @@ from __future__ import annotations
 import re
 import socket
 import struct
-from typing import Union
 
 from ..errors import ServerError
 
-Sexp = Union[str, list["Sexp"]]
+Sexp = str | list["Sexp"]
 """An atom or a list of S-expressions."""
 
 _TOKEN = re.compile(r"[()]|[^\s()]+")
@@ -129,7 +128,7 @@ class MessageSocket:
         while len(self._buffer) < n:
             try:
                 chunk = self.sock.recv(max(1 << 16, n - len(self._buffer)))
-            except socket.timeout:
+            except TimeoutError:
                 raise ServerError(
                     f"no message on the {self.what} for {self.timeout_s:g} s; the server hangs or runs without "
                     "sync mode (k2p starts its servers with $agentSyncMode = true)"

@@ -418,7 +418,7 @@ class KickViewer:
         window_s = kick_window_s([s.rollout for s in self.sources])
         self._panels = [
             _SourcePanel(self, source, color, self._joint_dropdown.value, window_s)
-            for source, color in zip(self.sources, self.colors)
+            for source, color in zip(self.sources, self.colors, strict=True)
         ]
 
         @self._joint_dropdown.on_update
@@ -528,7 +528,7 @@ def _stats_table(sources: Sequence[ViewerSource], colors: Sequence[tuple[int, in
     cell = "padding:1px 4px;text-align:right;white-space:nowrap"
     head = "".join(f'<th style="{cell}">{h}</th>' for h in ("dist m", "lat m", "height m", "launch m/s", ""))
     rows = []
-    for i, (source, (r, g, b)) in enumerate(zip(sources, colors)):
+    for i, (source, (r, g, b)) in enumerate(zip(sources, colors, strict=True)):
         s = _source_stats(source)
         values = (f"{s.distance_m:.2f}", f"{s.lateral_m:+.2f}", f"{s.height_max_m:.2f}",
                   f"{s.launch_speed_m_s:.2f}", "counted" if s.counted else "not counted")
