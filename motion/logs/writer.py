@@ -243,7 +243,7 @@ def write_log(
     lines = full = 0
     with atomic_path(path) as tmp:
         opener = gzip.open if path.name.endswith(".gz") else open
-        with opener(tmp, "wt", encoding="ascii", newline="\n") as f:  # type: ignore[operator]
+        with opener(tmp, "wt", encoding="ascii", newline="\n") as f:
             for line in log_lines(rollout, config, others):
                 f.write(line + "\n")
                 lines += 1

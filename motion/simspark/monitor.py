@@ -11,6 +11,7 @@ cycle n acts in cycle n, and the monitor message of cycle n shows its effect.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import ConfigError
 from .scene import SceneGraph, Snapshot
@@ -47,7 +48,7 @@ class MonitorConnection:
             raise ConfigError(f"play mode {mode!r}; valid: {', '.join(PLAY_MODES)}")
         self.sock.send(f"(playMode {mode})")
 
-    def place_ball(self, pos_world_ss: np.ndarray, vel_world_ss: np.ndarray = (0.0, 0.0, 0.0)) -> None:
+    def place_ball(self, pos_world_ss: np.ndarray, vel_world_ss: ArrayLike = (0.0, 0.0, 0.0)) -> None:
         """Ball centre at ``pos`` [m] with velocity ``vel`` [m/s] and no spin (field frame)."""
         self.sock.send(f"(ball (pos {_vec(pos_world_ss, 'ball position')})(vel {_vec(vel_world_ss, 'ball velocity')}))")
 

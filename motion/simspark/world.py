@@ -32,6 +32,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import ConfigError, ServerError
 from ..joints import CYCLE_S, joint_names
@@ -191,7 +192,7 @@ class SimSparkWorld:
             self.step_count += 1
             return self._observe()
 
-    def set_ball(self, pos_world: np.ndarray, vel_world: np.ndarray = (0.0, 0.0, 0.0)) -> None:
+    def set_ball(self, pos_world: np.ndarray, vel_world: ArrayLike = (0.0, 0.0, 0.0)) -> None:
         """Put the ball at ``pos_world`` with ``vel_world`` (our frame) and no spin (the trainer
         zeroes it): for ball experiments. It acts in the cycle of the next ``step``, so the
         observation of the step after that shows it (the kick world's ``set_ball`` acts at once)."""
@@ -340,7 +341,7 @@ class SimSparkWorld:
         snap = self.monitor.last
         while snap is None or snap.game_time_s is None or snap.game_time_s < want - GAME_TIME_MATCH_S:
             snap = self.monitor.receive()
-        if snap.game_time_s > want + GAME_TIME_MATCH_S or not snap.robot_parts:  # type: ignore[operator]
+        if snap.game_time_s > want + GAME_TIME_MATCH_S or not snap.robot_parts:
             raise ServerError(
                 f"the monitor stream does not match the robot's percepts (game time {snap.game_time_s:g} s vs "
                 f"{want:g} s); k2p needs a server in sync mode with the monitor every cycle ($agentSyncMode = true, "
