@@ -27,7 +27,7 @@ import numpy as np
 
 from k2p.motion.errors import ConfigError, FormatError
 from k2p.motion.joints import limits_rad, max_speed_rad_s
-from k2p.motion.player import UT_D, UT_P
+from k2p.motion.player import ut_pcontrol_rad_s
 from k2p.motion.policy import Action, Observation
 
 from .network import STATE_LOOKAHEAD_CYCLES, CloneConfig
@@ -44,6 +44,12 @@ COMMAND_LAWS: tuple[str, ...] = ("reach", "naive", "feedforward")
 """
 
 Evaluator = Callable[[np.ndarray], np.ndarray]
+
+
+def reach_velocity_rad_s(target_rad: np.ndarray, q_rad: np.ndarray, previous_rad_s: np.ndarray, dt_s: float) -> np.ndarray:
+    """The ``reach`` law: the velocity that takes the joint from where it will be once the
+    command in flight has acted (q + v_previous·dt) to ``target_rad`` in one cycle (unclamped)."""
+    return (target_rad - (q_rad + previous_rad_s * dt_s)) / dt_s
 
 
 class ClonePolicy:
@@ -100,17 +106,14 @@ class ClonePolicy:
         if self._done:
             # Hold the last target with UT's P-controller, as the keyframe player does.
             target = q.copy() if self._last_target is None else self._last_target
-            e_deg = (target - q) * _DEG
-            de = np.zeros_like(e_deg) if self._e_prev_deg is None else e_deg - self._e_prev_deg
-            v = UT_P * e_deg + UT_D * de
-            self._e_prev_deg = e_deg
+            v, self._e_prev_deg = ut_pcontrol_rad_s(target, q, self._e_prev_deg)
         else:
             ahead = np.clip(ahead, self._lower, self._upper)
             if next_ is not None:
                 next_ = np.clip(next_, self._lower, self._upper)
             if self.command == "reach":
                 target = ahead
-                v = (ahead - (q + self._previous * dt)) / dt
+                v = reach_velocity_rad_s(ahead, q, self._previous, dt)
             elif self.command == "naive" or next_ is None:
                 target = ahead if next_ is None else next_
                 v = (target - q) / (dt if next_ is not None else STATE_LOOKAHEAD_CYCLES * dt)

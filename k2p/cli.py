@@ -19,6 +19,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "bench": ("bench", "control steps per second of the kick world vs bare MuJoCo"),
     "dataset": ("dataset", "build a training dataset from a keyframe file"),
     "clone": ("clone", "clone a kick into the 75-50-23 network"),
+    "finetune": ("finetune", "fine-tune a cloned kick with PPO (the hybrid model), or a baseline from scratch"),
     "export": ("export", "export a clone as ONNX or as a keyframe file"),
     "view": ("view", "web viewer: kicks side by side"),
 }

@@ -37,6 +37,13 @@ def load_source(
     path = Path(path)
     if not path.exists():
         raise FormatError(path, None, "no such file", "a keyframe file")
+    if path.suffix.lower() == ".pt":  # a fine-tuned kick (k2p finetune)?
+        from k2p.finetune.checkpoint import is_finetune_checkpoint
+
+        if is_finetune_checkpoint(path):
+            from k2p.finetune.policy import finetune_source
+
+            return finetune_source(path, robot_type)
     if path.suffix.lower() in (".pt", ".onnx"):  # a clone (k2p clone / k2p export)
         from k2p.imitation.policy import clone_source
 

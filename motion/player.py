@@ -36,6 +36,17 @@ UT_D: float = 0.01
 _DEG = 180.0 / math.pi
 
 
+def ut_pcontrol_rad_s(
+    target_rad: np.ndarray, q_rad: np.ndarray, e_prev_deg: np.ndarray | None, scale: np.ndarray | float = 1.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """UT Austin Villa's P-control law: v = scale·(0.15·e + 0.01·(e − e_prev)), e = target −
+    measured in degrees (no derivative term on the first cycle). Returns (v [rad/s], e [deg]);
+    the caller clamps v to the speed limit and keeps e for the next cycle."""
+    e = (target_rad - q_rad) * _DEG
+    de = np.zeros_like(e) if e_prev_deg is None else e - e_prev_deg
+    return scale * (UT_P * e + UT_D * de), e
+
+
 def frame_cycles(duration_s: float, execution: Execution) -> int:
     """Number of 20 ms cycles a frame of ``duration_s`` lasts under ``execution``."""
     if execution is Execution.LINEAR:
@@ -105,10 +116,8 @@ class KeyframePlayer:
         return Action(joint_velocity_rad_s=v, q_target_rad=target.copy(), done=done)
 
     def _pcontrol(self, target: np.ndarray, q: np.ndarray, scale: np.ndarray) -> np.ndarray:
-        e = (target - q) * _DEG
-        de = np.zeros_like(e) if self._e_prev_deg is None else e - self._e_prev_deg
-        self._e_prev_deg = e
-        return scale * (UT_P * e + UT_D * de)
+        v, self._e_prev_deg = ut_pcontrol_rad_s(target, q, self._e_prev_deg, scale)
+        return v
 
 
 def _kinematic_obs(step: int, q: np.ndarray, qd: np.ndarray) -> Observation:

@@ -1,0 +1,72 @@
+"""From an action to the server's velocity command, and the hold after the kick.
+
+One ``Commander`` per kick is shared by the training env and the evaluated policy, so both
+turn actions into commands identically. The laws are the project's own (not copies):
+
+* ``reach``: the clone's law (``k2p.imitation.policy.reach_velocity_rad_s``): the action is the
+  pose to reach one cycle after the command arrives; the hybrid start sends the clone's commands;
+* ``pcontrol``: the keyframe player's UT P-control (``k2p.motion.player.ut_pcontrol_rad_s``);
+* ``angle_speed``: the team paper's form, per joint a desired angle and a maximum speed as a
+  fraction of the joint's limit: v = clip((target − q)/dt, ±fraction·limit).
+
+Every command is clamped to the joint's speed limit. After ``kick_cycles`` the kick has ended:
+the last target is held with UT's P-controller, as the clone and the keyframe player do.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from k2p.imitation.policy import reach_velocity_rad_s
+from k2p.motion.joints import CYCLE_S, limits_rad, max_speed_rad_s
+from k2p.motion.player import ut_pcontrol_rad_s
+
+_DEG = 180.0 / np.pi
+
+
+def action_size(kind: str, n_joints: int) -> int:
+    return 2 * n_joints if kind == "angle_speed" else n_joints
+
+
+class Commander:
+    """Command law state for one kick (see the module docstring)."""
+
+    def __init__(self, kind: str, robot_type: int, kick_cycles: int) -> None:
+        self.kind = kind
+        self.kick_cycles = kick_cycles
+        self.lower_rad, self.upper_rad = limits_rad(robot_type)
+        self.max_speed_rad_s = max_speed_rad_s(robot_type)
+        self.n_joints = len(self.lower_rad)
+        self.reset()
+
+    def reset(self) -> None:
+        self.previous_rad_s = np.zeros(self.n_joints)
+        self.last_target_rad: np.ndarray | None = None
+        self.e_prev_deg: np.ndarray | None = None
+
+    def done(self, step: int) -> bool:
+        return step >= self.kick_cycles
+
+    def command(self, step: int, action: np.ndarray | None, q_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(velocity command [rad/s], target [rad]) for cycle ``step``; ``action`` is ignored
+        once the kick has ended."""
+        j = self.n_joints
+        if self.done(step):
+            target = q_rad.copy() if self.last_target_rad is None else self.last_target_rad
+            v, self.e_prev_deg = ut_pcontrol_rad_s(target, q_rad, self.e_prev_deg)
+        else:
+            a = np.asarray(action, dtype=float)
+            target = np.clip(a[:j], self.lower_rad, self.upper_rad)
+            if self.kind == "reach":
+                v = reach_velocity_rad_s(target, q_rad, self.previous_rad_s, CYCLE_S)
+                self.e_prev_deg = (target - q_rad) * _DEG
+            elif self.kind == "pcontrol":
+                v, self.e_prev_deg = ut_pcontrol_rad_s(target, q_rad, self.e_prev_deg)
+            else:
+                limit = np.clip(a[j:], 0.0, 1.0) * self.max_speed_rad_s
+                v = np.clip((target - q_rad) / CYCLE_S, -limit, limit)
+                self.e_prev_deg = (target - q_rad) * _DEG
+            self.last_target_rad = target
+        v = np.clip(v, -self.max_speed_rad_s, self.max_speed_rad_s)
+        self.previous_rad_s = v
+        return v, target

@@ -1,0 +1,208 @@
+"""FinetuneConfig: every number of a fine-tuning run, frozen and validated once.
+
+A run is fully described by this config (saved as JSON in every checkpoint and in the run
+folder) plus the clone it starts from: the world, the observation and action forms, the reward
+terms, the PPO numbers and the sampling layout.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass, field, fields, replace
+
+from k2p.motion.errors import ConfigError
+from k2p.motion.world.config import WorldConfig
+
+OBS_KINDS: tuple[str, ...] = ("phase", "state")
+ACTION_KINDS: tuple[str, ...] = ("reach", "pcontrol", "angle_speed")
+ACTORS: tuple[str, ...] = ("clone", "residual", "scratch", "curriculum")
+REWARD_TERMS: tuple[str, ...] = ("rnr", "rrr", "lateral", "height", "fall", "backswing")
+REWARD_MODIFIERS: tuple[str, ...] = ("risd", "ret")
+
+
+@dataclass(frozen=True)
+class RewardSpec:
+    """The reward of a run: terms summed with their weights, and the episode modifiers."""
+
+    terms: tuple[str, ...] = ("rnr", "lateral", "fall")
+    weights: tuple[float, ...] = ()
+    """One weight per term (default: ``DEFAULT_WEIGHTS``)."""
+    risd: bool = False
+    """Start episodes from a random state of the reference kick (before the ball is touched)."""
+    ret: bool = True
+    """End an episode when the robot falls or once the ball is gone (moving away, 1 m out)."""
+
+    def __post_init__(self) -> None:
+        if not self.terms:
+            raise ConfigError(f"a reward needs at least one term; valid: {', '.join(REWARD_TERMS)}")
+        for term in self.terms:
+            if term not in REWARD_TERMS:
+                raise ConfigError(f"reward term {term!r} is not known; valid: {', '.join(REWARD_TERMS + REWARD_MODIFIERS)}")
+        if not self.weights:
+            object.__setattr__(self, "weights", tuple(DEFAULT_WEIGHTS[t] for t in self.terms))
+        object.__setattr__(self, "weights", tuple(float(w) for w in self.weights))
+        if len(self.weights) != len(self.terms) or not all(math.isfinite(w) for w in self.weights):
+            raise ConfigError(f"reward weights {self.weights!r}: need one finite weight per term {self.terms!r}")
+
+    @classmethod
+    def parse(cls, text: str) -> RewardSpec:
+        """``rnr+ret``, ``rnr+rrr+risd``, ``rnr:1+lateral:0.5``: terms (optionally ``:weight``) and modifiers."""
+        terms, weights, mods = [], [], set()
+        for part in (p.strip() for p in text.split("+")):
+            name, _, weight = part.partition(":")
+            if name in REWARD_MODIFIERS:
+                mods.add(name)
+                continue
+            if name not in REWARD_TERMS:
+                raise ConfigError(f"reward {text!r}: {name!r} is not known; valid: {', '.join(REWARD_TERMS + REWARD_MODIFIERS)}")
+            terms.append(name)
+            try:
+                weights.append(float(weight) if weight else DEFAULT_WEIGHTS[name])
+            except ValueError:
+                raise ConfigError(f"reward {text!r}: weight {weight!r} of {name} is not a number") from None
+        return cls(tuple(terms), tuple(weights), risd="risd" in mods, ret="ret" in mods)
+
+    def label(self) -> str:
+        parts = [f"{t}:{w:g}" for t, w in zip(self.terms, self.weights)]
+        return "+".join(parts + [m for m in REWARD_MODIFIERS if getattr(self, m)])
+
+
+DEFAULT_WEIGHTS: dict[str, float] = {
+    "rnr": 1.0,  # metres of ball progress toward the target
+    "rrr": 0.02,  # per cycle, in [0, 1]: up to ~2 over a 2 s kick
+    "lateral": 0.5,  # per metre of predicted sideways miss
+    "height": 1.0,  # per metre of torso drop below standing, per cycle
+    "fall": 2.0,  # once, on a fall
+    "backswing": 1.0,  # metres of kicking-foot travel backward and up (curriculum)
+}
+
+
+@dataclass(frozen=True)
+class PPOConfig:
+    """PPO's numbers (cleanrl's ppo_continuous_action names)."""
+
+    learning_rate: float = 3e-4
+    anneal_lr: bool = True
+    gamma: float = 0.995
+    gae_lambda: float = 0.95
+    update_epochs: int = 8
+    minibatches: int = 4
+    clip_coef: float = 0.2
+    clip_vloss: bool = False
+    ent_coef: float = 0.0
+    vf_coef: float = 0.5
+    max_grad_norm: float = 0.5
+    norm_adv: bool = True
+    target_kl: float = 0.0
+    """Stop an update's epochs early once the approximate KL exceeds this (0: never)."""
+
+    def __post_init__(self) -> None:
+        _positive(self, ("learning_rate", "clip_coef", "max_grad_norm"))
+        for name in ("gamma", "gae_lambda"):
+            if not (0.0 <= getattr(self, name) <= 1.0):
+                raise ConfigError(f"ppo {name} must be in [0, 1], got {getattr(self, name)!r}")
+        for name in ("update_epochs", "minibatches"):
+            if not (isinstance(getattr(self, name), int) and getattr(self, name) >= 1):
+                raise ConfigError(f"ppo {name} must be an integer >= 1, got {getattr(self, name)!r}")
+        for name in ("ent_coef", "vf_coef", "target_kl"):
+            if not (math.isfinite(getattr(self, name)) and getattr(self, name) >= 0):
+                raise ConfigError(f"ppo {name} must be >= 0, got {getattr(self, name)!r}")
+
+
+@dataclass(frozen=True)
+class FinetuneConfig:
+    """One fine-tuning run (or baseline). Samples are agent decisions (control cycles the
+    policy chose the action of); the hold after the kick is simulated but not counted."""
+
+    obs: str = "phase"
+    """``phase``: the time the action aims at (as published); ``state``: that time plus the robot
+    state and the ball (observation.py)."""
+    action: str = "reach"
+    """How the action's joint targets become velocity commands (commands.py): ``reach`` (the
+    clone's law: the hybrid start reproduces the clone exactly), ``pcontrol`` (the keyframe
+    player's UT P-control), ``angle_speed`` (target and maximum speed per joint)."""
+    actor: str = "clone"
+    """``clone``: PPO on the clone's own weights; ``residual``: the clone frozen plus a learned
+    correction (zero at the start); ``scratch``: a fresh 64-64 tanh net; ``curriculum``: scratch
+    with the three-phase back-swing curriculum."""
+    reward: RewardSpec = field(default_factory=RewardSpec)
+    world: WorldConfig = field(default_factory=WorldConfig)
+    ppo: PPOConfig = field(default_factory=PPOConfig)
+    samples: int = 200_000
+    workers: int = 2
+    envs_per_worker: int = 4
+    steps_per_env: int = 128
+    """Cycles each env runs per update (envs restart at every update; the last episode is
+    bootstrapped with the value)."""
+    seed: int = 0
+    init_std: float = 0.03
+    """Initial standard deviation of the actions [rad] (and of the speed fraction)."""
+    hidden: tuple[int, ...] = (64, 64)
+    """Critic, residual and scratch nets: tanh layers."""
+    hold_s: float = 1.0
+    """After the kick ends the robot holds its last target this long (the protocol's fall check)."""
+    scratch_duration_s: float = 0.0
+    """Kick length of scratch actors (0: the clone's)."""
+    checkpoint_every: int = 10
+    """Updates between checkpoints."""
+
+    def __post_init__(self) -> None:
+        for name, valid in (("obs", OBS_KINDS), ("action", ACTION_KINDS), ("actor", ACTORS)):
+            if getattr(self, name) not in valid:
+                raise ConfigError(f"{name} {getattr(self, name)!r} is not known; valid: {', '.join(valid)}")
+        if self.actor in ("clone", "residual") and self.action == "angle_speed" and self.actor == "clone":
+            raise ConfigError("actor 'clone' cannot drive action 'angle_speed' (no speed output); use residual or scratch")
+        if self.obs == "state" and self.actor == "clone":
+            raise ConfigError("the clone sees time only: with obs 'state' use actor residual (clone + correction) or scratch")
+        object.__setattr__(self, "hidden", tuple(int(h) for h in self.hidden))
+        for name in ("samples", "workers", "envs_per_worker", "steps_per_env", "checkpoint_every"):
+            if not (isinstance(getattr(self, name), int) and getattr(self, name) >= 1):
+                raise ConfigError(f"{name} must be an integer >= 1, got {getattr(self, name)!r}")
+        if not self.hidden or min(self.hidden) < 1:
+            raise ConfigError(f"hidden sizes must be positive, got {self.hidden!r}")
+        _positive(self, ("init_std",))
+        for name in ("hold_s", "scratch_duration_s"):
+            if not (math.isfinite(getattr(self, name)) and getattr(self, name) >= 0):
+                raise ConfigError(f"{name} must be >= 0, got {getattr(self, name)!r}")
+
+    @property
+    def n_envs(self) -> int:
+        return self.workers * self.envs_per_worker
+
+    @property
+    def samples_per_update(self) -> int:
+        return self.n_envs * self.steps_per_env
+
+    @property
+    def updates(self) -> int:
+        return max(1, math.ceil(self.samples / self.samples_per_update))
+
+    def to_json(self) -> str:
+        return json.dumps(asdict(self), sort_keys=True)
+
+    @classmethod
+    def from_json(cls, text: str) -> FinetuneConfig:
+        data = json.loads(text)
+        nested = {"reward": RewardSpec, "world": WorldConfig, "ppo": PPOConfig}
+        kw = {}
+        for f in fields(cls):
+            if f.name not in data:
+                continue
+            value = data[f.name]
+            if f.name in nested:
+                value = nested[f.name](**{k: tuple(v) if isinstance(v, list) else v for k, v in value.items()})
+            elif isinstance(value, list):
+                value = tuple(value)
+            kw[f.name] = value
+        return cls(**kw)
+
+    def with_(self, **changes) -> FinetuneConfig:
+        return replace(self, **changes)
+
+
+def _positive(obj, names: tuple[str, ...]) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            raise ConfigError(f"{name} must be a positive number, got {value!r}")

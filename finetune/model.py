@@ -1,0 +1,144 @@
+"""The actor-critic: a Gaussian policy over joint targets and a value net.
+
+    mean(obs) = clone(t)            (actor "clone": the cloned net's own weights, trained)
+              = clone(t) + R(ô)     (actor "residual": the clone frozen, R's last layer zero at start)
+              = stand + S(ô)        (actors "scratch"/"curriculum": a fresh tanh net S)
+    action ~ N(mean, exp(log_std)),  log_std a learned vector (state-independent)
+    value(obs) = V(ô)
+
+t is the observation's element 0 (the time the action aims at, observation.py), which the clone
+reads as it always does; ô is the observation normalised by running statistics kept as buffers
+inside the module (``ObsNormaliser``), so an exported actor cannot lose them. For the
+``angle_speed`` action the speed fractions come from R or S (or start at 1 with a learned bias).
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+
+import torch
+from torch import nn
+from torch.distributions import Normal
+
+from k2p.imitation.network import CloneNet
+
+
+@dataclass(frozen=True)
+class ModelSpec:
+    actor: str
+    obs_size: int
+    n_joints: int
+    action: str
+    hidden: tuple[int, ...]
+    init_std: float
+
+    @property
+    def action_size(self) -> int:
+        return 2 * self.n_joints if self.action == "angle_speed" else self.n_joints
+
+
+class ObsNormaliser(nn.Module):
+    """Running mean and variance of observations (parallel Welford update), as buffers."""
+
+    def __init__(self, size: int, clip: float = 10.0) -> None:
+        super().__init__()
+        self.clip = clip
+        self.register_buffer("mean", torch.zeros(size, dtype=torch.float64))
+        self.register_buffer("var", torch.ones(size, dtype=torch.float64))
+        self.register_buffer("count", torch.tensor(1e-4, dtype=torch.float64))
+
+    @torch.no_grad()
+    def update(self, batch: torch.Tensor) -> None:
+        x = batch.reshape(-1, batch.shape[-1]).to(torch.float64)
+        n = x.shape[0]
+        b_mean, b_var = x.mean(0), x.var(0, unbiased=False)
+        delta = b_mean - self.mean
+        total = self.count + n
+        self.mean += delta * n / total
+        self.var.copy_((self.var * self.count + b_var * n + delta**2 * self.count * n / total) / total)
+        self.count.fill_(float(total))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        z = (x - self.mean.to(x.dtype)) / torch.sqrt(self.var.to(x.dtype) + 1e-8)
+        return z.clamp(-self.clip, self.clip)
+
+
+def mlp(sizes: tuple[int, ...], out: int, zero_last: bool = False, out_gain: float = 0.01) -> nn.Sequential:
+    """tanh MLP with orthogonal initialisation (cleanrl's layer_init)."""
+    layers: list[nn.Module] = []
+    for a, b in zip(sizes[:-1], sizes[1:]):
+        layer = nn.Linear(a, b)
+        nn.init.orthogonal_(layer.weight, 2**0.5)
+        nn.init.zeros_(layer.bias)
+        layers += [layer, nn.Tanh()]
+    last = nn.Linear(sizes[-1], out)
+    nn.init.orthogonal_(last.weight, out_gain)
+    nn.init.zeros_(last.bias)
+    if zero_last:
+        nn.init.zeros_(last.weight)
+    layers.append(last)
+    return nn.Sequential(*layers)
+
+
+class ActorCritic(nn.Module):
+    """See the module docstring. ``clone`` is copied (never changed in place)."""
+
+    def __init__(self, spec: ModelSpec, clone: CloneNet | None = None, stand_rad: torch.Tensor | None = None) -> None:
+        super().__init__()
+        self.spec = spec
+        j, a = spec.n_joints, spec.action_size
+        self.normaliser = ObsNormaliser(spec.obs_size)
+        self.base: CloneNet | None = None
+        self.correction: nn.Sequential | None = None
+        if spec.actor in ("clone", "residual"):
+            if clone is None:
+                raise ValueError("actor clone/residual needs the clone net")
+            self.base = copy.deepcopy(clone).train()
+            if spec.actor == "residual":
+                self.base.requires_grad_(False)
+                self.correction = mlp((spec.obs_size, *spec.hidden), a, zero_last=True)
+        else:
+            self.correction = mlp((spec.obs_size, *spec.hidden), a)
+        stand = torch.zeros(j) if stand_rad is None else torch.as_tensor(stand_rad, dtype=torch.float32)
+        self.register_buffer("stand_rad", stand)
+        self.speed_bias = nn.Parameter(torch.ones(j)) if spec.action == "angle_speed" else None
+        self.log_std = nn.Parameter(torch.full((a,), float(torch.log(torch.tensor(spec.init_std)))))
+        self.critic = mlp((spec.obs_size, *spec.hidden), 1, out_gain=1.0)
+
+    def action_mean(self, obs: torch.Tensor) -> torch.Tensor:
+        j = self.spec.n_joints
+        z = self.normaliser(obs)
+        if self.base is not None:
+            target = self.base(obs[..., :1])[..., :j]
+            mean = target if self.spec.action != "angle_speed" else torch.cat(
+                [target, self.speed_bias.expand_as(target)], -1)
+            if self.correction is not None:
+                mean = mean + self.correction(z)
+            return mean
+        out = self.correction(z)
+        if self.spec.action == "angle_speed":
+            return torch.cat([self.stand_rad + out[..., :j], self.speed_bias + out[..., j:]], -1)
+        return self.stand_rad + out
+
+    def distribution(self, obs: torch.Tensor) -> Normal:
+        mean = self.action_mean(obs)
+        return Normal(mean, self.log_std.exp().expand_as(mean))
+
+    def value(self, obs: torch.Tensor) -> torch.Tensor:
+        return self.critic(self.normaliser(obs)).squeeze(-1)
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        """The deterministic action (the mean): what ``k2p eval`` and the exported graph run."""
+        return self.action_mean(obs)
+
+
+class DeterministicActor(nn.Module):
+    """The exported graph: observation (B, n) -> action mean (B, A), normalisation inside."""
+
+    def __init__(self, model: ActorCritic) -> None:
+        super().__init__()
+        self.model = model
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        return self.model.action_mean(obs)

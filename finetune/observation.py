@@ -1,0 +1,56 @@
+"""The policy's observation vector, built from a ``k2p.motion.policy.Observation``.
+
+Element 0 is always the time the action aims at, t + 2 cycles [s] (the clone's input under its
+reach law: a command sent after the percept of cycle n acts in cycle n + 1 and the pose is
+reached at its end), so the clone inside a hybrid actor reads it unchanged.
+
+* ``phase`` (as published): that time alone, 1 value;
+* ``state``: that time, the joint angles (J) and velocities (J), gravity in the torso frame (3),
+  the torso's angular velocity (gyro, 3), and the ball's position and velocity relative to the
+  torso in the torso frame (3 + 3), which is what the agent perceives (vision sees the ball
+  from the body). 2J + 13 values.
+
+Only what ``Observation`` carries enters, so the env and the evaluated policy build the same
+vector from the same percept.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from k2p.motion.joints import CYCLE_S
+from k2p.motion.policy import Observation
+
+AIM_CYCLES: int = 2
+
+
+def obs_size(kind: str, n_joints: int) -> int:
+    return 1 if kind == "phase" else 2 * n_joints + 13
+
+
+def aim_time_s(time_s: float) -> float:
+    return time_s + AIM_CYCLES * CYCLE_S
+
+
+def torso_rotation(quat_wxyz: np.ndarray) -> np.ndarray:
+    """World-from-torso rotation matrix of a unit quaternion (wxyz)."""
+    w, x, y, z = np.asarray(quat_wxyz, dtype=float) / np.linalg.norm(quat_wxyz)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def observation_vector(kind: str, obs: Observation) -> np.ndarray:
+    """The float32 vector of ``kind`` for one percept (see the module docstring)."""
+    t = np.array([aim_time_s(obs.time_s)])
+    if kind == "phase":
+        return t.astype(np.float32)
+    r_wt = torso_rotation(obs.torso_quat_wxyz)
+    gravity_torso = r_wt.T @ np.array([0.0, 0.0, -1.0])
+    ball_torso = r_wt.T @ (np.asarray(obs.ball_pos_world) - np.asarray(obs.torso_pos_world))
+    ball_vel_torso = r_wt.T @ np.asarray(obs.ball_vel_world)
+    return np.concatenate([
+        t, obs.q_rad, obs.qd_rad_s, gravity_torso, obs.torso_angvel_local_rad_s, ball_torso, ball_vel_torso,
+    ]).astype(np.float32)
