@@ -36,7 +36,7 @@ def ppo_loss(model: ActorCritic, mb: Batch, config: PPOConfig) -> tuple[torch.Te
     with torch.no_grad():
         approx_kl = ((ratio - 1) - log_ratio).mean()
         clipfrac = ((ratio - 1).abs() > config.clip_coef).float().mean()
-    stats = {"policy_loss": float(pg_loss), "value_loss": float(v_loss), "entropy": float(entropy),
+    stats = {"policy_loss": pg_loss.item(), "value_loss": v_loss.item(), "entropy": entropy.item(),
              "approx_kl": float(approx_kl), "clipfrac": float(clipfrac)}
     return loss, stats
 

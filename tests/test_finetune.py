@@ -1,0 +1,294 @@
+"""Fine-tuning: GAE by hand, PPO's pieces, rewards, the env, the hybrid start, sampling, resume."""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from k2p.finetune.checkpoint import Checkpoint, build_model, load_checkpoint
+from k2p.finetune.config import FinetuneConfig, PPOConfig, RewardSpec
+from k2p.finetune.env import KickEnv
+from k2p.finetune.model import ObsNormaliser
+from k2p.finetune.policy import FinetunedPolicy
+from k2p.finetune.reference import clone_reference
+from k2p.finetune.rewards import StepState, backswing, fall, height, lateral, rnr, rrr
+from k2p.finetune.runner import Runner
+from k2p.finetune.storage import compute_gae
+from k2p.imitation.network import CloneNet
+from k2p.imitation.policy import ClonePolicy, torch_evaluator
+from k2p.motion.errors import ConfigError
+from k2p.motion.world import WorldConfig
+from k2p.motion.world.kick_world import KickWorld
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+# ---- GAE and PPO ------------------------------------------------------------------------------
+
+
+def test_gae_matches_a_hand_computed_example():
+    # One env, 3 steps, the episode ends after step 1; gamma 0.9, lambda 0.5.
+    r = torch.tensor([[1.0], [2.0], [3.0]])
+    v = torch.tensor([[0.5], [1.0], [1.5]])
+    d = torch.tensor([[False], [True], [False]])
+    last = torch.tensor([2.0])
+    adv, ret = compute_gae(r, v, d, last, gamma=0.9, lam=0.5)
+    # step 2: delta = 3 + 0.9*2 - 1.5 = 3.3; A2 = 3.3
+    # step 1 (terminal): delta = 2 - 1 = 1; A1 = 1
+    # step 0: delta = 1 + 0.9*1.0 - 0.5 = 1.4; A0 = 1.4 + 0.45*1 = 1.85
+    assert torch.allclose(adv[:, 0], torch.tensor([1.85, 1.0, 3.3]))
+    assert torch.allclose(ret, adv + v)
+
+
+def test_gae_with_lambda_one_is_the_discounted_return_minus_value():
+    g = 0.95
+    r = torch.rand(6, 2)
+    v = torch.rand(6, 2)
+    d = torch.zeros(6, 2, dtype=torch.bool)
+    adv, _ = compute_gae(r, v, d, torch.zeros(2), gamma=g, lam=1.0)
+    disc = torch.stack([sum(g**k * r[t + k] for k in range(6 - t)) for t in range(6)])
+    assert torch.allclose(adv, disc - v, atol=1e-6)
+
+
+def test_normaliser_matches_numpy_statistics():
+    norm = ObsNormaliser(3)
+    x = torch.randn(500, 3) * torch.tensor([1.0, 5.0, 0.1]) + torch.tensor([2.0, -1.0, 0.0])
+    for chunk in x.chunk(7):
+        norm.update(chunk)
+    assert torch.allclose(norm.mean.float(), x.mean(0), atol=1e-4)
+    assert torch.allclose(norm.var.float(), x.var(0, unbiased=False), rtol=1e-3)
+
+
+# ---- rewards ----------------------------------------------------------------------------------
+
+
+def _state(**kw) -> StepState:
+    base = dict(
+        ball_prev_world=np.array([0.2, 0.0, 0.042]), ball_world=np.array([0.2, 0.0, 0.042]),
+        ball_start_world=np.array([0.2, 0.0, 0.042]), target_dir=np.array([1.0, 0.0]),
+        q_rad=np.zeros(2), q_ref_rad=np.zeros(2), joint_weights=np.ones(2), torso_height_m=0.37,
+        stand_height_m=0.37, foot_prev_world=np.zeros(3), foot_world=np.zeros(3), ball_touched=False,
+        fell=False, terminal=False, roll_left_m=np.zeros(2),
+    )
+    base.update(kw)
+    return StepState(**base)
+
+
+def test_rnr_is_progress_toward_the_target_plus_the_rest_of_the_roll():
+    s = _state(ball_world=np.array([0.3, 0.05, 0.042]))
+    assert rnr(s) == pytest.approx(0.1)
+    s = _state(ball_world=np.array([0.3, 0.0, 0.042]), target_dir=np.array([0.6, 0.8]))
+    assert rnr(s) == pytest.approx(0.06)
+    s = _state(ball_world=np.array([0.3, 0.0, 0.042]), terminal=True, roll_left_m=np.array([2.0, 1.0]))
+    assert rnr(s) == pytest.approx(2.1)
+
+
+def test_rrr_lateral_height_fall_backswing():
+    assert rrr(_state()) == 1.0
+    assert rrr(_state(q_rad=np.array([0.1, 0.2]), joint_weights=np.array([2.0, 1.0]))) == pytest.approx(math.exp(-0.06))
+    assert lateral(_state(ball_world=np.array([1.0, 0.3, 0.04]))) == 0.0  # only at the end
+    end = _state(ball_world=np.array([1.0, 0.3, 0.04]), terminal=True, roll_left_m=np.array([1.0, -0.5]))
+    assert lateral(end) == pytest.approx(-0.2)
+    assert height(_state(torso_height_m=0.36)) == 0.0  # within the 2 cm margin
+    assert height(_state(torso_height_m=0.25)) == pytest.approx(-0.10)
+    assert fall(_state(fell=True)) == -1.0 and fall(_state()) == 0.0
+    back = _state(foot_prev_world=np.array([0.0, 0.0, 0.05]), foot_world=np.array([-0.02, 0.0, 0.06]))
+    assert backswing(back) == pytest.approx(0.03)
+    assert backswing(_state(foot_world=np.array([-0.02, 0.0, 0.0]), ball_touched=True)) == 0.0
+
+
+def test_reward_spec_parses_names_weights_and_modifiers():
+    spec = RewardSpec.parse("rnr+rrr:0.5+risd+ret")
+    assert spec.terms == ("rnr", "rrr") and spec.weights == (1.0, 0.5) and spec.risd and spec.ret
+    with pytest.raises(ConfigError, match="valid: rnr"):
+        RewardSpec.parse("rnr+speed")
+    with pytest.raises(ConfigError, match="obs"):
+        FinetuneConfig(obs="pixels")
+
+
+# ---- a small clone and the env ------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def clone() -> CloneNet:
+    """A short clone (a squat and back, 0.6 s), its flag set past 0.5 s: cheap kicks for tests."""
+    from k2p.imitation.data import samples_from_arrays
+    from k2p.imitation.train import TrainConfig, fit
+    from k2p.motion.world.stand import standing_pose_rad
+
+    t = np.arange(0, 0.62, 0.02)
+    stand = standing_pose_rad(0)
+    q = np.tile(stand, (len(t), 1))
+    bend = 0.3 * np.sin(np.pi * t / t[-1])
+    for name, sign in (("llj3", 1), ("rlj3", 1), ("llj4", -2), ("rlj4", -2), ("llj5", 1), ("rlj5", 1)):
+        from k2p.motion.joints import joint_names
+
+        q[:, joint_names(0).index(name)] += sign * bend
+    end = (t > 0.5).astype(float)
+    samples = samples_from_arrays(t, t / t[-1], q, np.gradient(q, t, axis=0), end, input="time")
+    return fit(samples, 0, TrainConfig(epochs=600, target_mae_rad=0.003, target_max_error_rad=0.0, fast_weight=0.0,
+                                       seed=1)).net
+
+
+def small_config(**kw) -> FinetuneConfig:
+    base = dict(samples=192, workers=1, envs_per_worker=2, steps_per_env=16, hold_s=0.1, checkpoint_every=2,
+                ppo=PPOConfig(update_epochs=2, minibatches=2))
+    base.update(kw)
+    return FinetuneConfig(**base)
+
+
+def test_hybrid_start_sends_the_clones_commands_cycle_by_cycle(clone):
+    config = small_config()
+    reference = clone_reference(clone)
+    model = build_model(config, clone, 22)
+    ours = FinetunedPolicy(Checkpoint(config, clone.config, reference, model))
+    theirs = ClonePolicy(clone.config, torch_evaluator(clone))
+    commands = []
+    for policy in (theirs, ours):
+        world = KickWorld(WorldConfig())
+        obs = world.reset(ball_offset_m=(0.01, -0.005))
+        policy.reset(obs)
+        rows = []
+        for _ in range(reference.kick_cycles + 10):
+            action = policy.act(obs)
+            rows.append((action.joint_velocity_rad_s, action.done))
+            obs = world.step(action)
+        commands.append(rows)
+    assert 20 <= reference.kick_cycles <= 30
+    for (v_clone, done_clone), (v_ours, done_ours) in zip(*commands):
+        assert np.array_equal(v_clone, v_ours) and done_clone == done_ours
+
+
+def test_residual_start_is_the_clone_too(clone):
+    config = small_config(actor="residual", obs="state")
+    model = build_model(config, clone, 22)
+    obs = torch.randn(5, model.spec.obs_size)
+    obs[:, 0] = torch.linspace(0, 0.5, 5)
+    assert torch.equal(model.action_mean(obs), clone(obs[:, :1])[:, :22])
+
+
+def test_env_passes_gymnasiums_and_sb3s_checkers(clone):
+    from gymnasium.utils.env_checker import check_env as gym_check
+    from stable_baselines3.common.env_checker import check_env as sb3_check
+
+    for obs_kind, actor in (("phase", "clone"), ("state", "residual")):
+        env = KickEnv(small_config(obs=obs_kind, actor=actor), clone_reference(clone))
+        gym_check(env, skip_render_check=True)
+        import warnings
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # targets in radians are not rescaled to [-1, 1]
+            sb3_check(env, warn=False)
+
+
+def test_env_is_registered_with_gymnasium(clone, tmp_path):
+    import gymnasium as gym
+
+    from k2p.imitation.checkpoint import save_checkpoint
+
+    save_checkpoint(tmp_path / "c.pt", clone)
+    env = gym.make("k2p/Kick-v0", clone=str(tmp_path / "c.pt"))
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (1,) and env.action_space.shape == (22,)
+
+
+def test_episode_return_under_rnr_is_the_predicted_distance(clone):
+    env = KickEnv(small_config(reward=RewardSpec(("rnr",), ret=False)), clone_reference(clone))
+    obs, _ = env.reset(seed=3)
+    total, done = 0.0, False
+    while not done:
+        obs, r, done, _, info = env.step(env.reference.targets_rad[min(env._step, env.reference.kick_cycles - 1)])
+        total += r
+    assert total == pytest.approx(info["kick"]["distance_m"], abs=1e-9)
+    assert info["length"] == env.reference.kick_cycles
+
+
+def test_risd_starts_inside_the_reference_kick(clone):
+    env = KickEnv(small_config(reward=RewardSpec(("rnr",), risd=True)), clone_reference(clone))
+    starts = set()
+    for seed in range(12):
+        obs, _ = env.reset(seed=seed)
+        starts.add(env._step)
+        assert obs[0] == pytest.approx(env._step * 0.02 + 0.04, abs=1e-6)
+    assert len(starts) > 3 and min(starts) >= 0 and max(starts) < env.reference.kick_cycles
+
+
+# ---- runs: determinism, workers, resume -------------------------------------------------------
+
+
+def _weights(ckpt) -> dict:
+    return {k: v.clone() for k, v in ckpt.model.state_dict().items()}
+
+
+@pytest.mark.slow
+def test_same_seed_same_weights_and_workers_do_not_matter(clone, tmp_path):
+    serial = Runner(small_config(), clone, tmp_path / "a").train()
+    again = Runner(small_config(), clone, tmp_path / "b").train()
+    procs = Runner(small_config(workers=2, envs_per_worker=1), clone, tmp_path / "c").train()
+    other = Runner(small_config(seed=1), clone, tmp_path / "d").train()
+    w = _weights(serial)
+    assert all(torch.equal(w[k], v) for k, v in _weights(again).items())
+    assert all(torch.equal(w[k], v) for k, v in _weights(procs).items())  # 2 processes, same 2 envs
+    assert not all(torch.equal(w[k], v) for k, v in _weights(other).items())
+    assert serial.update == 6 and serial.samples == 192
+    loaded = load_checkpoint(tmp_path / "a" / "checkpoint.pt")
+    assert all(torch.equal(w[k], v) for k, v in _weights(loaded).items())
+    assert (tmp_path / "a" / "learning_curve.png").stat().st_size > 1000
+    assert any((tmp_path / "a" / "tb").iterdir())
+
+
+@pytest.mark.slow
+def test_resume_after_sigkill_gives_the_uninterrupted_weights(clone, tmp_path):
+    from k2p.imitation.checkpoint import save_checkpoint
+
+    save_checkpoint(tmp_path / "clone.pt", clone)
+    args = [sys.executable, "-m", "k2p.cli", "finetune", str(tmp_path / "clone.pt"), "--samples", "640",
+            "--workers", "1", "--envs-per-worker", "2", "--steps-per-env", "16", "--epochs", "2",
+            "--checkpoint-every", "2", "--seed", "5"]
+    subprocess.run([*args, "-o", str(tmp_path / "whole")], check=True, capture_output=True)
+    run = tmp_path / "killed"
+    proc = subprocess.Popen([*args, "-o", str(run)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and proc.poll() is None:
+        if (run / "checkpoint.pt").exists() and 2 <= load_checkpoint(run / "checkpoint.pt").update < 20:
+            break
+        time.sleep(0.05)
+    killed_mid_run = proc.poll() is None
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert killed_mid_run
+    assert load_checkpoint(run / "checkpoint.pt").update < 20
+    subprocess.run([*args, "-o", str(run), "--resume"], check=True, capture_output=True)
+    whole, resumed = load_checkpoint(tmp_path / "whole" / "checkpoint.pt"), load_checkpoint(run / "checkpoint.pt")
+    assert resumed.update == whole.update == 20
+    w = _weights(whole)
+    assert all(torch.equal(w[k], v) for k, v in _weights(resumed).items())
+
+
+def test_finetune_checkpoint_is_a_kick_source(clone, tmp_path):
+    from k2p.motion.evaluate import evaluate
+    from k2p.sources import load_source
+
+    Runner(small_config(samples=32), clone, tmp_path / "run").train()
+    name, make_policy, robot_type = load_source(tmp_path / "run" / "checkpoint.pt")
+    assert name == "run" and robot_type == 0
+    report = evaluate(make_policy, WorldConfig(), trials=2, seed=0)
+    assert report.trials == 2 and math.isfinite(report.distance_mean_m)
+
+
+def test_bad_checkpoint_is_a_one_line_error(tmp_path):
+    bad = tmp_path / "x.pt"
+    torch.save({"kind": "k2p-finetune", "schema_version": 1, "config": "{"}, bad)
+    proc = subprocess.run([sys.executable, "-m", "k2p.cli", "eval", str(bad), "--trials", "1"], capture_output=True,
+                          text=True)
+    assert proc.returncode == 2 and proc.stderr.strip().count("\n") == 0 and "x.pt" in proc.stderr
+
