@@ -74,6 +74,33 @@ class Runner:
         if self.ckpt.optimizer_state:
             self.ppo.optimizer.load_state_dict(self.ckpt.optimizer_state)
 
+    @classmethod
+    def from_reference(cls, config: FinetuneConfig, reference: Reference, run_dir: str | Path) -> Runner:
+        """A scratch-actor runner over a given reference kick (no clone; for ``k2p bench``)."""
+        if config.actor not in ("scratch", "curriculum"):
+            raise ConfigError("a runner without a clone needs a scratch actor")
+        self = cls.__new__(cls)
+        torch.set_num_threads(1)
+        self.run_dir, self.dist, self.config = Path(run_dir), None, config
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(config.seed)
+            model = build_model(config, None, reference.targets_rad.shape[1])
+        self.ckpt = Checkpoint(config, None, reference, model)
+        self.model = model.train()
+        self.ppo = PPO(self.model, config.ppo)
+        return self
+
+    def iterate(self):
+        """Updates one after another, their figures yielded; no files written."""
+        envs = make_vec_env(self.config, self.reference, 0.0)
+        try:
+            while self.ckpt.update < self.config.updates:
+                figures = self._update(envs, self.ckpt.update)
+                self.ckpt.update += 1
+                yield figures
+        finally:
+            envs.close()
+
     @property
     def reference(self) -> Reference:
         return self.ckpt.reference

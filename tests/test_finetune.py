@@ -292,3 +292,25 @@ def test_bad_checkpoint_is_a_one_line_error(tmp_path):
                           text=True)
     assert proc.returncode == 2 and proc.stderr.strip().count("\n") == 0 and "x.pt" in proc.stderr
 
+
+
+@pytest.mark.slow
+def test_two_ranks_on_loopback_train_one_model(clone, tmp_path):
+    from k2p.imitation.checkpoint import save_checkpoint
+
+    save_checkpoint(tmp_path / "clone.pt", clone)
+    runs = []
+    for name in ("a", "b"):
+        cmd = [sys.executable, "-m", "torch.distributed.run", "--nproc_per_node", "2", "--master_addr", "127.0.0.1",
+               "--master_port", str(29617 + len(runs)), "-m", "k2p.cli", "finetune", str(tmp_path / "clone.pt"),
+               "-o", str(tmp_path / name), "--samples", "128", "--workers", "1", "--envs-per-worker", "2",
+               "--steps-per-env", "16", "--epochs", "2", "--seed", "3"]
+        subprocess.run(cmd, check=True, capture_output=True, timeout=600)
+        runs.append(load_checkpoint(tmp_path / name / "checkpoint.pt"))
+    a, b = runs
+    assert a.update == 4 and a.samples == 256  # --samples counts per rank: 2 ranks x 2 envs x 16 cycles per update
+    wa = _weights(a)
+    assert all(torch.equal(wa[k], v) for k, v in _weights(b).items())
+    start = build_model(a.config, clone, 22).state_dict()
+    assert not torch.equal(start["log_std"], wa["log_std"]) or not all(
+        torch.equal(start[k], wa[k]) for k in wa if k.startswith("base."))

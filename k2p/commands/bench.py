@@ -18,6 +18,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--robot-type", type=int, choices=range(5), default=0, help="body type 0-4")
     parser.add_argument("--substeps", type=int, default=None, help="physics substeps per 20 ms cycle")
     parser.add_argument("--motion", type=Path, default=None, help="keyframe file to play (default: built-in)")
+    parser.add_argument("--train", action="store_true",
+                        help="also measure PPO training samples/s (process sampling on all cores, k2p.finetune)")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -36,8 +38,20 @@ def run(args: argparse.Namespace) -> int:
     for threads in sorted({1, cores}):
         print(f"k2p bench: measuring on {threads} thread(s) ...", file=sys.stderr)
         results.append(run_bench(config, motion, threads=threads, seconds=args.seconds))
+    train = None
+    if args.train:
+        from k2p.finetune.bench import training_samples_per_s
+        from k2p.motion.bench import bench_motion
+
+        print(f"k2p bench: measuring PPO training on {cores} worker process(es) ...", file=sys.stderr)
+        train = training_samples_per_s(config, motion or bench_motion(config.robot_type),
+                                       seconds=max(5.0, 3 * args.seconds), workers=cores)
     if args.json:
-        print(json.dumps({"cores": cores, "results": [r.to_dict() for r in results]}, indent=2))
+        out = {"cores": cores, "results": [r.to_dict() for r in results]}
+        if train is not None:
+            out["training_samples_per_s"] = train
+            out["training_vs_1_thread_world"] = train / results[0].world_cycles_per_s
+        print(json.dumps(out, indent=2))
         return 0
     for r in results:
         print(
@@ -45,4 +59,7 @@ def run(args: argparse.Namespace) -> int:
             f"({r.realtime_factor:.0f}x real time), bare mj_step {r.bare_cycles_per_s:,.0f} cycles/s "
             f"({r.bare_mj_steps_per_s:,.0f} steps/s at {r.substeps} substeps), ratio {r.ratio:.2f}"
         )
+    if train is not None:
+        print(f"PPO training ({cores} worker processes): {train:,.0f} samples/s = "
+              f"{train / results[0].world_cycles_per_s:.2f}x the 1-thread world rate")
     return 0

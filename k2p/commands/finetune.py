@@ -60,19 +60,29 @@ def run(args: argparse.Namespace) -> int:
     from k2p.finetune.runner import Runner
     from k2p.imitation.checkpoint import load_checkpoint
 
+    from k2p.finetune.distributed import Distributed
+
     clone = load_checkpoint(args.clone)
     config = build_config(args, clone.config.robot_type)
-    runner = Runner(config, clone.net, args.output, resume=args.resume)
+    dist = Distributed() if Distributed.requested() else None  # under torchrun
+    runner = Runner(config, clone.net, args.output, resume=args.resume, distributed=dist)
     done = runner.ckpt.samples
-    with tqdm(total=config.updates * config.samples_per_update, initial=done, desc="finetune", unit="sample",
-              file=sys.stderr, disable=None, unit_scale=True) as bar:
+    ranks = 1 if dist is None else dist.world_size
+    with tqdm(total=config.updates * config.samples_per_update * ranks, initial=done, desc="finetune", unit="sample",
+              file=sys.stderr, disable=None if runner.is_main else True, unit_scale=True) as bar:
 
         def progress(figures: dict) -> None:
             bar.update(figures["samples"])
             bar.set_postfix(sps=f"{figures['perf/samples_per_s']:.0f}",
                             dist_m=f"{figures.get('kick/distance_m', float('nan')):.2f}")
 
-        ckpt = runner.train(progress)
+        try:
+            ckpt = runner.train(progress)
+        finally:
+            if dist is not None:
+                dist.close()
+    if not runner.is_main:
+        return 0
     last = ckpt.history[-1] if ckpt.history else {}
     summary = {"run": str(args.output), "checkpoint": str(args.output / "checkpoint.pt"), "updates": ckpt.update,
                "samples": ckpt.samples, "reward": config.reward.label(), "actor": config.actor, "obs": config.obs,
