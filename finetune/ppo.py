@@ -84,5 +84,5 @@ class PPO:
                 break
         out = {k: v / max(steps, 1) for k, v in sums.items()}
         out["skipped"] = float(skipped)
-        out["std"] = float(self.model.log_std.exp().mean())
+        out["std"] = self.model.log_std.detach().exp().mean().item()
         return out

@@ -43,30 +43,39 @@ def _quiet_exporter():
 
 def export_onnx(net: CloneNet, path: str | Path, meta: dict | None = None, opset: int = 18) -> None:
     """Write ``net`` to ``path`` as one ONNX file (weights inside, batch axis dynamic)."""
+    doc = (
+        f"k2p clone, robot type {net.config.robot_type}: {INPUT_NAME} (batch, {net.config.n_inputs}) "
+        f"[{_input_doc(net.config)}] -> {OUTPUT_NAME} (batch, {net.config.n_outputs}) "
+        f"[joint angles rad in order {' '.join(net.config.joint_names)}, then the ended flag]"
+    )
+    metadata = {CONFIG_KEY: net.config.to_json(), META_KEY: json.dumps(meta or {}, sort_keys=True)}
+    export_module_onnx(net, net.config.n_inputs, path, doc, metadata, opset)
+
+
+def export_module_onnx(module: torch.nn.Module, n_inputs: int, path: str | Path, doc: str, metadata: dict[str, str],
+                       opset: int = 18) -> None:
+    """Write a (B, n_inputs) -> (B, n) torch module to ``path`` as one checked ONNX file with a
+    dynamic batch axis, ``doc`` as its doc string and ``metadata`` as its metadata properties."""
     import onnx
 
-    net = net.eval()
-    example = torch.zeros(2, net.config.n_inputs)
+    module = module.eval()
+    example = torch.zeros(2, n_inputs)
     with atomic_path(path) as tmp, _quiet_exporter():
         program = torch.onnx.export(
-            net,
+            module,
             (example,),
             dynamo=True,
             input_names=[INPUT_NAME],
             output_names=[OUTPUT_NAME],
-            dynamic_shapes={"x": {0: torch.export.Dim("batch")}},
+            dynamic_shapes={"x" if isinstance(module, CloneNet) else "obs": {0: torch.export.Dim("batch")}},
             opset_version=opset,
             external_data=False,
             verbose=False,
         )
         model = program.model_proto
-        model.doc_string = (
-            f"k2p clone, robot type {net.config.robot_type}: {INPUT_NAME} (batch, {net.config.n_inputs}) "
-            f"[{_input_doc(net.config)}] -> {OUTPUT_NAME} (batch, {net.config.n_outputs}) "
-            f"[joint angles rad in order {' '.join(net.config.joint_names)}, then the ended flag]"
-        )
-        _set_meta(model, CONFIG_KEY, net.config.to_json())
-        _set_meta(model, META_KEY, json.dumps(meta or {}, sort_keys=True))
+        model.doc_string = doc
+        for key, value in metadata.items():
+            _set_meta(model, key, value)
         onnx.checker.check_model(model)
         onnx.save_model(model, str(tmp), save_as_external_data=False)
 

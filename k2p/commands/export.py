@@ -22,8 +22,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from k2p.finetune.checkpoint import is_finetune_checkpoint
     from k2p.imitation.checkpoint import load_checkpoint
 
+    if is_finetune_checkpoint(args.checkpoint):
+        info = _export_finetuned(args)
+        print(json.dumps(info, indent=2) if args.json else info["summary"])
+        return 0
     clone = load_checkpoint(args.checkpoint)
     if args.output.suffix.lower() == ".onnx" and args.to in (None, "onnx"):
         info = _export_onnx(clone, args)
@@ -52,14 +57,35 @@ def _export_onnx(clone, args) -> dict:
     }
 
 
+def _export_finetuned(args) -> dict:
+    """A fine-tuned kick (k2p finetune): ONNX of the actor, or its kick as 20 ms keyframes."""
+    from k2p.finetune import export
+    from k2p.finetune.checkpoint import load_checkpoint
+
+    ckpt = load_checkpoint(args.checkpoint)
+    if args.output.suffix.lower() == ".onnx" and args.to in (None, "onnx"):
+        export.export_onnx(ckpt, args.output)
+        spec = ckpt.model.spec
+        return {"output": str(args.output), "kind": "onnx", "bytes": args.output.stat().st_size,
+                "inputs": spec.obs_size, "outputs": spec.action_size,
+                "summary": f"{args.output}: ONNX of the fine-tuned actor, input (batch, {spec.obs_size}) -> output "
+                f"(batch, {spec.action_size}), normalisation in the graph, one file"}
+    return _write_motion(export.to_motion(ckpt, name=args.name or args.output.name.split(".")[0],
+                                          source=str(args.checkpoint)), args)
+
+
 def _export_keyframes(clone, args) -> dict:
     from k2p.imitation.keyframe_export import clone_to_motion
+
+    name = args.name or args.output.name.split(".")[0]
+    return _write_motion(clone_to_motion(clone.net, name=name, source=str(args.checkpoint)), args)
+
+
+def _write_motion(motion, args) -> dict:
     from k2p.motion.formats import save_motion
 
     from ._warnings import call_collecting, print_warnings
 
-    name = args.name or args.output.name.split(".")[0]
-    motion = clone_to_motion(clone.net, name=name, source=str(args.checkpoint))
     fmt = _BY_EXTENSION.get(args.to, args.to) if args.to else None
     files, record = call_collecting(lambda: save_motion(motion, args.output, fmt=fmt))
     print_warnings("export", record)
@@ -70,6 +96,6 @@ def _export_keyframes(clone, args) -> dict:
         "format": fmt,
         "frames": len(motion.frames),
         "duration_s": motion.duration_s,
-        "summary": f"{', '.join(str(f) for f in files)}: {len(motion.frames)} reach frames of 20 ms "
+        "summary": f"{', '.join(str(f) for f in files)}: {len(motion.frames)} {motion.execution.value} frames of 20 ms "
         f"({motion.duration_s:.2f} s), type {motion.robot_type}",
     }
