@@ -80,9 +80,12 @@ class PPO:
                 for k, v in stats.items():
                     sums[k] = sums.get(k, 0.0) + v
                 kl_stop = c.target_kl > 0 and stats["approx_kl"] > c.target_kl
+                if kl_stop:
+                    break
             if kl_stop:
                 break
         out = {k: v / max(steps, 1) for k, v in sums.items()}
         out["skipped"] = float(skipped)
+        out["steps"] = float(steps)
         out["std"] = self.model.log_std.detach().exp().mean().item()
         return out

@@ -252,7 +252,7 @@ def test_resume_after_sigkill_gives_the_uninterrupted_weights(clone, tmp_path):
 
     save_checkpoint(tmp_path / "clone.pt", clone)
     args = [sys.executable, "-m", "k2p.cli", "finetune", str(tmp_path / "clone.pt"), "--samples", "640",
-            "--workers", "1", "--envs-per-worker", "2", "--steps-per-env", "16", "--epochs", "2",
+            "--workers", "1", "--envs-per-worker", "2", "--steps-per-env", "16", "--epochs", "2", "--target-kl", "0",
             "--checkpoint-every", "2", "--seed", "5"]
     subprocess.run([*args, "-o", str(tmp_path / "whole")], check=True, capture_output=True)
     run = tmp_path / "killed"
@@ -304,7 +304,7 @@ def test_two_ranks_on_loopback_train_one_model(clone, tmp_path):
         cmd = [sys.executable, "-m", "torch.distributed.run", "--nproc_per_node", "2", "--master_addr", "127.0.0.1",
                "--master_port", str(29617 + len(runs)), "-m", "k2p.cli", "finetune", str(tmp_path / "clone.pt"),
                "-o", str(tmp_path / name), "--samples", "128", "--workers", "1", "--envs-per-worker", "2",
-               "--steps-per-env", "16", "--epochs", "2", "--seed", "3"]
+               "--steps-per-env", "16", "--epochs", "2", "--target-kl", "0", "--seed", "3"]
         subprocess.run(cmd, check=True, capture_output=True, timeout=600)
         runs.append(load_checkpoint(tmp_path / name / "checkpoint.pt"))
     a, b = runs

@@ -28,6 +28,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--ball-offset", type=float, default=None, help="training ball offset ± m (default 0.02)")
     parser.add_argument("--lr", type=float, default=3e-4, help="Adam learning rate (default 3e-4)")
     parser.add_argument("--init-std", type=float, default=None, help="initial action std (default 0.03; scratch 0.3)")
+    parser.add_argument("--target-kl", type=float, default=0.02,
+                        help="stop an update's epochs once the approximate KL exceeds this (default 0.02; 0: never)")
     parser.add_argument("--epochs", type=int, default=8, help="PPO epochs per update (default 8)")
     parser.add_argument("--checkpoint-every", type=int, default=10, help="updates between checkpoints (default 10)")
     parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
@@ -48,7 +50,7 @@ def build_config(args: argparse.Namespace, robot_type: int):
     init_std = args.init_std if args.init_std is not None else (0.3 if args.scratch else 0.03)
     return FinetuneConfig(
         obs=args.obs, action=args.action, actor=actor, reward=RewardSpec.parse(args.reward),
-        world=WorldConfig(**world), ppo=PPOConfig(learning_rate=args.lr, update_epochs=args.epochs),
+        world=WorldConfig(**world), ppo=PPOConfig(learning_rate=args.lr, update_epochs=args.epochs, target_kl=args.target_kl),
         samples=args.samples, workers=args.workers, envs_per_worker=args.envs_per_worker,
         steps_per_env=args.steps_per_env, seed=args.seed, init_std=init_std, checkpoint_every=args.checkpoint_every,
     )
@@ -64,7 +66,13 @@ def run(args: argparse.Namespace) -> int:
 
     clone = load_checkpoint(args.clone)
     config = build_config(args, clone.config.robot_type)
-    dist = Distributed() if Distributed.requested() else None  # under torchrun
+    dist = None
+    if Distributed.requested():  # under torchrun
+        if config.ppo.target_kl > 0:
+            from k2p.motion.errors import ConfigError
+
+            raise ConfigError("--target-kl must be 0 under torchrun (the ranks would stop their epochs apart)")
+        dist = Distributed()
     runner = Runner(config, clone.net, args.output, resume=args.resume, distributed=dist)
     done = runner.ckpt.samples
     ranks = 1 if dist is None else dist.world_size
