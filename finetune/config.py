@@ -151,7 +151,7 @@ class FinetuneConfig:
         for name, valid in (("obs", OBS_KINDS), ("action", ACTION_KINDS), ("actor", ACTORS)):
             if getattr(self, name) not in valid:
                 raise ConfigError(f"{name} {getattr(self, name)!r} is not known; valid: {', '.join(valid)}")
-        if self.actor in ("clone", "residual") and self.action == "angle_speed" and self.actor == "clone":
+        if self.actor == "clone" and self.action == "angle_speed":
             raise ConfigError("actor 'clone' cannot drive action 'angle_speed' (no speed output); use residual or scratch")
         if self.obs == "state" and self.actor == "clone":
             raise ConfigError("the clone sees time only: with obs 'state' use actor residual (clone + correction) or scratch")

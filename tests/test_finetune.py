@@ -314,3 +314,36 @@ def test_two_ranks_on_loopback_train_one_model(clone, tmp_path):
     start = build_model(a.config, clone, 22).state_dict()
     assert not torch.equal(start["log_std"], wa["log_std"]) or not all(
         torch.equal(start[k], wa[k]) for k in wa if k.startswith("base."))
+
+
+def test_exports_onnx_with_normalisation_and_keyframes_that_replay_the_policy(clone, tmp_path):
+    import onnxruntime as ort
+
+    from k2p.finetune.export import export_onnx, to_motion
+    from k2p.motion.player import KeyframePlayer
+
+    config = small_config(actor="residual", obs="state")
+    model = build_model(config, clone, 22)
+    model.normaliser.update(torch.randn(64, model.spec.obs_size) * 3 + 1)  # non-trivial statistics
+    torch.nn.init.normal_(model.correction[-1].weight, std=0.01)
+    ckpt = Checkpoint(config, clone.config, clone_reference(clone), model)
+    export_onnx(ckpt, tmp_path / "kick.onnx")
+    x = torch.randn(5, model.spec.obs_size)
+    session = ort.InferenceSession(str(tmp_path / "kick.onnx"), providers=["CPUExecutionProvider"])
+    got = session.run(None, {"input": x.numpy()})[0]
+    assert np.allclose(got, model(x).detach().numpy(), atol=1e-5)
+
+    phase = Checkpoint(small_config(), clone.config, clone_reference(clone), build_model(small_config(), clone, 22))
+    motion = to_motion(phase)
+    rows = []
+    for policy in (FinetunedPolicy(phase), KeyframePlayer(motion)):
+        world = KickWorld(WorldConfig())
+        obs = world.reset(ball_offset_m=(0.0, 0.0))
+        policy.reset(obs)
+        out = []
+        for _ in range(phase.reference.kick_cycles + 5):
+            action = policy.act(obs)
+            out.append(action.joint_velocity_rad_s)
+            obs = world.step(action)
+        rows.append(np.array(out))
+    assert np.allclose(rows[0], rows[1], atol=1e-9)
