@@ -36,6 +36,12 @@ from .network import CloneConfig
 Evaluator = Callable[[np.ndarray], np.ndarray]
 
 
+def reach_velocity_rad_s(target_rad: np.ndarray, q_rad: np.ndarray, previous_rad_s: np.ndarray, dt_s: float) -> np.ndarray:
+    """The ``reach`` law: the velocity that takes the joint from where it will be once the
+    command in flight has acted (q + v_previous·dt) to ``target_rad`` in one cycle (unclamped)."""
+    return (target_rad - (q_rad + previous_rad_s * dt_s)) / dt_s
+
+
 class ClonePolicy:
     """A clone network as a kick source (``k2p.motion.policy.Policy``)."""
 

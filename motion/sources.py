@@ -63,19 +63,25 @@ class SourceKind:
     suffixes: tuple[str, ...]
     load: Loader
     describe: Describer | None = None
+    claims: Callable[[Path], bool] | None = None
+    """For a suffix several kinds share (``.pt``: clones and fine-tuned kicks): does this file
+    belong to this kind (it reads the file)? Kinds that can claim are asked first; the kind
+    without ``claims`` takes the rest."""
 
 
 _KINDS: dict[str, SourceKind] = {}
-PROVIDERS: tuple[str, ...] = ("k2p.imitation.sources",)
+PROVIDERS: tuple[str, ...] = ("k2p.imitation.sources", "k2p.finetune.sources")
 """Modules that register kinds when imported (see the module docstring); a missing one (a
 package not installed) is skipped."""
 _providers_loaded: list[bool] = []
 
 
 def register_kind(kind: SourceKind) -> None:
-    """Add a kind; a suffix belongs to one kind only."""
+    """Add a kind; a suffix belongs to one kind only, unless all but one of its kinds claim
+    their files by content (``SourceKind.claims``)."""
     for suffix in kind.suffixes:
-        owner = next((k.name for k in _KINDS.values() if suffix in k.suffixes and k.name != kind.name), None)
+        owner = next((k.name for k in _KINDS.values() if suffix in k.suffixes and k.name != kind.name
+                      and k.claims is None and kind.claims is None), None)
         if owner is not None:
             raise ValueError(f"suffix {suffix} is already the kind {owner!r}")
     _KINDS[kind.name] = kind
@@ -84,8 +90,11 @@ def register_kind(kind: SourceKind) -> None:
 def kind_for(path: str | Path) -> SourceKind | None:
     """The registered kind of a file by its suffix (providers imported on demand); None for a
     keyframe file."""
-    suffix = Path(path).suffix.lower()
-    return next((k for k in kinds() if suffix in k.suffixes), None)
+    path = Path(path)
+    suffix = path.suffix.lower()
+    candidates = [k for k in kinds() if suffix in k.suffixes]
+    claimed = next((k for k in candidates if k.claims is not None and path.is_file() and k.claims(path)), None)
+    return claimed or next((k for k in candidates if k.claims is None), None)
 
 
 def kinds() -> tuple[SourceKind, ...]:

@@ -26,6 +26,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"physics substeps per 20 ms cycle (default {substeps})")
     parser.add_argument("--motion", type=Path, default=None, help="keyframe file to play (default: built-in)")
     parser.add_argument("--no-simspark", action="store_true", help="do not measure the league's server")
+    parser.add_argument("--train", action="store_true",
+                        help="also measure PPO training samples/s (process sampling on all cores, k2p.finetune)")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -61,8 +63,20 @@ def run(args: argparse.Namespace) -> int:
     for threads in sorted({1, cores}):
         print(f"k2p bench: measuring on {threads} thread(s) ...", file=sys.stderr)
         results.append(run_bench(config, motion, threads=threads, seconds=args.seconds, simspark=simspark))
+    train = None
+    if args.train:
+        from k2p.finetune.bench import training_samples_per_s
+        from k2p.motion.bench import bench_motion
+
+        print(f"k2p bench: measuring PPO training on {cores} worker process(es) ...", file=sys.stderr)
+        train = training_samples_per_s(config, motion or bench_motion(config.robot_type),
+                                       seconds=max(5.0, 3 * args.seconds), workers=cores)
     if args.json:
-        print(json.dumps({"cores": cores, "results": [r.to_dict() for r in results]}, indent=2))
+        out = {"cores": cores, "results": [r.to_dict() for r in results]}
+        if train is not None:
+            out["training_samples_per_s"] = train
+            out["training_vs_1_thread_world"] = train / results[0].world_cycles_per_s
+        print(json.dumps(out, indent=2))
         return 0
     for r in results:
         print(
@@ -76,4 +90,7 @@ def run(args: argparse.Namespace) -> int:
                 f"SimSparkWorld, bare server {r.simspark_bare_cycles_per_s:,.0f} cycles/s; "
                 f"world / SimSpark {r.world_over_simspark:.1f}"
             )
+    if train is not None:
+        print(f"PPO training ({cores} worker processes): {train:,.0f} samples/s = "
+              f"{train / results[0].world_cycles_per_s:.2f}x the 1-thread world rate")
     return 0
