@@ -35,6 +35,8 @@ class KickSimulator(Protocol):
     joint_names: tuple[str, ...]
     ball_start_world: np.ndarray
     """Where the ball lay at time 0 of the current trial (3,) [m]."""
+    stand_pose_rad: np.ndarray
+    """The standing pose the start settles in (n_joints,) [rad]."""
 
     def reset(
         self,
@@ -50,7 +52,7 @@ class KickSimulator(Protocol):
         without either); the first observation (time 0)."""
         ...
 
-    def step(self, action: Action) -> Observation:
+    def step(self, action: Action | np.ndarray) -> Observation:
         """One cycle: ``action`` goes in flight, the previous one acts."""
         ...
 

@@ -85,10 +85,10 @@ def resolve_format(path: Path, data: bytes, read: Callable[[FormatSpec], object]
     if len(tied) > 1 and furthest:  # the file without the bad line tells which format it is
         rest = b"\n".join(ln for i, ln in enumerate(data.split(b"\n"), 1) if i != furthest)
         tied = [(s, e) for s, e in tied if s.sniff is not None and s.sniff(rest)] or tied
-    spec, err = tied[0]
+    spec, culprit = tied[0]
     others = " or ".join(s.name for s in candidates if s is not spec)
-    raise FormatError(err.path, err.line, f"{err.message} (read as {spec.description}; not a {others} file "
-                      "either; --from names the format)", err.expected) from None
+    raise FormatError(culprit.path, culprit.line, f"{culprit.message} (read as {spec.description}; not a {others} "
+                      "file either; --from names the format)", culprit.expected) from None
 
 
 def get_format(name: str) -> FormatSpec:

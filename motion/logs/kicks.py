@@ -91,7 +91,7 @@ def find_kicks(robots: tuple[RobotTrack, ...] | list[RobotTrack], ball: BallTrac
     ball_at = {int(f): p for f, p in zip(ball.frame.astype(int), ball.pos_world, strict=True)}
     kicks: list[Kick] = []
     for i in candidates:
-        k = int(frames[_onset(i, speed, contiguous)])
+        k = int(frames[_onset(int(i), speed, contiguous)])
         best: tuple[float, RobotTrack, str] | None = None
         for robot in robots:
             rows = {int(f): n for n, f in enumerate(robot.frame.astype(int))}

@@ -15,7 +15,7 @@ import re
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import IO
+from typing import IO, Any, cast
 
 from ..errors import FormatError, ServerError
 from ..simspark.wire import Sexp, parse_sexp
@@ -35,7 +35,7 @@ class LogMessage:
     """
 
     line: int
-    state: dict[str, list[str]]
+    state: dict[str, list[Any]]
     kind: str | None
     nodes: list[Expr]
 
@@ -51,7 +51,7 @@ def open_log(path: str | Path) -> IO[bytes]:
     except OSError as exc:
         raise FormatError(path, None, f"cannot read ({exc.strerror})", "a SimSpark monitor log") from None
     if magic[:2] == b"\x1f\x8b":
-        return gzip.open(path, "rb")
+        return cast(IO[bytes], gzip.open(path, "rb"))  # a GzipFile is a binary file object
     if magic == b"BZh":
         return bz2.open(path, "rb")
     return open(path, "rb")
@@ -97,13 +97,16 @@ def parse_line(text: str, path: str | Path = "<input>", line: int = 1) -> LogMes
         raise FormatError(path, line, "an RCSSServerMJ (RSMP) message, not SimSpark's RSG/RDS", EXPECTED)
     if not exprs or not all(isinstance(e, list) for e in exprs[0]):
         raise FormatError(path, line, "no game-state list at the start", EXPECTED)
-    state = {str(p[0]): p[1:] for p in exprs[0] if p and isinstance(p[0], str)}
+    state = {str(p[0]): p[1:] for p in exprs[0] if isinstance(p, list) and p and isinstance(p[0], str)}
     if len(exprs) == 1:
         return LogMessage(line, state, None, [])
     head = exprs[1]
-    if len(exprs) != 3 or len(head) < 1 or head[0] not in ("RSG", "RDS"):
-        raise FormatError(path, line, f"scene header {_short(head)} (with {len(exprs)} top-level lists)", EXPECTED)
-    return LogMessage(line, state, str(head[0]), exprs[2])
+    if len(exprs) != 3 or not isinstance(head, list) or len(head) < 1 or head[0] not in ("RSG", "RDS"):
+        raise FormatError(path, line, f"scene header {_short(head) if isinstance(head, list) else head!r} "
+                          f"(with {len(exprs)} top-level lists)", EXPECTED)
+    if not isinstance(exprs[2], list):
+        raise FormatError(path, line, f"scene {exprs[2]!r} is not a list of nodes", EXPECTED)
+    return LogMessage(line, state, str(head[0]), cast(list[Expr], exprs[2]))  # the scene's node list
 
 
 def _short(expr: Expr) -> str:

@@ -22,7 +22,7 @@ PLAY_MODES: tuple[str, ...] = ("BeforeKickOff", "PlayOn", "KickOff_Left", "KickO
 """The play modes k2p sets (the server knows more)."""
 
 
-def _vec(v: np.ndarray | tuple[float, ...], what: str) -> str:
+def _vec(v: ArrayLike, what: str) -> str:
     a = np.asarray(v, dtype=float)
     if a.shape != (3,) or not np.all(np.isfinite(a)):
         raise ConfigError(f"{what} must be 3 finite numbers, got {v!r}")

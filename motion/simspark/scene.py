@@ -89,7 +89,7 @@ class SceneGraph:
         self._game_state(exprs[0])
         full = False
         if len(exprs) >= 3 and isinstance(exprs[1], list) and exprs[1][:1] in (["RSG"], ["RDS"]):
-            nodes = [n for n in exprs[2] if _is_node(n)] if isinstance(exprs[2], list) else []
+            nodes = [n for n in exprs[2] if isinstance(n, list) and _is_node(n)] if isinstance(exprs[2], list) else []
             if exprs[1][0] == "RSG":
                 self._full(nodes)
                 full = True

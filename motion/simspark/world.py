@@ -381,9 +381,9 @@ class _ServerGuard:
     def __enter__(self) -> None:
         return None
 
-    def __exit__(self, kind, exc, tb) -> bool:
+    def __exit__(self, kind, exc, tb) -> None:
         if exc is None:
-            return False
+            return
         local = self.world.local
         if isinstance(exc, ServerError) and local is not None:
             local.wait_exit(1.0)  # a dying server closes its sockets a moment before it exits
@@ -392,4 +392,3 @@ class _ServerGuard:
         if isinstance(exc, ServerError) and story:
             self.world.close()
             raise ServerError(f"{exc}; {story}") from None
-        return False
