@@ -33,10 +33,12 @@ from k2p.motion.evaluate import Protocol, evaluate, run_trial, trial_ball_offset
 from k2p.motion.formats import save_motion
 from k2p.motion.joints import CYCLE_S, joint_info
 from k2p.motion.keyframe import Execution, Keyframe, KeyframeMotion
-from k2p.motion.player import KeyframePlayer
+from k2p.motion.player import KeyframePlayer, execute_kinematic
 from k2p.motion.policy import Action, Observation
+from k2p.motion.sampled import keyframes_from_trajectory
 from k2p.motion.world import WorldConfig
 from k2p.motion.world.kick_world import KickWorld
+from k2p.motion.world.stand import standing_pose_rad
 from k2p.sources import keyframe_source
 
 REPO = Path(__file__).resolve().parents[1]
@@ -57,29 +59,30 @@ class Param:
 
 
 PARAMS: tuple[Param, ...] = (
-    Param("shift_deg", 8.0, 22.0, 16.0, "deg", "weight shift: both hip rolls −s, both ankle rolls +s (parallel legs, torso over the left foot)"),
-    Param("t_shift_s", 0.24, 0.70, 0.50, "s", "duration of the weight shift"),
-    Param("support_ext_deg", 0.0, 20.0, 10.0, "deg", "support (left) knee extension from −40°, hip and ankle pitch −ext/2 each (sole flat, hip higher)"),
-    Param("support_pitch_deg", -10.0, 10.0, 0.0, "deg", "support hip pitch added during lift and swing (torso lean against the swing)"),
-    Param("back_hip_deg", -25.0, 15.0, 0.0, "deg", "kick hip pitch at the end of the draw-back"),
-    Param("back_knee_deg", -100.0, -40.0, -70.0, "deg", "kick knee at the end of the draw-back"),
-    Param("back_ankle_deg", 20.0, 75.0, 60.0, "deg", "kick ankle pitch at the end of the draw-back"),
-    Param("t_back_s", 0.14, 0.50, 0.30, "s", "duration of the lift and draw-back"),
-    Param("swing_hip_deg", 20.0, 75.0, 45.0, "deg", "kick hip pitch target of the swing"),
-    Param("swing_knee_deg", -40.0, 0.0, 0.0, "deg", "kick knee target of the swing"),
-    Param("swing_ankle_deg", -45.0, 20.0, -30.0, "deg", "kick ankle pitch target of the swing"),
-    Param("swing_roll_deg", -8.0, 8.0, 0.0, "deg", "kick hip roll added to the shift during lift and swing (aims the foot sideways)"),
-    Param("swing_support_ankle_deg", -12.0, 6.0, 0.0, "deg", "support ankle pitch added during the swing (− tips the body forward into the kick)"),
-    Param("t_swing_s", 0.06, 0.30, 0.16, "s", "duration of the swing (3a + 3b together with --design split)"),
-    Param("t_follow_s", 0.02, 0.30, 0.10, "s", "follow-through: the swing targets are held"),
-    Param("t_return_s", 0.20, 0.60, 0.40, "s", "kick leg back to the standing pose (weight still on the left)"),
-    Param("t_unshift_s", 0.30, 0.80, 0.50, "s", "weight back to both feet, all joints to the standing pose"),
+    Param("shift_deg", 4.0, 16.0, 15.3, "deg", "weight shift: both hip rolls −s, both ankle rolls +s (parallel legs, torso over the left foot)"),
+    Param("t_shift_s", 0.30, 0.90, 0.66, "s", "duration of the weight shift"),
+    Param("support_ext_deg", 0.0, 36.0, 11.3, "deg", "knee extension of both legs from −40° during the shift, hip and ankle pitch −ext/2 each (soles flat, hip higher, less knee and hip torque)"),
+    Param("lean_deg", -4.0, 16.0, 4.0, "deg", "hip pitch of both legs added from the shift on (the torso leans forward, the centre of mass ahead of the drawn-back leg)"),
+    Param("support_pitch_deg", -10.0, 10.0, 0.7, "deg", "support hip pitch added during lift and swing (torso lean against the swing)"),
+    Param("back_hip_deg", -25.0, 40.0, 0.0, "deg", "kick hip pitch at the end of the draw-back"),
+    Param("back_knee_deg", -125.0, -40.0, -80.0, "deg", "kick knee at the end of the draw-back"),
+    Param("back_ankle_deg", -45.0, 75.0, 38.9, "deg", "kick ankle pitch at the end of the draw-back"),
+    Param("t_back_s", 0.14, 0.60, 0.3, "s", "duration of the lift and draw-back"),
+    Param("swing_hip_deg", 20.0, 95.0, 63.6, "deg", "kick hip pitch target of the swing"),
+    Param("swing_knee_deg", -40.0, 0.0, -9.5, "deg", "kick knee target of the swing"),
+    Param("swing_ankle_deg", -45.0, 45.0, 16.1, "deg", "kick ankle pitch target of the swing"),
+    Param("swing_roll_deg", -8.0, 8.0, -1.4, "deg", "kick hip roll added to the shift during lift and swing (aims the foot sideways)"),
+    Param("swing_support_ankle_deg", -12.0, 6.0, -2.3, "deg", "support ankle pitch added during the swing (− tips the body forward into the kick)"),
+    Param("t_swing_s", 0.06, 0.50, 0.16, "s", "duration of the swing (3a + 3b together with --design split)"),
+    Param("t_follow_s", 0.02, 0.30, 0.06, "s", "follow-through: the swing targets are held"),
+    Param("t_return_s", 0.20, 0.80, 0.3, "s", "kick leg back to the standing pose (weight still on the left)"),
+    Param("t_unshift_s", 0.30, 1.00, 0.76, "s", "weight back to both feet, all joints to the standing pose"),
 )
 SPLIT_PARAMS: tuple[Param, ...] = (
-    Param("split_frac", 0.2, 0.8, 0.5, "1", "--design split: share of the swing time in its first part (3a)"),
-    Param("mid_hip_delta_deg", -20.0, 20.0, 0.0, "deg", "--design split: kick hip target of 3a minus the straight-line point"),
+    Param("split_frac", 0.2, 0.8, 0.75, "1", "--design split: share of the swing time in its first part (3a)"),
+    Param("mid_hip_delta_deg", -20.0, 20.0, 17.4, "deg", "--design split: kick hip target of 3a minus the straight-line point"),
     Param("mid_knee_delta_deg", -30.0, 30.0, 0.0, "deg", "--design split: kick knee target of 3a minus the straight-line point"),
-    Param("mid_ankle_delta_deg", -40.0, 40.0, 0.0, "deg", "--design split: kick ankle target of 3a minus the straight-line point"),
+    Param("mid_ankle_delta_deg", -40.0, 40.0, -14.6, "deg", "--design split: kick ankle target of 3a minus the straight-line point"),
 )
 DESIGNS: dict[str, tuple[Param, ...]] = {"single": PARAMS, "split": PARAMS + SPLIT_PARAMS}
 """``single``: one swing frame; ``split``: the swing in two frames (3a, 3b), so that the hip,
@@ -133,15 +136,16 @@ def build_kick(values: dict[str, float], name: str = "k2p_kick_right", source: s
     p = rounded(values)
     s, ext = p["shift_deg"], p["support_ext_deg"]
     hip, knee, ankle = STAND_DEG["hip"], STAND_DEG["knee"], STAND_DEG["ankle"]
-    sup_hip = hip - ext / 2
+    sup_hip = hip - ext / 2 + p["lean_deg"]
 
     def deg(**targets: float) -> dict[str, float]:
         return {k: math.radians(round(v, 2)) for k, v in targets.items()}
 
     frames = (
-        # 1 weight shift over the left foot; the support leg extends a little
+        # 1 weight shift over the left foot; both legs extend (the hip rises, the knees need less torque)
         Keyframe(p["t_shift_s"], deg(llj2=-s, rlj2=-s, llj6=s, rlj6=s,
-                                     llj3=sup_hip, llj4=knee + ext, llj5=ankle - ext / 2)),
+                                     llj3=sup_hip, llj4=knee + ext, llj5=ankle - ext / 2,
+                                     rlj3=sup_hip, rlj4=knee + ext, rlj5=ankle - ext / 2)),
         # 2 lift the right foot and draw it back
         Keyframe(p["t_back_s"], deg(rlj3=p["back_hip_deg"], rlj4=p["back_knee_deg"], rlj5=p["back_ankle_deg"],
                                     rlj2=-s + p["swing_roll_deg"], llj3=sup_hip + p["support_pitch_deg"])),
@@ -190,15 +194,19 @@ class TiltWatch:
         self.robot_type = policy.robot_type
         self.joint_names = policy.joint_names
         self.max_tilt_deg = 0.0
+        self.upright_cycles = 0
+        """Cycles observed before the torso first tilted more than 30° (all of them if it never did)."""
 
     def reset(self, obs: Observation) -> None:
         self.max_tilt_deg = 0.0
+        self.upright_cycles = 0
         self.policy.reset(obs)
 
     def act(self, obs: Observation) -> Action:
         w, x, y, z = obs.torso_quat_wxyz
         cos_tilt = 1.0 - 2.0 * (x * x + y * y) / (w * w + x * x + y * y + z * z)
         self.max_tilt_deg = max(self.max_tilt_deg, math.degrees(math.acos(max(-1.0, min(1.0, cos_tilt)))))
+        self.upright_cycles += self.max_tilt_deg <= 30.0
         return self.policy.act(obs)
 
 
@@ -209,34 +217,52 @@ def search_offsets(seed: int, n_random: int, range_m: float = 0.02) -> list[tupl
     return corners + [(0.0, 0.0)] + [trial_ball_offset(seed, i, range_m) for i in range(n_random)]
 
 
-def trial_score(distance_m: float, lateral_m: float, counted: bool, fell: bool, max_tilt_deg: float) -> float:
-    """One kick's score: forward distance (capped at 12 m) minus penalties [m-equivalents]."""
+UPRIGHT_CAP_S = 2.0
+
+
+def trial_score(distance_m: float, lateral_m: float, counted: bool, fell: bool, max_tilt_deg: float,
+                upright_s: float = UPRIGHT_CAP_S) -> float:
+    """One kick's score: forward distance (capped at 12 m) minus penalties [m-equivalents]; a fall
+    costs less the later it comes (``upright_s``: time before the torso first tilted past 30°,
+    capped at 2 s), so that a search that starts among falling kicks has a slope to climb."""
     return (min(distance_m, 12.0) - 1.0 * abs(lateral_m) - 3.0 * (not counted) - 5.0 * fell
-            - 0.05 * max(0.0, max_tilt_deg - 20.0))
+            - 0.05 * max(0.0, max_tilt_deg - 20.0) + 1.0 * min(upright_s, UPRIGHT_CAP_S))
 
 
 _WORLD: KickWorld | None = None
 
 
-def fitness(values: dict[str, float], offsets: list[tuple[float, float]]) -> tuple[float, dict]:
-    """Mean trial score plus 0.3 × the worst (reliability first); and the raw figures."""
+def replayed(motion: KeyframeMotion) -> KeyframeMotion:
+    """The kick as retargeting and cloning replay it: its kinematic execution, one ``reach`` frame
+    per 20 ms sample (``keyframes_from_trajectory``)."""
+    return keyframes_from_trajectory(execute_kinematic(motion, standing_pose_rad(0), hold_s=0.0),
+                                     name=motion.name)
+
+
+def fitness(values: dict[str, float], offsets: list[tuple[float, float]], replay_kicks: int = 0) -> tuple[float, dict]:
+    """Mean trial score plus 0.3 × the worst (reliability first), over the offsets played from the
+    file and the first ``replay_kicks`` offsets played as the 20 ms replay; and the raw figures."""
     global _WORLD
     if _WORLD is None:
         _WORLD = KickWorld(WorldConfig())
     motion = build_kick(values)
+    runs = [(motion, off) for off in offsets]
+    if replay_kicks:
+        runs += [(replayed(motion), off) for off in offsets[:replay_kicks]]
     scores, dist, falls, miss = [], [], 0, 0
-    for off in offsets:
-        watch = TiltWatch(KeyframePlayer(motion))
+    for played, off in runs:
+        watch = TiltWatch(KeyframePlayer(played))
         r = run_trial(_WORLD, watch, off, Protocol())
-        scores.append(trial_score(r.distance_m, r.lateral_m, r.counted, r.fell, watch.max_tilt_deg))
+        scores.append(trial_score(r.distance_m, r.lateral_m, r.counted, r.fell, watch.max_tilt_deg,
+                                  watch.upright_cycles * CYCLE_S))
         dist.append(r.distance_m)
         falls += r.fell
         miss += not r.counted
     f = float(np.mean(scores) + 0.3 * np.min(scores))
-    return f, {"distance_mean_m": float(np.mean(dist)), "falls": falls, "misses": miss}
+    return f, {"distance_mean_m": round(float(np.mean(dist)), 3), "falls": falls, "misses": miss}
 
 
-def _fitness_job(args: tuple[dict[str, float], list[tuple[float, float]]]) -> tuple[float, dict]:
+def _fitness_job(args: tuple[dict[str, float], list[tuple[float, float]], int]) -> tuple[float, dict]:
     return fitness(*args)
 
 
@@ -294,19 +320,23 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--design", choices=tuple(DESIGNS), default="split", help="parameter set (default split)")
     ap.add_argument("--seed", type=int, default=0, help="seed of the search (default 0)")
-    ap.add_argument("--generations", type=int, default=250)
-    ap.add_argument("--popsize", type=int, default=14)
+    ap.add_argument("--generations", type=int, default=36)
+    ap.add_argument("--popsize", type=int, default=10)
     ap.add_argument("--sigma", type=float, default=0.2, help="initial CMA step in the unit box")
-    ap.add_argument("--random-offsets", type=int, default=5, help="random fitness kicks besides corners and centre")
+    ap.add_argument("--random-offsets", type=int, default=1, help="random fitness kicks besides corners and centre")
     ap.add_argument("--offset-seed", type=int, default=1000, help="seed of the random fitness kicks (not 0)")
-    ap.add_argument("--validate-top", type=int, default=6,
-                    help="re-rank this many of the best generation winners on the validation kicks (default 6)")
-    ap.add_argument("--validation-offsets", type=int, default=25, help="random validation kicks besides corners and centre")
+    ap.add_argument("--validate-top", type=int, default=4,
+                    help="re-rank this many of the best generation winners on the validation kicks (default 4)")
+    ap.add_argument("--validation-offsets", type=int, default=5, help="random validation kicks besides corners and centre")
     ap.add_argument("--validation-seed", type=int, default=2000, help="seed of the random validation kicks (not 0)")
+    ap.add_argument("--replay-kicks", type=int, default=2,
+                    help="of the fitness kicks, this many are also played as the 20 ms replay (default 2)")
     ap.add_argument("--workers", type=int, default=2, help="processes (default 2)")
     ap.add_argument("--start", type=str, default="", help="start values, name=value,... (default: the hand design)")
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT)
-    ap.add_argument("--final-trials", type=int, default=100)
+    ap.add_argument("--final-trials", type=int, default=20)
+    ap.add_argument("--finalists", type=Path, default=None,
+                    help="also write the validated candidates here as top1.kf.toml, ... (best first), to check in SimSpark")
     ap.add_argument("--quick", action="store_true", help="3 generations of 6, 10 final trials")
     args = ap.parse_args(argv)
     if args.quick:
@@ -324,7 +354,7 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.time()
 
     def f_batch(units: np.ndarray):
-        jobs = [(space.values(u), offsets) for u in units]
+        jobs = [(space.values(u), offsets, args.replay_kicks) for u in units]
         results = list(pool.map(_fitness_job, jobs)) if pool else [_fitness_job(j) for j in jobs]
         return np.array([r[0] for r in results]), [r[1] for r in results]
 
@@ -347,7 +377,7 @@ def main(argv: list[str] | None = None) -> int:
             how = f"search best so far, generation {g + 1}, fitness {best_f:.3f}"
             save_motion(build_kick(values, source=header(values, how)), args.out)
 
-    f0, info0 = fitness(x0, offsets)
+    f0, info0 = fitness(x0, offsets, args.replay_kicks)
     print(f"start fitness {f0:.3f} {info0}", file=sys.stderr)
     best_u, best_f = cma_search(f_batch, space.unit(x0), args.sigma, args.generations, args.popsize, args.seed, on_generation)
     print(f"search best fitness {best_f:.3f}: {describe(space.values(best_u))}", file=sys.stderr)
@@ -355,13 +385,18 @@ def main(argv: list[str] | None = None) -> int:
     # Re-rank the best generation winners on kicks the search never saw (not the evaluation seed).
     top = sorted(winners, key=lambda w: -w[0])[: args.validate_top]
     validation = search_offsets(args.validation_seed, args.validation_offsets)
-    jobs = [(space.values(u), validation) for _, _, u in top]
+    jobs = [(space.values(u), validation, args.replay_kicks) for _, _, u in top]
     checked = list(pool.map(_fitness_job, jobs)) if pool else [_fitness_job(j) for j in jobs]
     if pool:
         pool.shutdown()
     for (f, g, _), (fv, info) in zip(top, checked):
         print(f"validation: generation {g + 1} search fitness {f:.3f} validation fitness {fv:.3f} {info}", file=sys.stderr)
     pick = int(np.argmax([c[0] for c in checked]))
+    if args.finalists is not None:
+        for rank, i in enumerate(np.argsort([-c[0] for c in checked]), 1):
+            f, g, u = top[i]
+            how = f"finalist {rank}: generation {g + 1} winner, validation fitness {checked[i][0]:.3f}"
+            save_motion(build_kick(space.values(u), source=header(space.values(u), how)), args.finalists / f"top{rank}.kf.toml")
     f_search, g_pick, u_pick = top[pick]
     values = space.values(u_pick)
     how = (f"chosen: generation {g_pick + 1} winner (search fitness {f_search:.3f}), best of the top {len(top)} on "
