@@ -61,9 +61,9 @@ class Param:
 PARAMS: tuple[Param, ...] = (
     Param("shift_deg", 4.0, 16.0, 15.3, "deg", "weight shift: both hip rolls −s, both ankle rolls +s (parallel legs, torso over the left foot)"),
     Param("t_shift_s", 0.30, 0.90, 0.66, "s", "duration of the weight shift"),
-    Param("support_ext_deg", 0.0, 36.0, 11.3, "deg", "knee extension of both legs from −40° during the shift, hip and ankle pitch −ext/2 each (soles flat, hip higher, less knee and hip torque)"),
+    Param("support_ext_deg", 12.0, 36.0, 16.0, "deg", "knee extension of both legs from −40° during the shift, hip and ankle pitch −ext/2 each (soles flat, hip higher, less knee and hip torque)"),
     Param("lean_deg", -4.0, 16.0, 4.0, "deg", "hip pitch of both legs added from the shift on (the torso leans forward, the centre of mass ahead of the drawn-back leg)"),
-    Param("support_pitch_deg", -10.0, 10.0, 0.7, "deg", "support hip pitch added during lift and swing (torso lean against the swing)"),
+    Param("support_pitch_deg", -4.0, 10.0, 0.7, "deg", "support hip pitch added during lift and swing (torso lean against the swing)"),
     Param("back_hip_deg", -25.0, 40.0, 0.0, "deg", "kick hip pitch at the end of the draw-back"),
     Param("back_knee_deg", -125.0, -40.0, -80.0, "deg", "kick knee at the end of the draw-back"),
     Param("back_ankle_deg", -45.0, 75.0, 38.9, "deg", "kick ankle pitch at the end of the draw-back"),
@@ -229,7 +229,15 @@ def trial_score(distance_m: float, lateral_m: float, counted: bool, fell: bool, 
             - 0.05 * max(0.0, max_tilt_deg - 20.0) + 1.0 * min(upright_s, UPRIGHT_CAP_S))
 
 
-_WORLD: KickWorld | None = None
+_WORLDS: dict[float, KickWorld] = {}
+
+
+def _world(extra_gap_m: float) -> KickWorld:
+    """The kick world of this process, with the ball ``extra_gap_m`` further ahead of the foot."""
+    if extra_gap_m not in _WORLDS:
+        base = WorldConfig()
+        _WORLDS[extra_gap_m] = KickWorld(WorldConfig(ball_gap_m=base.ball_gap_m + extra_gap_m))
+    return _WORLDS[extra_gap_m]
 
 
 def replayed(motion: KeyframeMotion) -> KeyframeMotion:
@@ -239,20 +247,21 @@ def replayed(motion: KeyframeMotion) -> KeyframeMotion:
                                      name=motion.name)
 
 
-def fitness(values: dict[str, float], offsets: list[tuple[float, float]], replay_kicks: int = 0) -> tuple[float, dict]:
+def fitness(values: dict[str, float], offsets: list[tuple[float, float]], replay_kicks: int = 0,
+            far_kicks: int = 0, far_gap_m: float = 0.0) -> tuple[float, dict]:
     """Mean trial score plus 0.3 × the worst (reliability first), over the offsets played from the
-    file and the first ``replay_kicks`` offsets played as the 20 ms replay; and the raw figures."""
-    global _WORLD
-    if _WORLD is None:
-        _WORLD = KickWorld(WorldConfig())
+    file, the first ``replay_kicks`` offsets played as the 20 ms replay, and the first ``far_kicks``
+    offsets with the ball ``far_gap_m`` further ahead (the server's support leg gives way more, so
+    its toe reaches less far: a kick that only grazes the ball here misses it there); and the raw
+    figures."""
     motion = build_kick(values)
-    runs = [(motion, off) for off in offsets]
-    if replay_kicks:
-        runs += [(replayed(motion), off) for off in offsets[:replay_kicks]]
+    runs = [(motion, off, 0.0) for off in offsets]
+    runs += [(replayed(motion), off, 0.0) for off in offsets[:replay_kicks]]
+    runs += [(motion, off, far_gap_m) for off in offsets[:far_kicks]]
     scores, dist, falls, miss = [], [], 0, 0
-    for played, off in runs:
+    for played, off, gap in runs:
         watch = TiltWatch(KeyframePlayer(played))
-        r = run_trial(_WORLD, watch, off, Protocol())
+        r = run_trial(_world(gap), watch, off, Protocol())
         scores.append(trial_score(r.distance_m, r.lateral_m, r.counted, r.fell, watch.max_tilt_deg,
                                   watch.upright_cycles * CYCLE_S))
         dist.append(r.distance_m)
@@ -262,7 +271,7 @@ def fitness(values: dict[str, float], offsets: list[tuple[float, float]], replay
     return f, {"distance_mean_m": round(float(np.mean(dist)), 3), "falls": falls, "misses": miss}
 
 
-def _fitness_job(args: tuple[dict[str, float], list[tuple[float, float]], int]) -> tuple[float, dict]:
+def _fitness_job(args: tuple) -> tuple[float, dict]:
     return fitness(*args)
 
 
@@ -331,6 +340,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--validation-seed", type=int, default=2000, help="seed of the random validation kicks (not 0)")
     ap.add_argument("--replay-kicks", type=int, default=2,
                     help="of the fitness kicks, this many are also played as the 20 ms replay (default 2)")
+    ap.add_argument("--far-kicks", type=int, default=3,
+                    help="of the fitness kicks, this many are also played with the ball --far-gap-m further ahead (default 3)")
+    ap.add_argument("--far-gap-m", type=float, default=0.04, help="extra ball gap of the far kicks [m] (default 0.04)")
     ap.add_argument("--workers", type=int, default=2, help="processes (default 2)")
     ap.add_argument("--start", type=str, default="", help="start values, name=value,... (default: the hand design)")
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT)
@@ -350,11 +362,12 @@ def main(argv: list[str] | None = None) -> int:
             raise SystemExit(f"--start: unknown parameter {key.strip()!r}; valid: {', '.join(space.names)}")
         x0[key.strip()] = float(value)
     offsets = search_offsets(args.offset_seed, args.random_offsets)
+    kick_mix = (args.replay_kicks, args.far_kicks, args.far_gap_m)
     pool = ProcessPoolExecutor(args.workers) if args.workers > 1 else None
     t0 = time.time()
 
     def f_batch(units: np.ndarray):
-        jobs = [(space.values(u), offsets, args.replay_kicks) for u in units]
+        jobs = [(space.values(u), offsets, *kick_mix) for u in units]
         results = list(pool.map(_fitness_job, jobs)) if pool else [_fitness_job(j) for j in jobs]
         return np.array([r[0] for r in results]), [r[1] for r in results]
 
@@ -377,7 +390,7 @@ def main(argv: list[str] | None = None) -> int:
             how = f"search best so far, generation {g + 1}, fitness {best_f:.3f}"
             save_motion(build_kick(values, source=header(values, how)), args.out)
 
-    f0, info0 = fitness(x0, offsets, args.replay_kicks)
+    f0, info0 = fitness(x0, offsets, *kick_mix)
     print(f"start fitness {f0:.3f} {info0}", file=sys.stderr)
     best_u, best_f = cma_search(f_batch, space.unit(x0), args.sigma, args.generations, args.popsize, args.seed, on_generation)
     print(f"search best fitness {best_f:.3f}: {describe(space.values(best_u))}", file=sys.stderr)
@@ -385,7 +398,7 @@ def main(argv: list[str] | None = None) -> int:
     # Re-rank the best generation winners on kicks the search never saw (not the evaluation seed).
     top = sorted(winners, key=lambda w: -w[0])[: args.validate_top]
     validation = search_offsets(args.validation_seed, args.validation_offsets)
-    jobs = [(space.values(u), validation, args.replay_kicks) for _, _, u in top]
+    jobs = [(space.values(u), validation, *kick_mix) for _, _, u in top]
     checked = list(pool.map(_fitness_job, jobs)) if pool else [_fitness_job(j) for j in jobs]
     if pool:
         pool.shutdown()
