@@ -11,7 +11,7 @@ how it was made. At the end the best generation winners are re-ranked on validat
 seed), the chosen kick is written, and it is run through the 100-trial protocol (``evaluate``, seed
 0), which takes no part in any choice.
 
-    .venv/bin/python scripts/design_default_kick.py            # full search (~21 min, two processes)
+    .venv/bin/python scripts/design_default_kick.py            # full search (~5 min on a quiet machine, two processes)
     .venv/bin/python scripts/design_default_kick.py --quick    # 3 generations of 6, to check it runs
 
 Everything random takes ``--seed``; the same seed and options give the same kick.
