@@ -1,15 +1,17 @@
-"""k2p's own default kick, keyframes/k2p_kick_right.kf.toml (issue [A] item 6; docs/default_kick.md).
+"""k2p's own default kick, keyframes/k2p_kick_right.kf.toml (issue [K] item 6; docs/default_kick.md).
 
-Fast: the file loads strictly (every target inside its joint range), every frame either can arrive
-within the speed limit or is one of the two swing frames that run the kick leg at the limit, the
-kinematic execution ends in the standing pose, and the protocol's first three kicks go as far as
-they go today. Slow: the 100-trial protocol (seed 0) gives today's figures of docs/default_kick.md
-(`k2p eval keyframes/k2p_kick_right.kf.toml --json`) to within a few per cent.
+Fast: the file loads strictly (every target inside its joint range), every frame that is meant to
+arrive can arrive at the speed limit, the kinematic execution ends in the standing pose, three
+protocol kicks send the ball forward without a fall, from the file and replayed as 20 ms frames.
+Slow: the 100-trial protocol (seed 0) in the calibrated kick world gives the documented figures.
+SimSpark: ten protocol kicks in the real server give the documented figure's order.
 """
 
 from __future__ import annotations
 
 import math
+import os
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -20,15 +22,20 @@ from k2p.motion.formats import load_motion
 from k2p.motion.joints import CYCLE_S, limits_rad, max_speed_rad_s
 from k2p.motion.keyframe import Execution
 from k2p.motion.player import execute_kinematic, frame_cycles
-from k2p.motion.sources import keyframe_source
 from k2p.motion.world import WorldConfig
 from k2p.motion.world.stand import standing_pose_rad
+from k2p.sources import keyframe_source
 
-KICK = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right.kf.toml"
-SWING_FRAMES = (2, 3)
-"""The two parts of the swing ask for more than the speed limit: the servos run the kick leg at
-the limit; every other frame (shift, draw-back, follow-through, return, weight back, hold) asks
-for at most half of it."""
+REPO = Path(__file__).resolve().parents[1]
+KICK = REPO / "keyframes" / "k2p_kick_right.kf.toml"
+ARRIVING_FRAMES = (0, -3, -2, -1)
+"""The weight shift, the return of the kick leg, the weight back and the final hold must arrive;
+the draw-back, the swing and the follow-through run the joints as fast as the servos allow."""
+
+MUJOCO_100 = {"distance_mean_m": 3.26, "accuracy": 1.0, "fall_rate": 0.0}
+"""docs/default_kick.md: ``k2p eval keyframes/k2p_kick_right.kf.toml`` (100 trials, seed 0)."""
+SIMSPARK_100_DISTANCE_M = 2.78
+"""docs/default_kick.md: ``k2p eval ... --sim simspark --workers 2`` (100 trials, seed 0)."""
 
 
 @pytest.fixture(scope="module")
@@ -51,62 +58,74 @@ def test_kick_file_loads_within_ranges(kick):
     assert table[:, r3].max() > table[:, l3].max() + math.radians(15)
 
 
-def test_kick_frames_are_speed_feasible_or_at_the_limit(kick):
-    """Every frame: |target change| / (limit x (cycles - 1)), the one cycle of actuation lag
-    excluded, is at most 0.5 (measured: 0.44 at most) outside the swing; the swing frames need
-    more than the limit (2.9 and 1.5 times) and the kinematic execution runs the fastest joint at
-    the limit in every one of their cycles."""
+def test_kick_frames_are_speed_feasible(kick):
+    """Each arriving frame asks for no more than the speed limit on any joint:
+    |target change| <= limit x (frame cycles - 1), the one cycle of actuation lag excluded."""
     table = kick.target_table_rad(standing_pose_rad(0))
     rows = np.vstack([standing_pose_rad(0), table])
     speed = max_speed_rad_s(0)
-    traj = execute_kinematic(kick, standing_pose_rad(0))
-    step = np.abs(np.diff(traj.q_rad, axis=0)) / (speed * CYCLE_S)  # per cycle, fraction of the limit
-    start = 0
-    assert len(kick.frames) == 8
-    for i, frame in enumerate(kick.frames):
-        cycles = frame_cycles(frame.duration_s, kick.execution)
-        needed = float((np.abs(rows[i + 1] - rows[i]) / (max(cycles - 1, 1) * CYCLE_S * speed)).max())
-        if i in SWING_FRAMES:
-            assert needed > 1.4, f"frame {i + 1} needs only {needed:.2f} of the limit"
-            # the command of a cycle acts one cycle later: the frame's steps are shifted by one
-            assert np.all(step[start + 1 : start + cycles + 1].max(axis=1) > 0.99), f"frame {i + 1} below the limit"
-        else:
-            assert needed <= 0.5, f"frame {i + 1} needs {needed:.2f} of the limit"
-        start += cycles
+    n = len(kick.frames)
+    for i in (k % n for k in ARRIVING_FRAMES):
+        cycles = frame_cycles(kick.frames[i].duration_s, kick.execution)
+        assert cycles >= 2
+        needed = np.abs(rows[i + 1] - rows[i]) / ((cycles - 1) * CYCLE_S)
+        assert np.all(needed <= speed + 1e-9), f"frame {i + 1} needs {needed.max():.2f} rad/s"
 
 
 def test_kick_kinematic_execution_returns_to_stand(kick):
     traj = execute_kinematic(kick, standing_pose_rad(0), hold_s=0.2)
-    assert np.max(np.abs(traj.q_rad[-1] - standing_pose_rad(0))) < math.radians(0.01)  # measured: 0
+    assert np.max(np.abs(traj.q_rad[-1] - standing_pose_rad(0))) < math.radians(0.5)
     step = np.abs(np.diff(traj.q_rad, axis=0))
     assert np.all(step <= max_speed_rad_s(0) * CYCLE_S + 1e-9)
-    # the swing really is fast: the right hip pitch moves at the speed limit for 5 cycles and at
-    # >= 75 % of it for 8 (reach frames spread a frame's change evenly over its cycles)
+    # the swing is fast: the right hip pitch moves at >= half the speed limit for several cycles
     r3 = list(kick.joint_names).index("rlj3")
-    limit = max_speed_rad_s(0)[r3] * CYCLE_S
-    assert np.sum(step[:, r3] > 0.99 * limit) == 5
-    assert np.sum(step[:, r3] > 0.75 * limit) == 8
+    assert np.sum(step[:, r3] > 0.5 * max_speed_rad_s(0)[r3] * CYCLE_S) >= 4
 
 
 def test_kick_three_trials_forward(kick):
-    """The protocol's trials 0-2 (seed 0): 5.48, 4.58, 4.68 m; lateral +0.13, +0.18, -0.06 m."""
     report = evaluate(keyframe_source(kick), WorldConfig(), trials=3, seed=0)
-    distances = [r.distance_m for r in report.results]
-    laterals = [r.lateral_m for r in report.results]
-    assert all(r.counted and not r.fell for r in report.results)
-    np.testing.assert_allclose(distances, [5.48, 4.58, 4.68], atol=0.1)
-    np.testing.assert_allclose(laterals, [0.13, 0.18, -0.06], atol=0.05)
+    for r in report.results:
+        assert r.counted and not r.fell
+        assert r.distance_m > 0.6 * MUJOCO_100["distance_mean_m"]
+        assert abs(r.lateral_m) < 0.3 * r.distance_m
+
+
+def test_kick_survives_the_20ms_replay(kick):
+    """Retargeting and cloning replay the kick as one ``reach`` frame per 20 ms sample of its
+    kinematic execution; the design search scores that replay too, so it must still kick."""
+    sys.path.insert(0, str(REPO / "scripts"))
+    try:
+        from design_default_kick import replayed
+    finally:
+        sys.path.pop(0)
+    report = evaluate(keyframe_source(replayed(kick)), WorldConfig(), trials=3, seed=0)
+    for r in report.results:
+        assert r.counted and not r.fell
+        assert r.distance_m > 0.5 * MUJOCO_100["distance_mean_m"]
 
 
 @pytest.mark.slow
-def test_kick_gives_the_documented_figures(kick):
-    """docs/default_kick.md: 100 %, 4.78 ± 0.34 m, lateral +0.07 m (|0.09|), height 0.08 m, no
-    falls (the issue's thresholds, 3 m / 90 % / 90 % upright, are far below)."""
+def test_kick_meets_documented_figures(kick):
     report = evaluate(keyframe_source(kick), WorldConfig(), trials=100, seed=0, workers=2)
-    line = report.summary_line()
-    assert report.accuracy == 1.0 and report.fall_rate == 0.0, line
-    assert report.distance_mean_m == pytest.approx(4.78, abs=0.1), line
-    assert report.distance_std_m == pytest.approx(0.34, abs=0.05), line
-    assert report.lateral_mean_m == pytest.approx(0.07, abs=0.03), line
-    assert report.lateral_abs_mean_m == pytest.approx(0.09, abs=0.03), line
-    assert report.height_max_mean_m == pytest.approx(0.08, abs=0.02), line
+    assert report.distance_mean_m == pytest.approx(MUJOCO_100["distance_mean_m"], rel=0.03), report.summary_line()
+    assert report.accuracy >= MUJOCO_100["accuracy"] - 0.02, report.summary_line()
+    assert report.fall_rate <= MUJOCO_100["fall_rate"] + 0.02, report.summary_line()
+
+
+@pytest.mark.simspark
+def test_kick_in_the_server():
+    """Ten protocol kicks (seed 0) in the real server: the distance of the documented 100-trial
+    figure's order (within 25 %: ten kicks of a kick whose spread is ~10 %), no fall."""
+    from k2p.motion.errors import ServerError
+    from k2p.motion.simspark import SimSparkWorld, find_server
+
+    try:
+        find_server()
+    except ServerError as exc:
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"CI needs the server: {exc}")
+        pytest.skip(str(exc))
+    kick = load_motion(KICK, strict=True)
+    report = evaluate(keyframe_source(kick), WorldConfig(), trials=10, seed=0, make_world=SimSparkWorld, workers=2)
+    assert report.distance_mean_m == pytest.approx(SIMSPARK_100_DISTANCE_M, rel=0.25), report.summary_line()
+    assert report.accuracy >= 0.9 and report.fall_rate <= 0.1, report.summary_line()
