@@ -22,9 +22,9 @@ from k2p.motion.formats import load_motion
 from k2p.motion.joints import CYCLE_S, limits_rad, max_speed_rad_s
 from k2p.motion.keyframe import Execution
 from k2p.motion.player import execute_kinematic, frame_cycles
+from k2p.motion.sources import keyframe_source
 from k2p.motion.world import WorldConfig
 from k2p.motion.world.stand import standing_pose_rad
-from k2p.sources import keyframe_source
 
 REPO = Path(__file__).resolve().parents[1]
 KICK = REPO / "keyframes" / "k2p_kick_right.kf.toml"

@@ -112,10 +112,11 @@ def test_native_offsets_and_durations(tmp_path):
     assert space.motion(space.base) == motion
     new = space.motion(np.array([5.0, 0.26, -3.0, -150.0]))
     f1, f2, f3 = new.frames[0], new.frames[1], new.frames[2]
-    assert f2.targets_rad["rlj3"] == pytest.approx(math.radians(8.7 + 5.0))
+    assert f2.targets_rad["rlj3"] == pytest.approx(motion.frames[1].targets_rad["rlj3"] + math.radians(5.0))
     assert f2.duration_s == pytest.approx(0.26)
-    # frame 1 does not set rlj4: it starts from the carried-over standing -40 deg
-    assert f1.targets_rad["rlj4"] == pytest.approx(math.radians(-43.0))
+    # an offset adds to the frame's target, or to the standing -40 deg carried over where it sets none
+    knee_rad = motion.frames[0].targets_rad.get("rlj4", math.radians(-40.0))
+    assert f1.targets_rad["rlj4"] == pytest.approx(knee_rad - math.radians(3.0))
     assert f3.targets_rad["rlj5"] == pytest.approx(math.radians(-45.0))  # clamped to the ankle's range
     assert space.motion(np.array([0.0, 0.27, 0.0, 0.0])).frames[1].duration_s == pytest.approx(0.28)
     out = tmp_path / "tuned.kf.toml"
