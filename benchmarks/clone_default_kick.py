@@ -41,20 +41,41 @@ def main() -> int:
     dataset = build_dataset(interpolate(motion), source_path=args.kick)
     samples = samples_from_training_arrays(training_arrays(dataset), args.input)
     keyframe = evaluate(lambda: KeyframePlayer(motion), trials=args.trials, seed=0, workers=2)
-    print(json.dumps({"source": "keyframes", "accuracy": keyframe.accuracy, "distance_mean_m": keyframe.distance_mean_m,
-                      "distance_std_m": keyframe.distance_std_m, "fall_rate": keyframe.fall_rate}), flush=True)
+    print(
+        json.dumps(
+            {
+                "source": "keyframes",
+                "accuracy": keyframe.accuracy,
+                "distance_mean_m": keyframe.distance_mean_m,
+                "distance_std_m": keyframe.distance_std_m,
+                "fall_rate": keyframe.fall_rate,
+            }
+        ),
+        flush=True,
+    )
     for seed in args.seeds:
         result = fit(samples, motion.robot_type, TrainConfig(seed=seed))
         net = result.net.eval()
-        report = evaluate(lambda net=net: ClonePolicy(net.config, torch_evaluator(net)), trials=args.trials, seed=0,
-                          workers=2)
-        print(json.dumps({
-            "source": f"clone seed {seed} ({args.input})", "reached_target": result.reached_target,
-            "epochs": result.epochs, "mae_rad": result.mae_rad, "max_error_rad": result.max_error_rad,
-            "accuracy": report.accuracy, "distance_mean_m": report.distance_mean_m,
-            "distance_std_m": report.distance_std_m, "share": report.distance_mean_m / keyframe.distance_mean_m,
-            "fall_rate": report.fall_rate,
-        }), flush=True)
+        report = evaluate(
+            lambda net=net: ClonePolicy(net.config, torch_evaluator(net)), trials=args.trials, seed=0, workers=2
+        )
+        print(
+            json.dumps(
+                {
+                    "source": f"clone seed {seed} ({args.input})",
+                    "reached_target": result.reached_target,
+                    "epochs": result.epochs,
+                    "mae_rad": result.mae_rad,
+                    "max_error_rad": result.max_error_rad,
+                    "accuracy": report.accuracy,
+                    "distance_mean_m": report.distance_mean_m,
+                    "distance_std_m": report.distance_std_m,
+                    "share": report.distance_mean_m / keyframe.distance_mean_m,
+                    "fall_rate": report.fall_rate,
+                }
+            ),
+            flush=True,
+        )
     return 0
 
 

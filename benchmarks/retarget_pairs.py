@@ -42,8 +42,14 @@ def _motion_for(path: Path, robot_type: int, params: list[Path]) -> KeyframeMoti
     except FormatError:  # a format that fixes its type (native): the same frames on another type
         m = load_motion(path, params=params)
         names = set(joint_names(robot_type))
-        frames = tuple(Keyframe(f.duration_s, {j: v for j, v in f.targets_rad.items() if j in names},
-                                {j: v for j, v in f.scales.items() if j in names}) for f in m.frames)
+        frames = tuple(
+            Keyframe(
+                f.duration_s,
+                {j: v for j, v in f.targets_rad.items() if j in names},
+                {j: v for j, v in f.scales.items() if j in names},
+            )
+            for f in m.frames
+        )
         return KeyframeMotion(frames, robot_type=robot_type, execution=m.execution, name=m.name)
 
 
@@ -74,8 +80,10 @@ def main() -> int:
         cells = [f"{r['from']} → {r['to']}", str(r["samples"])]
         for key, _, fmt in COLUMNS:
             if key == "limited_samples":
-                cells.append(f"{r[key]} ({r['speed_limited_samples']}/{r['ground_limited_samples']}/"
-                             f"{r['range_limited_samples']})")
+                cells.append(
+                    f"{r[key]} ({r['speed_limited_samples']}/{r['ground_limited_samples']}/"
+                    f"{r['range_limited_samples']})"
+                )
             else:
                 cells.append("–" if r[key] is None else fmt.format(r[key]))
         cells += ["yes" if r["meets_goals"] else "no", f"{r['seconds']:.2f}"]

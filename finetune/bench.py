@@ -22,16 +22,25 @@ def bench_reference(motion) -> Reference:
     return Reference(motion.robot_type, len(targets), targets)
 
 
-def training_samples_per_s(world_config, motion, *, seconds: float = 10.0, workers: int = 2,
-                           envs_per_worker: int = 4) -> float:
+def training_samples_per_s(
+    world_config, motion, *, seconds: float = 10.0, workers: int = 2, envs_per_worker: int = 4
+) -> float:
     """Run PPO updates (scratch actor, RNR+RET) for about ``seconds``; samples per wall second,
     worker start-up excluded."""
     from .runner import Runner
 
     reference = bench_reference(motion)
-    config = FinetuneConfig(actor="scratch", world=world_config, reward=RewardSpec(("rnr",), ret=True),
-                            samples=10**9, workers=workers, envs_per_worker=envs_per_worker, steps_per_env=64,
-                            ppo=PPOConfig(update_epochs=4, minibatches=4), init_std=0.1)
+    config = FinetuneConfig(
+        actor="scratch",
+        world=world_config,
+        reward=RewardSpec(("rnr",), ret=True),
+        samples=10**9,
+        workers=workers,
+        envs_per_worker=envs_per_worker,
+        steps_per_env=64,
+        ppo=PPOConfig(update_epochs=4, minibatches=4),
+        init_std=0.1,
+    )
     with tempfile.TemporaryDirectory() as tmp:
         runner = Runner.from_reference(config, reference, tmp)
         samples, start = 0, None

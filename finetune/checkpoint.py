@@ -38,8 +38,14 @@ _EXPECTED = "a .pt checkpoint written by `k2p finetune`"
 
 
 def build_model(config: FinetuneConfig, clone: CloneNet | None, n_joints: int) -> ActorCritic:
-    spec = ModelSpec(actor=config.actor, obs_size=obs_size(config.obs, n_joints), n_joints=n_joints,
-                     action=config.action, hidden=config.hidden, init_std=config.init_std)
+    spec = ModelSpec(
+        actor=config.actor,
+        obs_size=obs_size(config.obs, n_joints),
+        n_joints=n_joints,
+        action=config.action,
+        hidden=config.hidden,
+        init_std=config.init_std,
+    )
     assert spec.action_size == action_size(config.action, n_joints)
     stand = torch.as_tensor(standing_pose_rad(config.world.robot_type), dtype=torch.float32)
     return ActorCritic(spec, clone, stand)
@@ -116,5 +122,14 @@ def load_checkpoint(path: str | Path) -> Checkpoint:
         reason = " ".join(str(exc).split())[:200]
         raise FormatError(path, None, f"bad fine-tuning checkpoint ({reason})", _EXPECTED) from None
     model.eval()
-    return Checkpoint(config, clone_config, reference, model, payload.get("optimizer") or None,
-                      int(payload.get("update", 0)), int(payload.get("samples", 0)), history, meta)
+    return Checkpoint(
+        config,
+        clone_config,
+        reference,
+        model,
+        payload.get("optimizer") or None,
+        int(payload.get("update", 0)),
+        int(payload.get("samples", 0)),
+        history,
+        meta,
+    )

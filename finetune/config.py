@@ -38,7 +38,9 @@ class RewardSpec:
             raise ConfigError(f"a reward needs at least one term; valid: {', '.join(REWARD_TERMS)}")
         for term in self.terms:
             if term not in REWARD_TERMS:
-                raise ConfigError(f"reward term {term!r} is not known; valid: {', '.join(REWARD_TERMS + REWARD_MODIFIERS)}")
+                raise ConfigError(
+                    f"reward term {term!r} is not known; valid: {', '.join(REWARD_TERMS + REWARD_MODIFIERS)}"
+                )
         if not self.weights:
             object.__setattr__(self, "weights", tuple(DEFAULT_WEIGHTS[t] for t in self.terms))
         object.__setattr__(self, "weights", tuple(float(w) for w in self.weights))
@@ -55,7 +57,9 @@ class RewardSpec:
                 mods.add(name)
                 continue
             if name not in REWARD_TERMS:
-                raise ConfigError(f"reward {text!r}: {name!r} is not known; valid: {', '.join(REWARD_TERMS + REWARD_MODIFIERS)}")
+                raise ConfigError(
+                    f"reward {text!r}: {name!r} is not known; valid: {', '.join(REWARD_TERMS + REWARD_MODIFIERS)}"
+                )
             terms.append(name)
             try:
                 weights.append(float(weight) if weight else DEFAULT_WEIGHTS[name])
@@ -64,7 +68,7 @@ class RewardSpec:
         return cls(tuple(terms), tuple(weights), risd="risd" in mods, ret="ret" in mods)
 
     def label(self) -> str:
-        parts = [f"{t}:{w:g}" for t, w in zip(self.terms, self.weights)]
+        parts = [f"{t}:{w:g}" for t, w in zip(self.terms, self.weights, strict=True)]
         return "+".join(parts + [m for m in REWARD_MODIFIERS if getattr(self, m)])
 
 
@@ -152,9 +156,13 @@ class FinetuneConfig:
             if getattr(self, name) not in valid:
                 raise ConfigError(f"{name} {getattr(self, name)!r} is not known; valid: {', '.join(valid)}")
         if self.actor == "clone" and self.action == "angle_speed":
-            raise ConfigError("actor 'clone' cannot drive action 'angle_speed' (no speed output); use residual or scratch")
+            raise ConfigError(
+                "actor 'clone' cannot drive action 'angle_speed' (no speed output); use residual or scratch"
+            )
         if self.obs == "state" and self.actor == "clone":
-            raise ConfigError("the clone sees time only: with obs 'state' use actor residual (clone + correction) or scratch")
+            raise ConfigError(
+                "the clone sees time only: with obs 'state' use actor residual (clone + correction) or scratch"
+            )
         object.__setattr__(self, "hidden", tuple(int(h) for h in self.hidden))
         for name in ("samples", "workers", "envs_per_worker", "steps_per_env", "checkpoint_every"):
             if not (isinstance(getattr(self, name), int) and getattr(self, name) >= 1):

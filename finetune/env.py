@@ -64,7 +64,7 @@ class KickEnv(gym.Env):
         assert self.action_space.shape == (action_size(config.action, self.n_joints),)
         n = obs_size(config.obs, self.n_joints)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (n,), dtype=np.float32)
-        self.weights = dict(zip(config.reward.terms, config.reward.weights))
+        self.weights = dict(zip(config.reward.terms, config.reward.weights, strict=True))
         if config.actor == "curriculum":
             from .rewards import curriculum_weights
 
@@ -121,8 +121,9 @@ class KickEnv(gym.Env):
         world, ref = self.world, self.reference
         obs = world.reset(ball_offset_m=(0.0, 0.0))
         start = world.ball_start_world.copy()
-        commander = Commander(self.config.action if self.config.action != "angle_speed" else "reach",
-                              ref.robot_type, ref.kick_cycles)
+        commander = Commander(
+            self.config.action if self.config.action != "angle_speed" else "reach", ref.robot_type, ref.kick_cycles
+        )
         out = []
         for n in range(ref.kick_cycles):
             if np.linalg.norm(obs.ball_pos_world - start) > TOUCH_M:
@@ -130,8 +131,14 @@ class KickEnv(gym.Env):
             snap = mujoco.MjData(world.model)
             mujoco.mj_copyData(snap, world.model, world.data)
             state = (commander.previous_rad_s.copy(), commander.last_target_rad, commander.hold.e_prev_deg)
-            out.append((snap, world.actuation.motor_velocity_rad_s.copy(), world.actuation.pending_rad_s.copy(),
-                        tuple(None if x is None else np.array(x) for x in state)))
+            out.append(
+                (
+                    snap,
+                    world.actuation.motor_velocity_rad_s.copy(),
+                    world.actuation.pending_rad_s.copy(),
+                    tuple(None if x is None else np.array(x) for x in state),
+                )
+            )
             v, _ = commander.command(n, ref.targets_rad[n], obs.q_rad)
             obs = world.step(v)
         return out[: max(1, len(out) - 5)]  # not the last few cycles before contact
@@ -148,8 +155,12 @@ class KickEnv(gym.Env):
         self._obs = self.world.observe()
         info = {}
         if terminated:
-            info = {"kick": self._kick_summary(), "reward_terms": dict(self._terms), "return": self._return + reward,
-                    "length": self._step}
+            info = {
+                "kick": self._kick_summary(),
+                "reward_terms": dict(self._terms),
+                "return": self._return + reward,
+                "length": self._step,
+            }
         self._return += reward
         return observation_vector(self.config.obs, self._obs), float(reward), terminated, False, info
 
@@ -182,8 +193,11 @@ class KickEnv(gym.Env):
         fell = w.torso_tilt_rad() > FALL_TILT_RAD or float(w.data.qpos[2]) < FALL_TORSO_HEIGHT_M
         away = obs.ball_pos_world[:2] - obs.torso_pos_world[:2]
         # The ball counts as gone only once the kick is over, so the recovery is still learnt.
-        gone = (self.commander.done(self._step) and float(away @ away) > BALL_GONE_M**2
-                and float(away @ obs.ball_vel_world[:2]) > 0)
+        gone = (
+            self.commander.done(self._step)
+            and float(away @ away) > BALL_GONE_M**2
+            and float(away @ obs.ball_vel_world[:2]) > 0
+        )
         ret = self.config.reward.ret
         terminal = terminal or (ret and (fell or gone))
         if np.linalg.norm(obs.ball_pos_world - self._ball_start) > TOUCH_M:
@@ -191,11 +205,20 @@ class KickEnv(gym.Env):
         foot = w.data.xpos[self._foot]
         n = min(self._step, self.reference.kick_cycles - 1)
         state = StepState(
-            ball_prev_world=prev.ball_pos_world, ball_world=obs.ball_pos_world, ball_start_world=self._ball_start,
-            target_dir=np.array([1.0, 0.0]), q_rad=obs.q_rad, q_ref_rad=self.reference.targets_rad[n],
-            joint_weights=self._joint_weights, torso_height_m=float(obs.torso_pos_world[2]),
-            stand_height_m=self._stand_height_m, foot_prev_world=self._foot_prev,
-            foot_world=foot.copy(), ball_touched=self._touched, fell=fell, terminal=terminal,
+            ball_prev_world=prev.ball_pos_world,
+            ball_world=obs.ball_pos_world,
+            ball_start_world=self._ball_start,
+            target_dir=np.array([1.0, 0.0]),
+            q_rad=obs.q_rad,
+            q_ref_rad=self.reference.targets_rad[n],
+            joint_weights=self._joint_weights,
+            torso_height_m=float(obs.torso_pos_world[2]),
+            stand_height_m=self._stand_height_m,
+            foot_prev_world=self._foot_prev,
+            foot_world=foot.copy(),
+            ball_touched=self._touched,
+            fell=fell,
+            terminal=terminal,
             roll_left_m=self._roll_left(obs.ball_vel_world),
         )
         self._foot_prev = foot.copy()
@@ -208,12 +231,16 @@ class KickEnv(gym.Env):
             total += weight * value
         if terminal:
             self._fell = fell
-            self._end = (obs.ball_pos_world[:2] + state.roll_left_m - self._ball_start[:2])
+            self._end = obs.ball_pos_world[:2] + state.roll_left_m - self._ball_start[:2]
         return total, terminal
 
     def _kick_summary(self) -> dict:
-        return {"distance_m": float(self._end[0]), "lateral_m": float(self._end[1]), "fell": bool(self._fell),
-                "ball_offset_m": list(self.world.ball_offset_m)}
+        return {
+            "distance_m": float(self._end[0]),
+            "lateral_m": float(self._end[1]),
+            "fell": bool(self._fell),
+            "ball_offset_m": list(self.world.ball_offset_m),
+        }
 
 
 def make_kick_env(clone: str, config: FinetuneConfig | None = None) -> KickEnv:

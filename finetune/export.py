@@ -34,9 +34,11 @@ KICK_CYCLES_KEY = "k2p_finetune_kick_cycles"
 
 def export_onnx(ckpt: Checkpoint, path: str | Path) -> None:
     spec = ckpt.model.spec
-    doc = (f"k2p fine-tuned kick, robot type {ckpt.config.world.robot_type}, obs {ckpt.config.obs}, action "
-           f"{ckpt.config.action}: input (batch, {spec.obs_size}) -> output (batch, {spec.action_size}) [joint targets "
-           f"rad in order {' '.join(joint_names(ckpt.config.world.robot_type))}]; normalisation inside")
+    doc = (
+        f"k2p fine-tuned kick, robot type {ckpt.config.world.robot_type}, obs {ckpt.config.obs}, action "
+        f"{ckpt.config.action}: input (batch, {spec.obs_size}) -> output (batch, {spec.action_size}) [joint targets "
+        f"rad in order {' '.join(joint_names(ckpt.config.world.robot_type))}]; normalisation inside"
+    )
     meta = {CONFIG_KEY: ckpt.config.to_json(), KICK_CYCLES_KEY: json.dumps(ckpt.reference.kick_cycles)}
     export_module_onnx(DeterministicActor(ckpt.model), spec.obs_size, path, doc, meta)
 
@@ -53,7 +55,14 @@ def to_motion(ckpt: Checkpoint, name: str = "finetuned", source: str = "") -> Ke
     frames = []
     for _ in range(ckpt.reference.kick_cycles):
         action = policy.act(obs)
-        frames.append(Keyframe(0.02, dict(zip(names, (float(v) for v in np.asarray(action.q_target_rad))))))
+        frames.append(
+            Keyframe(0.02, dict(zip(names, (float(v) for v in np.asarray(action.q_target_rad)), strict=True)))
+        )
         obs = world.step(action)
-    return KeyframeMotion(tuple(frames), robot_type=ckpt.config.world.robot_type,
-                          execution=runtimes[ckpt.config.action], name=name, source=source)
+    return KeyframeMotion(
+        tuple(frames),
+        robot_type=ckpt.config.world.robot_type,
+        execution=runtimes[ckpt.config.action],
+        name=name,
+        source=source,
+    )

@@ -17,11 +17,26 @@ from .ppo import PPO
 from .storage import RolloutStorage
 
 
-def train_gym(env_id: str, samples: int, *, seed: int = 0, n_envs: int = 1, steps: int = 2048,
-              config: PPOConfig | None = None, init_std: float = 1.0) -> ActorCritic:
+def train_gym(
+    env_id: str,
+    samples: int,
+    *,
+    seed: int = 0,
+    n_envs: int = 1,
+    steps: int = 2048,
+    config: PPOConfig | None = None,
+    init_std: float = 1.0,
+) -> ActorCritic:
     """Train on ``env_id`` for ``samples`` environment steps; returns the model."""
-    config = config or PPOConfig(learning_rate=3e-4, gamma=0.99, gae_lambda=0.95, update_epochs=10, minibatches=32,
-                                 ent_coef=0.0, max_grad_norm=0.5)
+    config = config or PPOConfig(
+        learning_rate=3e-4,
+        gamma=0.99,
+        gae_lambda=0.95,
+        update_epochs=10,
+        minibatches=32,
+        ent_coef=0.0,
+        max_grad_norm=0.5,
+    )
     torch.set_num_threads(1)
     envs = gym.vector.SyncVectorEnv([lambda: gym.make(env_id) for _ in range(n_envs)])
     obs_size = envs.single_observation_space.shape[0]
@@ -44,8 +59,14 @@ def train_gym(env_id: str, samples: int, *, seed: int = 0, n_envs: int = 1, step
                 log_prob, value = dist.log_prob(action).sum(-1), model.value(o)
             low, high = envs.single_action_space.low, envs.single_action_space.high
             obs, reward, term, trunc, _ = envs.step(np.clip(action.numpy(), low, high))
-            storage.add(o, action, log_prob, value, torch.as_tensor(reward, dtype=torch.float32),
-                        torch.as_tensor(np.logical_or(term, trunc)))
+            storage.add(
+                o,
+                action,
+                log_prob,
+                value,
+                torch.as_tensor(reward, dtype=torch.float32),
+                torch.as_tensor(np.logical_or(term, trunc)),
+            )
         with torch.no_grad():
             last = model.value(torch.as_tensor(obs, dtype=torch.float32))
         ppo.update(storage.batch(last, config.gamma, config.gae_lambda), generator)

@@ -67,7 +67,7 @@ class ObsNormaliser(nn.Module):
 def mlp(sizes: tuple[int, ...], out: int, zero_last: bool = False, out_gain: float = 0.01) -> nn.Sequential:
     """tanh MLP with orthogonal initialisation (cleanrl's layer_init)."""
     layers: list[nn.Module] = []
-    for a, b in zip(sizes[:-1], sizes[1:]):
+    for a, b in zip(sizes[:-1], sizes[1:], strict=True):
         layer = nn.Linear(a, b)
         nn.init.orthogonal_(layer.weight, 2**0.5)
         nn.init.zeros_(layer.bias)
@@ -111,8 +111,11 @@ class ActorCritic(nn.Module):
         z = self.normaliser(obs)
         if self.base is not None:
             target = self.base(obs[..., :1])[..., :j]
-            mean = target if self.spec.action != "angle_speed" else torch.cat(
-                [target, self.speed_bias.expand_as(target)], -1)
+            mean = (
+                target
+                if self.spec.action != "angle_speed"
+                else torch.cat([target, self.speed_bias.expand_as(target)], -1)
+            )
             if self.correction is not None:
                 mean = mean + self.correction(z)
             return mean

@@ -35,11 +35,13 @@ def aim_time_s(time_s: float) -> float:
 def torso_rotation(quat_wxyz: np.ndarray) -> np.ndarray:
     """World-from-torso rotation matrix of a unit quaternion (wxyz)."""
     w, x, y, z = np.asarray(quat_wxyz, dtype=float) / np.linalg.norm(quat_wxyz)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 def observation_vector(kind: str, obs: Observation) -> np.ndarray:
@@ -51,6 +53,14 @@ def observation_vector(kind: str, obs: Observation) -> np.ndarray:
     gravity_torso = r_wt.T @ np.array([0.0, 0.0, -1.0])
     ball_torso = r_wt.T @ (np.asarray(obs.ball_pos_world) - np.asarray(obs.torso_pos_world))
     ball_vel_torso = r_wt.T @ np.asarray(obs.ball_vel_world)
-    return np.concatenate([
-        t, obs.q_rad, obs.qd_rad_s, gravity_torso, obs.torso_angvel_local_rad_s, ball_torso, ball_vel_torso,
-    ]).astype(np.float32)
+    return np.concatenate(
+        [
+            t,
+            obs.q_rad,
+            obs.qd_rad_s,
+            gravity_torso,
+            obs.torso_angvel_local_rad_s,
+            ball_torso,
+            ball_vel_torso,
+        ]
+    ).astype(np.float32)

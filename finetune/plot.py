@@ -18,11 +18,15 @@ def learning_curve(history: list[dict], path: str | Path, title: str = "") -> No
         total += row["samples"]
         samples.append(total)
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.4))
-    for ax, key, label in zip(axes, ("kick/distance_m", "reward/episode_return", "kick/fall_rate"),
-                              ("predicted kick distance [m]", "episode return", "fall rate")):
-        points = [(s, row[key]) for s, row in zip(samples, history) if key in row]
+    for ax, key, label in zip(
+        axes,
+        ("kick/distance_m", "reward/episode_return", "kick/fall_rate"),
+        ("predicted kick distance [m]", "episode return", "fall rate"),
+        strict=True,
+    ):
+        points = [(s, row[key]) for s, row in zip(samples, history, strict=True) if key in row]
         if points:
-            ax.plot(*zip(*points), lw=1.5)
+            ax.plot(*zip(*points, strict=True), lw=1.5)
         ax.set_xlabel("samples")
         ax.set_title(label, fontsize=10)
         ax.grid(alpha=0.3)

@@ -36,8 +36,13 @@ def ppo_loss(model: ActorCritic, mb: Batch, config: PPOConfig) -> tuple[torch.Te
     with torch.no_grad():
         approx_kl = ((ratio - 1) - log_ratio).mean()
         clipfrac = ((ratio - 1).abs() > config.clip_coef).float().mean()
-    stats = {"policy_loss": pg_loss.item(), "value_loss": v_loss.item(), "entropy": entropy.item(),
-             "approx_kl": float(approx_kl), "clipfrac": float(clipfrac)}
+    stats = {
+        "policy_loss": pg_loss.item(),
+        "value_loss": v_loss.item(),
+        "entropy": entropy.item(),
+        "approx_kl": float(approx_kl),
+        "clipfrac": float(clipfrac),
+    }
     return loss, stats
 
 
@@ -45,8 +50,9 @@ class PPO:
     def __init__(self, model: ActorCritic, config: PPOConfig, grad_hook=None) -> None:
         self.model = model
         self.config = config
-        self.optimizer = torch.optim.Adam([p for p in model.parameters() if p.requires_grad],
-                                          lr=config.learning_rate, eps=1e-5)
+        self.optimizer = torch.optim.Adam(
+            [p for p in model.parameters() if p.requires_grad], lr=config.learning_rate, eps=1e-5
+        )
         self.grad_hook = grad_hook
         """Called after backward, before clipping (torch.distributed averages gradients there)."""
 

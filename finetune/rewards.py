@@ -85,7 +85,12 @@ def backswing(s: StepState) -> float:
 
 
 TERMS: dict[str, Callable[[StepState], float]] = {
-    "rnr": rnr, "rrr": rrr, "lateral": lateral, "height": height, "fall": fall, "backswing": backswing,
+    "rnr": rnr,
+    "rrr": rrr,
+    "lateral": lateral,
+    "height": height,
+    "fall": fall,
+    "backswing": backswing,
 }
 
 

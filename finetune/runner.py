@@ -42,8 +42,9 @@ def update_seed(seed: int, update: int) -> int:
 class Runner:
     """``Runner(config, clone, run_dir).train()``; ``resume=True`` continues from the run's checkpoint."""
 
-    def __init__(self, config: FinetuneConfig, clone: CloneNet, run_dir: str | Path, *, resume: bool = False,
-                 distributed=None) -> None:
+    def __init__(
+        self, config: FinetuneConfig, clone: CloneNet, run_dir: str | Path, *, resume: bool = False, distributed=None
+    ) -> None:
         torch.set_num_threads(1)
         self.run_dir = Path(run_dir)
         self.dist = distributed
@@ -55,8 +56,10 @@ class Runner:
             self.ckpt = ckpt
         else:
             if clone.config.robot_type != config.world.robot_type:
-                raise ConfigError(f"the clone is for robot type {clone.config.robot_type}, the world is type "
-                                  f"{config.world.robot_type}")
+                raise ConfigError(
+                    f"the clone is for robot type {clone.config.robot_type}, the world is type "
+                    f"{config.world.robot_type}"
+                )
             reference = clone_reference(clone)
             if reference.kick_cycles < 1:
                 raise ConfigError("the clone's kick ends at once (its flag is set from the start)")
@@ -169,8 +172,9 @@ class Runner:
                 log_prob = dist.log_prob(action).sum(-1)
                 value = self.model.value(obs)
             result = envs.step(action.numpy())
-            storage.add(obs, action, log_prob, value, torch.from_numpy(result.rewards).float(),
-                        torch.from_numpy(result.dones))
+            storage.add(
+                obs, action, log_prob, value, torch.from_numpy(result.rewards).float(), torch.from_numpy(result.dones)
+            )
             episodes += [info for _, info in result.infos]
             obs = torch.from_numpy(result.obs)
         with torch.no_grad():
@@ -181,9 +185,14 @@ class Runner:
         self.model.normaliser.update(self._all_obs(storage.obs))
         samples = storage.obs.shape[0] * storage.obs.shape[1] * (1 if self.dist is None else self.dist.world_size)
         wall = time.perf_counter() - t0
-        return {"update": update, "samples": samples, **_episode_figures(episodes, storage),
-                **{f"ppo/{k}": v for k, v in losses.items()},
-                "perf/samples_per_s": samples / wall, "perf/collect_samples_per_s": samples / collect_s}
+        return {
+            "update": update,
+            "samples": samples,
+            **_episode_figures(episodes, storage),
+            **{f"ppo/{k}": v for k, v in losses.items()},
+            "perf/samples_per_s": samples / wall,
+            "perf/collect_samples_per_s": samples / collect_s,
+        }
 
     def _all_obs(self, obs: torch.Tensor) -> torch.Tensor:
         return obs if self.dist is None else self.dist.all_gather(obs)

@@ -21,8 +21,12 @@ def _load(path: Path, options: SourceOptions) -> KickSource:
     from .policy import finetune_source
 
     if options.params or options.skill or options.fmt:
-        raise FormatError(path, None, "--params, --skill and --from apply to keyframe files, not to a fine-tuned kick",
-                          "no --params/--skill/--from with a k2p finetune checkpoint")
+        raise FormatError(
+            path,
+            None,
+            "--params, --skill and --from apply to keyframe files, not to a fine-tuned kick",
+            "no --params/--skill/--from with a k2p finetune checkpoint",
+        )
     name, make_policy, robot_type = finetune_source(path, options.robot_type)
     return KickSource(name, make_policy, robot_type, kind="finetuned")
 

@@ -63,7 +63,7 @@ class RolloutStorage:
 
     def batch(self, last_value: torch.Tensor, gamma: float, lam: float) -> Batch:
         adv, ret = compute_gae(self.rewards, self.values, self.dones, last_value, gamma, lam)
-        flat = lambda x: x.reshape(-1, *x.shape[2:])  # noqa: E731
+        flat = lambda x: x.reshape(-1, *x.shape[2:])
         return Batch(flat(self.obs), flat(self.actions), flat(self.log_probs), flat(self.values), flat(adv), flat(ret))
 
 

@@ -137,9 +137,11 @@ class ProcessVecEnv:
         self.conns, self.procs = [], []
         for indices in self.slices:
             parent, child = ctx.Pipe()
-            proc = ctx.Process(target=_worker, daemon=True,
-                               args=(child, config.to_json(), reference.to_arrays(), [offset + i for i in indices],
-                                     progress))
+            proc = ctx.Process(
+                target=_worker,
+                daemon=True,
+                args=(child, config.to_json(), reference.to_arrays(), [offset + i for i in indices], progress),
+            )
             proc.start()
             child.close()
             self.conns.append(parent)
@@ -159,7 +161,7 @@ class ProcessVecEnv:
         return payload
 
     def _all(self, cmd: str, payloads: list) -> list:
-        for conn, payload in zip(self.conns, payloads):
+        for conn, payload in zip(self.conns, payloads, strict=True):
             conn.send((cmd, payload))
         return [self._receive(conn) for conn in self.conns]
 
@@ -168,15 +170,19 @@ class ProcessVecEnv:
 
     def _gather(self, parts: list[np.ndarray]) -> np.ndarray:
         out = np.empty((self.n_envs, *parts[0].shape[1:]), dtype=parts[0].dtype)
-        for indices, part in zip(self.slices, parts):
+        for indices, part in zip(self.slices, parts, strict=True):
             out[indices] = part
         return out
 
     def step(self, actions: np.ndarray) -> StepResult:
         parts = self._all("step", [actions[indices] for indices in self.slices])
         infos = [item for p in parts for item in p.infos]
-        return StepResult(self._gather([p.obs for p in parts]), self._gather([p.rewards for p in parts]),
-                          self._gather([p.dones for p in parts]), infos)
+        return StepResult(
+            self._gather([p.obs for p in parts]),
+            self._gather([p.rewards for p in parts]),
+            self._gather([p.dones for p in parts]),
+            infos,
+        )
 
     def set_progress(self, progress: float) -> None:
         self._all("progress", [progress] * len(self.conns))

@@ -91,11 +91,18 @@ def _load_failure(exc: Exception) -> str:
 
     text = str(exc)
     if isinstance(exc, pickle.UnpicklingError) or "weights_only" in text or "Weights only" in text:
-        return ("it holds Python objects other than tensors and plain values, which k2p does not load "
-                "(a k2p checkpoint never does)")
+        return (
+            "it holds Python objects other than tensors and plain values, which k2p does not load "
+            "(a k2p checkpoint never does)"
+        )
     if isinstance(exc, PermissionError):
         return "cannot read it (permission denied)"
-    if isinstance(exc, (EOFError, OSError)) or "inline_container" in text or "PytorchStreamReader" in text or "zip" in text.lower():
+    if (
+        isinstance(exc, (EOFError, OSError))
+        or "inline_container" in text
+        or "PytorchStreamReader" in text
+        or "zip" in text.lower()
+    ):
         return "not a complete torch checkpoint (truncated, or not a torch zip archive)"
     return f"not a readable torch checkpoint ({type(exc).__name__})"
 

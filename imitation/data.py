@@ -98,8 +98,15 @@ def samples_from_dataset(dataset, input: str = "time", cycle_s: float = 0.02) ->
 def samples_from_training_arrays(arrays, input: str = "time", cycle_s: float = 0.02) -> CloneSamples:
     """Samples from ``targets.TrainingArrays`` (a dataset's path or the world-command path)."""
     return samples_from_arrays(
-        arrays.time_s, arrays.phase, arrays.q_rad, arrays.qd_rad_s, arrays.end_flag, input, cycle_s,
-        arrays.state_q_rad, arrays.state_qd_rad_s,
+        arrays.time_s,
+        arrays.phase,
+        arrays.q_rad,
+        arrays.qd_rad_s,
+        arrays.end_flag,
+        input,
+        cycle_s,
+        arrays.state_q_rad,
+        arrays.state_qd_rad_s,
     )
 
 
@@ -123,6 +130,12 @@ def augment_state(
     noisy = [samples.x] + [samples.x + rng.normal(size=samples.x.shape) * sigma for _ in range(copies)]
     rep = copies + 1
     return CloneSamples(
-        np.concatenate(noisy), np.tile(samples.q_rad, (rep, 1)), np.tile(samples.time_s, rep),
-        np.tile(samples.end_flag, rep), samples.duration_s, samples.input, samples.state_mean, samples.state_std,
+        np.concatenate(noisy),
+        np.tile(samples.q_rad, (rep, 1)),
+        np.tile(samples.time_s, rep),
+        np.tile(samples.end_flag, rep),
+        samples.duration_s,
+        samples.input,
+        samples.state_mean,
+        samples.state_std,
     )

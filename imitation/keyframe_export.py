@@ -25,9 +25,7 @@ def clone_to_motion(net: CloneNet, name: str = "clone", source: str = "") -> Key
     config = net.config
     grid = sample_on_grid(net)
     if grid.end_index < 2:
-        raise ConfigError(
-            f"the clone ends after {grid.end_index} cycle(s); a keyframe export needs at least 2"
-        )
+        raise ConfigError(f"the clone ends after {grid.end_index} cycle(s); a keyframe export needs at least 2")
     lower, upper = limits_rad(config.robot_type)
     targets = np.clip(grid.q_rad[2:], lower, upper)  # poses at t_2 .. t_end
     frames = tuple(

@@ -91,7 +91,9 @@ class CloneConfig:
         known = set(cls.__dataclass_fields__)
         unknown = set(data) - known
         if unknown:
-            raise ConfigError(f"clone config has unknown field(s) {', '.join(sorted(unknown))}; valid: {', '.join(sorted(known))}")
+            raise ConfigError(
+                f"clone config has unknown field(s) {', '.join(sorted(unknown))}; valid: {', '.join(sorted(known))}"
+            )
         if "hidden" in data:
             data["hidden"] = tuple(data["hidden"])
         try:

@@ -52,8 +52,9 @@ def export_onnx(net: CloneNet, path: str | Path, meta: dict | None = None, opset
     export_module_onnx(net, net.config.n_inputs, path, doc, metadata, opset)
 
 
-def export_module_onnx(module: torch.nn.Module, n_inputs: int, path: str | Path, doc: str, metadata: dict[str, str],
-                       opset: int = 18) -> None:
+def export_module_onnx(
+    module: torch.nn.Module, n_inputs: int, path: str | Path, doc: str, metadata: dict[str, str], opset: int = 18
+) -> None:
     """Write a (B, n_inputs) -> (B, n) torch module to ``path`` as one checked ONNX file with a
     dynamic batch axis, ``doc`` as its doc string and ``metadata`` as its metadata properties."""
     import onnx
@@ -104,7 +105,9 @@ def onnx_config(path: str | Path) -> CloneConfig:
     try:
         model = onnx.load_model(str(path), load_external_data=False)
     except Exception as exc:
-        raise FormatError(path, None, f"not a readable ONNX file ({exception_reason(exc)})", "an ONNX file from `k2p export`") from None
+        raise FormatError(
+            path, None, f"not a readable ONNX file ({exception_reason(exc)})", "an ONNX file from `k2p export`"
+        ) from None
     props = {p.key: p.value for p in model.metadata_props}
     if CONFIG_KEY not in props:
         raise FormatError(path, None, f"no {CONFIG_KEY} metadata", "an ONNX file from `k2p export`")

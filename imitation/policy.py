@@ -36,7 +36,9 @@ from .network import CloneConfig
 Evaluator = Callable[[np.ndarray], np.ndarray]
 
 
-def reach_velocity_rad_s(target_rad: np.ndarray, q_rad: np.ndarray, previous_rad_s: np.ndarray, dt_s: float) -> np.ndarray:
+def reach_velocity_rad_s(
+    target_rad: np.ndarray, q_rad: np.ndarray, previous_rad_s: np.ndarray, dt_s: float
+) -> np.ndarray:
     """The ``reach`` law: the velocity that takes the joint from where it will be once the
     command in flight has acted (q + v_previous·dt) to ``target_rad`` in one cycle (unclamped)."""
     return (target_rad - (q_rad + previous_rad_s * dt_s)) / dt_s
@@ -127,7 +129,9 @@ def onnx_evaluator(path: str | Path) -> Evaluator:
     try:
         session = ort.InferenceSession(str(path), options, providers=["CPUExecutionProvider"])
     except Exception as exc:
-        raise FormatError(path, None, f"onnxruntime cannot load it ({exception_reason(exc)})", "an ONNX file from `k2p export`") from None
+        raise FormatError(
+            path, None, f"onnxruntime cannot load it ({exception_reason(exc)})", "an ONNX file from `k2p export`"
+        ) from None
 
     def evaluate(rows: np.ndarray) -> np.ndarray:
         return session.run(None, {INPUT_NAME: rows})[0]

@@ -36,8 +36,12 @@ def clone_net(path: str | Path):
     if kind is None or kind.name not in _NETS:
         raise FormatError(path, None, "not a clone file", "a .pt checkpoint (k2p clone) or an .onnx file (k2p export)")
     if not path.is_file():
-        raise FormatError(path, None, "is a folder" if path.is_dir() else "no such file",
-                          f"a {kind.name} file ({'/'.join(kind.suffixes)})")
+        raise FormatError(
+            path,
+            None,
+            "is a folder" if path.is_dir() else "no such file",
+            f"a {kind.name} file ({'/'.join(kind.suffixes)})",
+        )
     return _NETS[kind.name](path)
 
 
@@ -45,13 +49,18 @@ def _load(path: Path, options: SourceOptions) -> KickSource:
     from .policy import ClonePolicy
 
     if options.params or options.skill or options.fmt:
-        raise FormatError(path, None, "--params, --skill and --from apply to keyframe files, not to a clone",
-                          "no --params/--skill/--from with a .pt or .onnx source")
+        raise FormatError(
+            path,
+            None,
+            "--params, --skill and --from apply to keyframe files, not to a clone",
+            "no --params/--skill/--from with a .pt or .onnx source",
+        )
     config, evaluate = clone_net(path)
     if options.robot_type is not None and options.robot_type != config.robot_type:
         raise ConfigError(f"{path} is a clone for robot type {config.robot_type}, not type {options.robot_type}")
-    return KickSource(path.name, lambda: ClonePolicy(config, evaluate, name=path.name), config.robot_type,
-                      kind=kind_for(path).name)
+    return KickSource(
+        path.name, lambda: ClonePolicy(config, evaluate, name=path.name), config.robot_type, kind=kind_for(path).name
+    )
 
 
 def _describe_checkpoint(path: Path) -> dict:

@@ -84,8 +84,17 @@ def world_command_arrays(motion: KeyframeMotion, hold_s: float = 0.1, world_conf
     phase = np.clip(t / t[end_index], 0.0, 1.0)
     state_q = np.vstack([q, np.repeat(q[-1:], len(path) - len(q), axis=0)])
     state_qd = np.vstack([qd, np.zeros((len(path) - len(qd), qd.shape[1]))])
-    return TrainingArrays(t, phase, path, np.gradient(path, t, axis=0), end, state_q, state_qd, "world",
-                          f"commands of {motion.name or 'the motion'} in the kick world (nominal trial)")
+    return TrainingArrays(
+        t,
+        phase,
+        path,
+        np.gradient(path, t, axis=0),
+        end,
+        state_q,
+        state_qd,
+        "world",
+        f"commands of {motion.name or 'the motion'} in the kick world (nominal trial)",
+    )
 
 
 def training_arrays(dataset, targets: str = "dataset") -> TrainingArrays:
@@ -104,9 +113,15 @@ def training_arrays(dataset, targets: str = "dataset") -> TrainingArrays:
     else:
         note = "dataset path"
     return TrainingArrays(
-        np.asarray(dataset.time_s), np.asarray(dataset.phase), np.asarray(dataset.q_rad),
-        np.asarray(dataset.qd_rad_s), np.asarray(dataset.end_flag), np.asarray(dataset.q_rad),
-        np.asarray(dataset.qd_rad_s), "dataset", note,
+        np.asarray(dataset.time_s),
+        np.asarray(dataset.phase),
+        np.asarray(dataset.q_rad),
+        np.asarray(dataset.qd_rad_s),
+        np.asarray(dataset.end_flag),
+        np.asarray(dataset.q_rad),
+        np.asarray(dataset.qd_rad_s),
+        "dataset",
+        note,
     )
 
 

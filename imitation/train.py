@@ -69,8 +69,16 @@ class TrainConfig:
             raise ConfigError(f"need 0 < lr_final <= lr, got lr {self.lr}, lr_final {self.lr_final}")
         if self.schedule not in SCHEDULES:
             raise ConfigError(f"schedule {self.schedule!r} is not known; valid: {', '.join(SCHEDULES)}")
-        for name in ("target_mae_rad", "target_max_error_rad", "fast_weight", "end_weight", "speed_weight",
-                     "speed_tolerance", "batch_size", "time_limit_s"):
+        for name in (
+            "target_mae_rad",
+            "target_max_error_rad",
+            "fast_weight",
+            "end_weight",
+            "speed_weight",
+            "speed_tolerance",
+            "batch_size",
+            "time_limit_s",
+        ):
             if getattr(self, name) < 0:
                 raise ConfigError(f"{name} must be >= 0, got {getattr(self, name)}")
         if self.check_every < 1:
@@ -97,8 +105,15 @@ class TrainResult:
     seed: int
 
 
-def build_net(samples: CloneSamples, robot_type: int, hidden=(75, 50), negative_slope: float = 0.01,
-              cycle_s: float = 0.02, source: str = "", seed: int = 0) -> CloneNet:
+def build_net(
+    samples: CloneSamples,
+    robot_type: int,
+    hidden=(75, 50),
+    negative_slope: float = 0.01,
+    cycle_s: float = 0.02,
+    source: str = "",
+    seed: int = 0,
+) -> CloneNet:
     """A fresh net sized and normalised for ``samples``; initial weights drawn with ``seed``."""
     config = CloneConfig(
         robot_type=robot_type,
@@ -228,9 +243,7 @@ def _train(net, samples, eval_samples, config, progress) -> TrainResult:
             sq = (q_pred - q[lo : lo + batch]) ** 2
             if weight is not None:
                 sq = weight[lo : lo + batch] * sq
-            loss = torch.mean(sq) + config.end_weight * torch.mean(
-                (end_pred - end[lo : lo + batch]) ** 2
-            )
+            loss = torch.mean(sq) + config.end_weight * torch.mean((end_pred - end[lo : lo + batch]) ** 2)
             if speed_limit is not None:
                 loss = loss + config.speed_weight * _speed_excess(q_pred, speed_limit)
             opt.zero_grad(set_to_none=True)
@@ -242,8 +255,12 @@ def _train(net, samples, eval_samples, config, progress) -> TrainResult:
             history.append((epoch, loss_value, mae, time.perf_counter() - start))
             if progress is not None:
                 progress(epoch, loss_value, mae)
-            if (config.target_mae_rad > 0 and mae <= config.target_mae_rad and flag_acc == 1.0
-                    and (config.target_max_error_rad <= 0 or max_err <= config.target_max_error_rad)):
+            if (
+                config.target_mae_rad > 0
+                and mae <= config.target_mae_rad
+                and flag_acc == 1.0
+                and (config.target_max_error_rad <= 0 or max_err <= config.target_max_error_rad)
+            ):
                 ratio = sample_speed_ratio(net, eval_samples)
                 if not ratio > 1 + config.speed_tolerance:  # nan (state net) passes
                     reached = True
@@ -294,8 +311,14 @@ def clone_dataset(
     config = config or TrainConfig()
     arrays = training_arrays(dataset, targets)
     samples = samples_from_training_arrays(arrays, input)
-    result = fit(samples, int(dataset.robot_type), config, source=dataset_path or str(dataset.source),
-                 progress=progress, hidden=hidden)
+    result = fit(
+        samples,
+        int(dataset.robot_type),
+        config,
+        source=dataset_path or str(dataset.source),
+        progress=progress,
+        hidden=hidden,
+    )
     net = result.net.eval()
     figures = {
         "checkpoint": str(output),

@@ -27,8 +27,11 @@ class _LazyPackage(types.ModuleType):
     _k2p_exports: Mapping[str, str] = {}
 
     def __setattr__(self, name: str, value: Any) -> None:
-        if (isinstance(value, types.ModuleType) and name in self._k2p_exports
-                and value.__name__ == f"{self.__name__}.{name}"):
+        if (
+            isinstance(value, types.ModuleType)
+            and name in self._k2p_exports
+            and value.__name__ == f"{self.__name__}.{name}"
+        ):
             value = getattr(value, name)  # the export, not the submodule of the same name
         super().__setattr__(name, value)
 

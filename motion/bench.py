@@ -24,6 +24,7 @@ from .world.kick_world import KickWorld
 def bench_motion(robot_type: int = 0) -> KeyframeMotion:
     """A small built-in kick-like motion (shift, wind up, swing, recover) that exercises the
     player and contacts; not a tuned kick."""
+
     def deg(**kw: float) -> dict[str, float]:
         return {k: math.radians(v) for k, v in kw.items()}
 
@@ -166,7 +167,6 @@ def run_bench(
         simspark_bare_cycles_per_s=None if server_bare is None else float(server_bare),
         world_over_simspark=None if server is None else float(world / server),
     )
-
 
 
 __all__ = ["BenchResult", "bench_motion", "run_bench"]

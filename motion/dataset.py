@@ -48,7 +48,9 @@ ARRAYS: dict[str, tuple[str, str]] = {
 }
 
 SCHEMA_1_NAMES: dict[str, str] = {
-    "lfoot_pos_torso_m": "lfoot_pos", "rfoot_pos_torso_m": "rfoot_pos", "com_pos_torso_m": "com_pos",
+    "lfoot_pos_torso_m": "lfoot_pos",
+    "rfoot_pos_torso_m": "rfoot_pos",
+    "com_pos_torso_m": "com_pos",
 }
 """Schema 1's names of the arrays renamed in schema 2 (the others kept theirs)."""
 
@@ -189,13 +191,23 @@ def build_dataset(
     if trajectory.unreached:
         info.setdefault("unreached", list(trajectory.unreached))
     return Dataset(
-        time_s=t, phase=phase, q_rad=q, qd_rad_s=qd, q_target_rad=qt, end_flag=end_flag,
-        lfoot_pos_torso_m=left, rfoot_pos_torso_m=right, com_pos_torso_m=com,
-        joint_names=trajectory.joint_names, robot_type=trajectory.robot_type, dt_s=float(dt),
+        time_s=t,
+        phase=phase,
+        q_rad=q,
+        qd_rad_s=qd,
+        q_target_rad=qt,
+        end_flag=end_flag,
+        lfoot_pos_torso_m=left,
+        rfoot_pos_torso_m=right,
+        com_pos_torso_m=com,
+        joint_names=trajectory.joint_names,
+        robot_type=trajectory.robot_type,
+        dt_s=float(dt),
         interpolation=trajectory.interpolation,
         source=str(path) if path is not None else trajectory.source,
         source_sha256=file_sha256(path) if path is not None else "",
-        motion_duration_s=t_end - start, extra=info,
+        motion_duration_s=t_end - start,
+        extra=info,
     )
 
 
@@ -214,8 +226,9 @@ def load_dataset(path: str | Path, *, check_source: bool = False) -> Dataset:
     recorded sha256.
     """
     path = Path(path)
-    header, arrays = read_npz(path, kind="dataset", schema_version=DATASET_SCHEMA_VERSION, arrays=tuple(ARRAYS),
-                              older={1: _file_names(1)})
+    header, arrays = read_npz(
+        path, kind="dataset", schema_version=DATASET_SCHEMA_VERSION, arrays=tuple(ARRAYS), older={1: _file_names(1)}
+    )
     version = int(header["schema_version"])
     arrays = {name: arrays[file_name] for name, file_name in zip(ARRAYS, _file_names(version), strict=True)}
     for key in ("robot_type", "joint_names", "dt_s", "interpolation", "arrays_sha256"):
@@ -227,8 +240,12 @@ def load_dataset(path: str | Path, *, check_source: bool = False) -> Dataset:
         raise FormatError(path, None, str(exc)) from None
     names = tuple(header["joint_names"])
     if names != canonical_joint_names(robot_type):
-        raise FormatError(path, None, f"joint order {' '.join(names)} is not type {robot_type}'s",
-                          " ".join(canonical_joint_names(robot_type)))
+        raise FormatError(
+            path,
+            None,
+            f"joint order {' '.join(names)} is not type {robot_type}'s",
+            " ".join(canonical_joint_names(robot_type)),
+        )
     problem = _shape_problem(arrays, len(names)) or _value_problem(arrays, float(header["dt_s"]))
     if problem:
         raise FormatError(path, None, problem)
@@ -239,10 +256,15 @@ def load_dataset(path: str | Path, *, check_source: bool = False) -> Dataset:
         if file_sha256(source) != header["source_sha256"]:
             raise FormatError(path, None, f"source {source} changed since the dataset was built (sha256 differs)")
     return Dataset(
-        **arrays, joint_names=names, robot_type=robot_type, dt_s=float(header["dt_s"]),
-        interpolation=str(header["interpolation"]), source=source,
+        **arrays,
+        joint_names=names,
+        robot_type=robot_type,
+        dt_s=float(header["dt_s"]),
+        interpolation=str(header["interpolation"]),
+        source=source,
         source_sha256=header.get("source_sha256", ""),
-        motion_duration_s=float(header.get("motion_duration_s", 0.0)), extra=header.get("extra", {}),
+        motion_duration_s=float(header.get("motion_duration_s", 0.0)),
+        extra=header.get("extra", {}),
     )
 
 
@@ -283,8 +305,11 @@ def format_description(info: dict) -> str:
         f"joint angles {info['q_range_deg'][0]:.1f} … {info['q_range_deg'][1]:.1f} deg, "
         f"|velocity| ≤ {info['qd_abs_max_rad_s']:.2f} rad/s",
         f"FK features ({info['fk_frame']} frame): "
-        + ", ".join(f"{k.replace('_range_m', '')} z {v[2][0]:.3f} … {v[2][1]:.3f} m"
-                    for k, v in info.items() if k.endswith("_range_m")),
+        + ", ".join(
+            f"{k.replace('_range_m', '')} z {v[2][0]:.3f} … {v[2][1]:.3f} m"
+            for k, v in info.items()
+            if k.endswith("_range_m")
+        ),
         "arrays: " + ", ".join(f"{n} {tuple(s)}" for n, s in info["arrays"].items()),
     ]
     report = info.get("extra", {}).get("retarget")

@@ -16,9 +16,21 @@ class Recorder:
     """Collects the per-cycle arrays of a Rollout."""
 
     def __init__(self) -> None:
-        self.rows: dict[str, list] = {k: [] for k in (
-            "time_s", "qpos", "q_rad", "q_target_rad", "joint_velocity_cmd_rad_s", "torso_pos_world",
-            "torso_quat_wxyz", "ball_pos_world", "ball_vel_world", "foot_contacts")}
+        self.rows: dict[str, list] = {
+            k: []
+            for k in (
+                "time_s",
+                "qpos",
+                "q_rad",
+                "q_target_rad",
+                "joint_velocity_cmd_rad_s",
+                "torso_pos_world",
+                "torso_quat_wxyz",
+                "ball_pos_world",
+                "ball_vel_world",
+                "foot_contacts",
+            )
+        }
 
     def add(self, world: KickWorld, obs: Observation, action: Action) -> None:
         r = self.rows
@@ -36,8 +48,13 @@ class Recorder:
     def rollout(self, world: KickWorld, source: str, seed: int | None, extra: dict) -> Rollout:
         arrays = {k: np.array(v) for k, v in self.rows.items()}
         return Rollout(
-            **arrays, robot_type=world.robot_type, joint_names=world.joint_names, dt_s=CYCLE_S,
-            source=source, seed=seed, extra=extra,
+            **arrays,
+            robot_type=world.robot_type,
+            joint_names=world.joint_names,
+            dt_s=CYCLE_S,
+            source=source,
+            seed=seed,
+            extra=extra,
         )
 
 

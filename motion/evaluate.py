@@ -78,8 +78,14 @@ class Protocol:
             raise ConfigError(f"protocol start {self.start!r}; valid: {', '.join(STARTS)}")
         if self.after not in AFTERS:
             raise ConfigError(f"protocol after {self.after!r}; valid: {', '.join(AFTERS)}")
-        positive = ("max_time_s", "stop_speed_m_s", "counted_speed_m_s", "fall_tilt_deg", "fall_torso_height_m",
-                    "free_roll_distance_m")
+        positive = (
+            "max_time_s",
+            "stop_speed_m_s",
+            "counted_speed_m_s",
+            "fall_tilt_deg",
+            "fall_torso_height_m",
+            "free_roll_distance_m",
+        )
         for name in positive:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
@@ -291,5 +297,6 @@ def evaluate(
             except BaseException:  # the other workers stop after their current trial (and close their worlds)
                 stop.set()
                 raise
-    return KickReport.from_results(source, config.robot_type, seed, [r for r in results if r is not None],
-                                   foot=setup.foot)
+    return KickReport.from_results(
+        source, config.robot_type, seed, [r for r in results if r is not None], foot=setup.foot
+    )

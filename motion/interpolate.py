@@ -147,9 +147,7 @@ def unreached_notes(
             miss = float(targets_rad[k, j] - q_rad[sample, j])
             if abs(miss) > tolerance_rad:
                 where = f"frame {k}" + (f" (line {frame.source_line})" if frame.source_line else "")
-                notes.append(
-                    f"{where} {name}: {math.degrees(miss):+.1f} deg short at t={times.end_s[k]:.2f} s"
-                )
+                notes.append(f"{where} {name}: {math.degrees(miss):+.1f} deg short at t={times.end_s[k]:.2f} s")
     return notes
 
 

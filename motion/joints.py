@@ -58,8 +58,9 @@ _RANGES_DEG: dict[str, tuple[float, float]] = {
 JOINTS_22: tuple[str, ...] = tuple(j for j in _RANGES_DEG if not j.endswith("7"))
 JOINTS_24: tuple[str, ...] = JOINTS_22 + ("llj7", "rlj7")
 
-UT_ARMS_DEG: Mapping[str, float] = MappingProxyType({"laj1": -50.0, "laj2": 30.0, "laj3": 0.0, "laj4": -50.0,
-                                                     "raj1": -50.0, "raj2": -30.0, "raj3": 0.0, "raj4": 50.0})
+UT_ARMS_DEG: Mapping[str, float] = MappingProxyType(
+    {"laj1": -50.0, "laj2": 30.0, "laj3": 0.0, "laj4": -50.0, "raj1": -50.0, "raj2": -30.0, "raj3": 0.0, "raj4": 50.0}
+)
 """UT Austin Villa's default arms, raw SimSpark angles [deg] (nao-model-facts.md §6.1): its
 `reset` pose for the arms and our standing start's."""
 

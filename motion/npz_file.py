@@ -62,8 +62,12 @@ def _read(
                 raise FormatError(path, None, f"kind is {header.get('kind')!r}", f"kind {kind!r}")
             version = header.get("schema_version")
             if type(version) is not int or version not in versions:
-                raise FormatError(path, None, f"schema version {version!r}",
-                                  "version " + " or ".join(str(v) for v in sorted(versions, reverse=True)))
+                raise FormatError(
+                    path,
+                    None,
+                    f"schema version {version!r}",
+                    "version " + " or ".join(str(v) for v in sorted(versions, reverse=True)),
+                )
             names = versions[version]
             missing = [n for n in names if n not in data.files]
             if missing:

@@ -106,9 +106,15 @@ class KeyframePlayer:
 def _kinematic_obs(step: int, q: np.ndarray, qd: np.ndarray) -> Observation:
     zeros = np.zeros(3)
     return Observation(
-        time_s=step * CYCLE_S, step=step, q_rad=q.copy(), qd_rad_s=qd.copy(),
-        torso_pos_world=zeros, torso_quat_wxyz=np.array([1.0, 0.0, 0.0, 0.0]),
-        torso_angvel_local_rad_s=zeros, ball_pos_world=zeros, ball_vel_world=zeros,
+        time_s=step * CYCLE_S,
+        step=step,
+        q_rad=q.copy(),
+        qd_rad_s=qd.copy(),
+        torso_pos_world=zeros,
+        torso_quat_wxyz=np.array([1.0, 0.0, 0.0, 0.0]),
+        torso_angvel_local_rad_s=zeros,
+        ball_pos_world=zeros,
+        ball_vel_world=zeros,
     )
 
 

@@ -49,6 +49,9 @@ def keyframes_from_trajectory(
     for k in range(1, len(t)):
         frames.append(Keyframe(float(t[k] - t[k - 1]), dict(zip(names, q[k], strict=True))))
     return KeyframeMotion(
-        tuple(frames), robot_type=trajectory.robot_type, execution=Execution.REACH,
-        name=name or "sampled", source=trajectory.source,
+        tuple(frames),
+        robot_type=trajectory.robot_type,
+        execution=Execution.REACH,
+        name=name or "sampled",
+        source=trajectory.source,
     )

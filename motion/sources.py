@@ -80,8 +80,14 @@ def register_kind(kind: SourceKind) -> None:
     """Add a kind; a suffix belongs to one kind only, unless all but one of its kinds claim
     their files by content (``SourceKind.claims``)."""
     for suffix in kind.suffixes:
-        owner = next((k.name for k in _KINDS.values() if suffix in k.suffixes and k.name != kind.name
-                      and k.claims is None and kind.claims is None), None)
+        owner = next(
+            (
+                k.name
+                for k in _KINDS.values()
+                if suffix in k.suffixes and k.name != kind.name and k.claims is None and kind.claims is None
+            ),
+            None,
+        )
         if owner is not None:
             raise ValueError(f"suffix {suffix} is already the kind {owner!r}")
     _KINDS[kind.name] = kind
@@ -128,6 +134,12 @@ def load_source(path: str | Path, options: SourceOptions = SourceOptions()) -> K
         return kind.load(path, options)
     from .formats import load_motion
 
-    motion = load_motion(path, fmt=options.fmt, robot_type=options.robot_type, params=options.params,
-                         skill=options.skill, strict=options.strict)
+    motion = load_motion(
+        path,
+        fmt=options.fmt,
+        robot_type=options.robot_type,
+        params=options.params,
+        skill=options.skill,
+        strict=options.strict,
+    )
     return KickSource(motion.name or path.name, keyframe_source(motion), motion.robot_type)

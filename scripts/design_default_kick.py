@@ -59,11 +59,41 @@ class Param:
 
 
 PARAMS: tuple[Param, ...] = (
-    Param("shift_deg", 4.0, 16.0, 15.3, "deg", "weight shift: both hip rolls −s, both ankle rolls +s (parallel legs, torso over the left foot)"),
+    Param(
+        "shift_deg",
+        4.0,
+        16.0,
+        15.3,
+        "deg",
+        "weight shift: both hip rolls −s, both ankle rolls +s (parallel legs, torso over the left foot)",
+    ),
     Param("t_shift_s", 0.30, 0.90, 0.66, "s", "duration of the weight shift"),
-    Param("support_ext_deg", 12.0, 36.0, 16.0, "deg", "knee extension of both legs from −40° during the shift, hip and ankle pitch −ext/2 each (soles flat, hip higher, less knee and hip torque)"),
-    Param("lean_deg", -4.0, 16.0, 4.0, "deg", "hip pitch of both legs added from the shift on (the torso leans forward, the centre of mass ahead of the drawn-back leg)"),
-    Param("support_pitch_deg", -4.0, 10.0, 0.7, "deg", "support hip pitch added during lift and swing (torso lean against the swing)"),
+    Param(
+        "support_ext_deg",
+        12.0,
+        36.0,
+        16.0,
+        "deg",
+        "knee extension of both legs from −40° during the shift, hip and ankle pitch −ext/2 each "
+        "(soles flat, hip higher, less knee and hip torque)",
+    ),
+    Param(
+        "lean_deg",
+        -4.0,
+        16.0,
+        4.0,
+        "deg",
+        "hip pitch of both legs added from the shift on "
+        "(the torso leans forward, the centre of mass ahead of the drawn-back leg)",
+    ),
+    Param(
+        "support_pitch_deg",
+        -4.0,
+        10.0,
+        0.7,
+        "deg",
+        "support hip pitch added during lift and swing (torso lean against the swing)",
+    ),
     Param("back_hip_deg", -25.0, 40.0, 0.0, "deg", "kick hip pitch at the end of the draw-back"),
     Param("back_knee_deg", -125.0, -40.0, -80.0, "deg", "kick knee at the end of the draw-back"),
     Param("back_ankle_deg", -45.0, 75.0, 38.9, "deg", "kick ankle pitch at the end of the draw-back"),
@@ -71,8 +101,22 @@ PARAMS: tuple[Param, ...] = (
     Param("swing_hip_deg", 20.0, 95.0, 63.6, "deg", "kick hip pitch target of the swing"),
     Param("swing_knee_deg", -40.0, 0.0, -9.5, "deg", "kick knee target of the swing"),
     Param("swing_ankle_deg", -45.0, 45.0, 16.1, "deg", "kick ankle pitch target of the swing"),
-    Param("swing_roll_deg", -8.0, 8.0, -1.4, "deg", "kick hip roll added to the shift during lift and swing (aims the foot sideways)"),
-    Param("swing_support_ankle_deg", -12.0, 6.0, -2.3, "deg", "support ankle pitch added during the swing (− tips the body forward into the kick)"),
+    Param(
+        "swing_roll_deg",
+        -8.0,
+        8.0,
+        -1.4,
+        "deg",
+        "kick hip roll added to the shift during lift and swing (aims the foot sideways)",
+    ),
+    Param(
+        "swing_support_ankle_deg",
+        -12.0,
+        6.0,
+        -2.3,
+        "deg",
+        "support ankle pitch added during the swing (− tips the body forward into the kick)",
+    ),
     Param("t_swing_s", 0.06, 0.50, 0.16, "s", "duration of the swing (3a + 3b together with --design split)"),
     Param("t_follow_s", 0.02, 0.30, 0.06, "s", "follow-through: the swing targets are held"),
     Param("t_return_s", 0.20, 0.80, 0.3, "s", "kick leg back to the standing pose (weight still on the left)"),
@@ -80,9 +124,30 @@ PARAMS: tuple[Param, ...] = (
 )
 SPLIT_PARAMS: tuple[Param, ...] = (
     Param("split_frac", 0.2, 0.8, 0.75, "1", "--design split: share of the swing time in its first part (3a)"),
-    Param("mid_hip_delta_deg", -20.0, 20.0, 17.4, "deg", "--design split: kick hip target of 3a minus the straight-line point"),
-    Param("mid_knee_delta_deg", -30.0, 30.0, 0.0, "deg", "--design split: kick knee target of 3a minus the straight-line point"),
-    Param("mid_ankle_delta_deg", -40.0, 40.0, -14.6, "deg", "--design split: kick ankle target of 3a minus the straight-line point"),
+    Param(
+        "mid_hip_delta_deg",
+        -20.0,
+        20.0,
+        17.4,
+        "deg",
+        "--design split: kick hip target of 3a minus the straight-line point",
+    ),
+    Param(
+        "mid_knee_delta_deg",
+        -30.0,
+        30.0,
+        0.0,
+        "deg",
+        "--design split: kick knee target of 3a minus the straight-line point",
+    ),
+    Param(
+        "mid_ankle_delta_deg",
+        -40.0,
+        40.0,
+        -14.6,
+        "deg",
+        "--design split: kick ankle target of 3a minus the straight-line point",
+    ),
 )
 DESIGNS: dict[str, tuple[Param, ...]] = {"single": PARAMS, "split": PARAMS + SPLIT_PARAMS}
 """``single``: one swing frame; ``split``: the swing in two frames (3a, 3b), so that the hip,
@@ -120,6 +185,7 @@ def _cycles_s(t: float) -> float:
 
 def rounded(values: dict[str, float]) -> dict[str, float]:
     """Parameter values as the kick uses them: angles to 0.1°, durations to whole cycles."""
+
     def one(k: str, v: float) -> float:
         if k.endswith("_deg"):
             return round(float(v), 1)
@@ -143,12 +209,32 @@ def build_kick(values: dict[str, float], name: str = "k2p_kick_right", source: s
 
     frames = (
         # 1 weight shift over the left foot; both legs extend (the hip rises, the knees need less torque)
-        Keyframe(p["t_shift_s"], deg(llj2=-s, rlj2=-s, llj6=s, rlj6=s,
-                                     llj3=sup_hip, llj4=knee + ext, llj5=ankle - ext / 2,
-                                     rlj3=sup_hip, rlj4=knee + ext, rlj5=ankle - ext / 2)),
+        Keyframe(
+            p["t_shift_s"],
+            deg(
+                llj2=-s,
+                rlj2=-s,
+                llj6=s,
+                rlj6=s,
+                llj3=sup_hip,
+                llj4=knee + ext,
+                llj5=ankle - ext / 2,
+                rlj3=sup_hip,
+                rlj4=knee + ext,
+                rlj5=ankle - ext / 2,
+            ),
+        ),
         # 2 lift the right foot and draw it back
-        Keyframe(p["t_back_s"], deg(rlj3=p["back_hip_deg"], rlj4=p["back_knee_deg"], rlj5=p["back_ankle_deg"],
-                                    rlj2=-s + p["swing_roll_deg"], llj3=sup_hip + p["support_pitch_deg"])),
+        Keyframe(
+            p["t_back_s"],
+            deg(
+                rlj3=p["back_hip_deg"],
+                rlj4=p["back_knee_deg"],
+                rlj5=p["back_ankle_deg"],
+                rlj2=-s + p["swing_roll_deg"],
+                llj3=sup_hip + p["support_pitch_deg"],
+            ),
+        ),
         # 3 swing through: hip forward, knee extends, ankle sets the foot's pitch
         *swing_frames(p, llj5=ankle - ext / 2 + p["swing_support_ankle_deg"]),
         # 4 follow-through: hold the swing targets
@@ -156,8 +242,7 @@ def build_kick(values: dict[str, float], name: str = "k2p_kick_right", source: s
         # 5 kick leg back to the standing pose, weight still on the left foot
         Keyframe(p["t_return_s"], deg(rlj3=hip, rlj4=knee, rlj5=ankle, rlj2=-s, llj3=sup_hip, llj5=ankle - ext / 2)),
         # 6 weight back to both feet, standing pose
-        Keyframe(p["t_unshift_s"], deg(llj2=0.0, rlj2=0.0, llj6=0.0, rlj6=0.0,
-                                       llj3=hip, llj4=knee, llj5=ankle)),
+        Keyframe(p["t_unshift_s"], deg(llj2=0.0, rlj2=0.0, llj6=0.0, rlj6=0.0, llj3=hip, llj4=knee, llj5=ankle)),
         # 7 hold the stand
         Keyframe(FINAL_HOLD_S, {}),
     )
@@ -182,8 +267,10 @@ def swing_frames(p: dict[str, float], **support: float) -> tuple[Keyframe, ...]:
         info = joint_info(0, j)
         lo, hi = math.degrees(info.min_rad), math.degrees(info.max_rad)
         mid[j] = math.radians(round(min(hi, max(lo, back[j] + frac * (end[j] - back[j]) + delta[j])), 2))
-    return (Keyframe(round(a * CYCLE_S, 2), {**mid, **support_rad}),
-            Keyframe(round((cycles - a) * CYCLE_S, 2), end_rad))
+    return (
+        Keyframe(round(a * CYCLE_S, 2), {**mid, **support_rad}),
+        Keyframe(round((cycles - a) * CYCLE_S, 2), end_rad),
+    )
 
 
 class TiltWatch:
@@ -218,13 +305,25 @@ def search_offsets(seed: int, n_random: int, range_m: float = 0.02) -> list[tupl
 UPRIGHT_CAP_S = 2.0
 
 
-def trial_score(distance_m: float, lateral_m: float, counted: bool, fell: bool, max_tilt_deg: float,
-                upright_s: float = UPRIGHT_CAP_S) -> float:
+def trial_score(
+    distance_m: float,
+    lateral_m: float,
+    counted: bool,
+    fell: bool,
+    max_tilt_deg: float,
+    upright_s: float = UPRIGHT_CAP_S,
+) -> float:
     """One kick's score: forward distance (capped at 12 m) minus penalties [m-equivalents]; a fall
     costs less the later it comes (``upright_s``: time before the torso first tilted past 30°,
     capped at 2 s), so that a search that starts among falling kicks has a slope to climb."""
-    return (min(distance_m, 12.0) - 1.0 * abs(lateral_m) - 3.0 * (not counted) - 5.0 * fell
-            - 0.05 * max(0.0, max_tilt_deg - 20.0) + 1.0 * min(upright_s, UPRIGHT_CAP_S))
+    return (
+        min(distance_m, 12.0)
+        - 1.0 * abs(lateral_m)
+        - 3.0 * (not counted)
+        - 5.0 * fell
+        - 0.05 * max(0.0, max_tilt_deg - 20.0)
+        + 1.0 * min(upright_s, UPRIGHT_CAP_S)
+    )
 
 
 _WORLDS: dict[float, KickWorld] = {}
@@ -241,12 +340,16 @@ def _world(extra_gap_m: float) -> KickWorld:
 def replayed(motion: KeyframeMotion) -> KeyframeMotion:
     """The kick as retargeting and cloning replay it: its kinematic execution, one ``reach`` frame
     per 20 ms sample (``keyframes_from_trajectory``)."""
-    return keyframes_from_trajectory(execute_kinematic(motion, standing_pose_rad(0), hold_s=0.0),
-                                     name=motion.name)
+    return keyframes_from_trajectory(execute_kinematic(motion, standing_pose_rad(0), hold_s=0.0), name=motion.name)
 
 
-def fitness(values: dict[str, float], offsets: list[tuple[float, float]], replay_kicks: int = 0,
-            far_kicks: int = 0, far_gap_m: float = 0.0) -> tuple[float, dict]:
+def fitness(
+    values: dict[str, float],
+    offsets: list[tuple[float, float]],
+    replay_kicks: int = 0,
+    far_kicks: int = 0,
+    far_gap_m: float = 0.0,
+) -> tuple[float, dict]:
     """Mean trial score plus 0.3 × the worst (reliability first), over the offsets played from the
     file, the first ``replay_kicks`` offsets played as the 20 ms replay, and the first ``far_kicks``
     offsets with the ball ``far_gap_m`` further ahead (the server's support leg gives way more, so
@@ -260,8 +363,11 @@ def fitness(values: dict[str, float], offsets: list[tuple[float, float]], replay
     for played, off, gap in runs:
         watch = TiltWatch(KeyframePlayer(played))
         r = run_trial(_world(gap), watch, off, Protocol())
-        scores.append(trial_score(r.distance_m, r.lateral_m, r.counted, r.fell, watch.max_tilt_deg,
-                                  watch.upright_cycles * CYCLE_S))
+        scores.append(
+            trial_score(
+                r.distance_m, r.lateral_m, r.counted, r.fell, watch.max_tilt_deg, watch.upright_cycles * CYCLE_S
+            )
+        )
         dist.append(r.distance_m)
         falls += r.fell
         miss += not r.counted
@@ -309,8 +415,7 @@ def cma_search(f_batch, x0: np.ndarray, sigma0: float, generations: int, popsize
         ps = (1 - cs) * ps + math.sqrt(cs * (2 - cs) * mueff) * (C_inv_sqrt @ y_w)
         hsig = np.linalg.norm(ps) / math.sqrt(1 - (1 - cs) ** (2 * (g + 1))) / chin < 1.4 + 2 / (n + 1)
         pc = (1 - cc) * pc + hsig * math.sqrt(cc * (2 - cc) * mueff) * y_w
-        C = ((1 - c1 - cmu) * C + c1 * (np.outer(pc, pc) + (1 - hsig) * cc * (2 - cc) * C)
-             + cmu * (y_sel.T * w) @ y_sel)
+        C = (1 - c1 - cmu) * C + c1 * (np.outer(pc, pc) + (1 - hsig) * cc * (2 - cc) * C) + cmu * (y_sel.T * w) @ y_sel
         C = (C + C.T) / 2
         sigma *= math.exp((cs / damps) * (np.linalg.norm(ps) / chin - 1))
         sigma = min(sigma, 0.5)
@@ -332,21 +437,39 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sigma", type=float, default=0.2, help="initial CMA step in the unit box")
     ap.add_argument("--random-offsets", type=int, default=1, help="random fitness kicks besides corners and centre")
     ap.add_argument("--offset-seed", type=int, default=1000, help="seed of the random fitness kicks (not 0)")
-    ap.add_argument("--validate-top", type=int, default=4,
-                    help="re-rank this many of the best generation winners on the validation kicks (default 4)")
-    ap.add_argument("--validation-offsets", type=int, default=5, help="random validation kicks besides corners and centre")
+    ap.add_argument(
+        "--validate-top",
+        type=int,
+        default=4,
+        help="re-rank this many of the best generation winners on the validation kicks (default 4)",
+    )
+    ap.add_argument(
+        "--validation-offsets", type=int, default=5, help="random validation kicks besides corners and centre"
+    )
     ap.add_argument("--validation-seed", type=int, default=2000, help="seed of the random validation kicks (not 0)")
-    ap.add_argument("--replay-kicks", type=int, default=2,
-                    help="of the fitness kicks, this many are also played as the 20 ms replay (default 2)")
-    ap.add_argument("--far-kicks", type=int, default=3,
-                    help="of the fitness kicks, this many are also played with the ball --far-gap-m further ahead (default 3)")
+    ap.add_argument(
+        "--replay-kicks",
+        type=int,
+        default=2,
+        help="of the fitness kicks, this many are also played as the 20 ms replay (default 2)",
+    )
+    ap.add_argument(
+        "--far-kicks",
+        type=int,
+        default=3,
+        help="of the fitness kicks, this many are also played with the ball --far-gap-m further ahead (default 3)",
+    )
     ap.add_argument("--far-gap-m", type=float, default=0.04, help="extra ball gap of the far kicks [m] (default 0.04)")
     ap.add_argument("--workers", type=int, default=2, help="processes (default 2)")
     ap.add_argument("--start", type=str, default="", help="start values, name=value,... (default: the hand design)")
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT)
     ap.add_argument("--final-trials", type=int, default=20)
-    ap.add_argument("--finalists", type=Path, default=None,
-                    help="also write the validated candidates here as top1.kf.toml, ... (best first), to check in SimSpark")
+    ap.add_argument(
+        "--finalists",
+        type=Path,
+        default=None,
+        help="also write the validated candidates here as top1.kf.toml, ... (best first), to check in SimSpark",
+    )
     ap.add_argument("--quick", action="store_true", help="3 generations of 6, 10 final trials")
     args = ap.parse_args(argv)
     if args.quick:
@@ -373,14 +496,20 @@ def main(argv: list[str] | None = None) -> int:
     winners: list[tuple[float, int, np.ndarray]] = []
 
     def header(values: dict[str, float], how: str) -> str:
-        return (f"k2p's own right-leg kick, designed in the k2p kick world by scripts/design_default_kick.py "
-                f"(design {args.design}, seed {args.seed}, CMA-ES popsize {args.popsize}, {args.generations} generations, "
-                f"{len(offsets)} fitness kicks per candidate, offset seed {args.offset_seed}; {how}; "
-                f"see docs/default_kick.md). Parameters: {describe(values)}")
+        return (
+            f"k2p's own right-leg kick, designed in the k2p kick world by scripts/design_default_kick.py "
+            f"(design {args.design}, seed {args.seed}, CMA-ES popsize {args.popsize}, {args.generations} generations, "
+            f"{len(offsets)} fitness kicks per candidate, offset seed {args.offset_seed}; {how}; "
+            f"see docs/default_kick.md). Parameters: {describe(values)}"
+        )
 
     def on_generation(g, best_u, best_f, gen_u, gen_f, gen_info, sigma):
-        print(f"gen {g + 1:3d}/{args.generations} best {best_f:7.3f} this gen {gen_f:7.3f} {gen_info} "
-              f"sigma {sigma:.3f} {time.time() - t0:6.0f}s", file=sys.stderr, flush=True)
+        print(
+            f"gen {g + 1:3d}/{args.generations} best {best_f:7.3f} this gen {gen_f:7.3f} {gen_info} "
+            f"sigma {sigma:.3f} {time.time() - t0:6.0f}s",
+            file=sys.stderr,
+            flush=True,
+        )
         winners.append((float(gen_f), g, np.array(gen_u)))
         if best_f > state["best"]:  # a usable kick on disk at every moment of the search
             state["best"] = best_f
@@ -390,7 +519,9 @@ def main(argv: list[str] | None = None) -> int:
 
     f0, info0 = fitness(x0, offsets, *kick_mix)
     print(f"start fitness {f0:.3f} {info0}", file=sys.stderr)
-    best_u, best_f = cma_search(f_batch, space.unit(x0), args.sigma, args.generations, args.popsize, args.seed, on_generation)
+    best_u, best_f = cma_search(
+        f_batch, space.unit(x0), args.sigma, args.generations, args.popsize, args.seed, on_generation
+    )
     print(f"search best fitness {best_f:.3f}: {describe(space.values(best_u))}", file=sys.stderr)
     print(f"search wall time {time.time() - t0:.0f} s", file=sys.stderr)
     # Re-rank the best generation winners on kicks the search never saw (not the evaluation seed).
@@ -401,24 +532,31 @@ def main(argv: list[str] | None = None) -> int:
     if pool:
         pool.shutdown()
     for (f, g, _), (fv, info) in zip(top, checked, strict=True):
-        print(f"validation: generation {g + 1} search fitness {f:.3f} validation fitness {fv:.3f} {info}", file=sys.stderr)
+        print(
+            f"validation: generation {g + 1} search fitness {f:.3f} validation fitness {fv:.3f} {info}", file=sys.stderr
+        )
     pick = int(np.argmax([c[0] for c in checked]))
     if args.finalists is not None:
         for rank, i in enumerate(np.argsort([-c[0] for c in checked]), 1):
             f, g, u = top[i]
             how = f"finalist {rank}: generation {g + 1} winner, validation fitness {checked[i][0]:.3f}"
-            save_motion(build_kick(space.values(u), source=header(space.values(u), how)), args.finalists / f"top{rank}.kf.toml")
+            save_motion(
+                build_kick(space.values(u), source=header(space.values(u), how)), args.finalists / f"top{rank}.kf.toml"
+            )
     f_search, g_pick, u_pick = top[pick]
     values = space.values(u_pick)
-    how = (f"chosen: generation {g_pick + 1} winner (search fitness {f_search:.3f}), best of the top {len(top)} on "
-           f"{len(validation)} validation kicks (seed {args.validation_seed}, fitness {checked[pick][0]:.3f})")
+    how = (
+        f"chosen: generation {g_pick + 1} winner (search fitness {f_search:.3f}), best of the top {len(top)} on "
+        f"{len(validation)} validation kicks (seed {args.validation_seed}, fitness {checked[pick][0]:.3f})"
+    )
     motion = build_kick(values, source=header(values, how))
     save_motion(motion, args.out)
     print(f"wrote {args.out}: {how}")
     print(f"parameters: {describe(values)}")
     print(f"wall time {time.time() - t0:.0f} s")
-    report = evaluate(keyframe_source(motion), WorldConfig(), trials=args.final_trials, seed=0,
-                      workers=1, source=str(args.out))
+    report = evaluate(
+        keyframe_source(motion), WorldConfig(), trials=args.final_trials, seed=0, workers=1, source=str(args.out)
+    )
     print(report.summary_line())
     return 0
 

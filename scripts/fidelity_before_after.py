@@ -30,8 +30,10 @@ def main(argv: list[str]) -> int:
     after = json.load(open(argv[1]))
     before_traces = json.load(open(argv[2])) if len(argv) > 2 else {}
     by_before = {(f["experiment"], f["figure"]): f for f in before["figures"]}
-    rows = ["| experiment | figure | unit | SimSpark | before | difference | after | difference | bound |",
-            "|---|---|---|---|---|---|---|---|---|"]
+    rows = [
+        "| experiment | figure | unit | SimSpark | before | difference | after | difference | bound |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     counts = {"before": 0, "after": 0, "compared": 0}
     for f in after["figures"]:
         key = (f["experiment"], f["figure"])
@@ -42,13 +44,27 @@ def main(argv: list[str]) -> int:
             counts["after"] += bool(new.agrees())
             counts["before"] += bool(old is not None and old.agrees())
         mark = lambda fig: "" if fig is None or fig.agrees() is None else (" ✓" if fig.agrees() else " ✗")
-        rows.append("| " + " | ".join([
-            f["experiment"], f["figure"], f["unit"], T._fmt(new.values["simspark"], f["unit"]),
-            T._fmt(old.values["mujoco"], f["unit"]) if old else "—", (T._difference(old) + mark(old)) if old else "—",
-            T._fmt(new.values["mujoco"], f["unit"]), T._difference(new) + mark(new), T._bound(new),
-        ]) + " |")
+        rows.append(
+            "| "
+            + " | ".join(
+                [
+                    f["experiment"],
+                    f["figure"],
+                    f["unit"],
+                    T._fmt(new.values["simspark"], f["unit"]),
+                    T._fmt(old.values["mujoco"], f["unit"]) if old else "—",
+                    (T._difference(old) + mark(old)) if old else "—",
+                    T._fmt(new.values["mujoco"], f["unit"]),
+                    T._difference(new) + mark(new),
+                    T._bound(new),
+                ]
+            )
+            + " |"
+        )
     print("\n".join(rows))
-    print(f"\nagree: before {counts['before']} of {counts['compared']}, after {counts['after']} of {counts['compared']}")
+    print(
+        f"\nagree: before {counts['before']} of {counts['compared']}, after {counts['after']} of {counts['compared']}"
+    )
     return 0
 
 

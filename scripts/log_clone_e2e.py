@@ -38,7 +38,9 @@ def main() -> None:
     out.mkdir(parents=True, exist_ok=True)
     kick = UT / "skills" / "kick.skl"
     params = [str(UT / "paramfiles" / "defaultParams.txt"), str(UT / "paramfiles" / f"defaultParams_t{t}.txt")]
-    make = load_source(kick, SourceOptions(robot_type=t, params=tuple(params), skill="SKILL_KICK_RIGHT_LEG")).make_policy
+    make = load_source(
+        kick, SourceOptions(robot_type=t, params=tuple(params), skill="SKILL_KICK_RIGHT_LEG")
+    ).make_policy
     rollout = run_episode(KickWorld(WorldConfig(robot_type=t)), make(), max_time_s=a.rollout_s, source=str(kick))
     rollout.save(out / "ut.rollout.npz")
     log = out / f"ut_t{t}.log"
@@ -49,8 +51,9 @@ def main() -> None:
     clone = k2p("clone", ds, "-o", str(out / "clone.pt"))
     common = ["--trials", str(a.trials), "--workers", "2"]
     rows = {
-        "original (UT kick.skl)": k2p("eval", str(kick), "--params", *params, "--skill", "SKILL_KICK_RIGHT_LEG",
-                                      "--robot-type", str(t), *common),
+        "original (UT kick.skl)": k2p(
+            "eval", str(kick), "--params", *params, "--skill", "SKILL_KICK_RIGHT_LEG", "--robot-type", str(t), *common
+        ),
         "imported keyframes": k2p("eval", kf, *common),
         "clone of the import": k2p("eval", str(out / "clone.pt"), *common),
     }
@@ -60,8 +63,10 @@ def main() -> None:
     print("|---|---|---|---|")
     for name, r in rows.items():
         d, d0 = r["distance_mean_m"], base["distance_mean_m"]
-        print(f"| {name} | {100 * r['accuracy']:.0f} % | {d:.2f} ± {r['distance_std_m']:.2f} | {100 * d / d0:.1f} % |"
-              f" falls {100 * r['fall_rate']:.0f} %")
+        print(
+            f"| {name} | {100 * r['accuracy']:.0f} % | {d:.2f} ± {r['distance_std_m']:.2f} | {100 * d / d0:.1f} % |"
+            f" falls {100 * r['fall_rate']:.0f} %"
+        )
     (out / "e2e.json").write_text(json.dumps(rows, indent=1))
 
 

@@ -29,15 +29,18 @@ def main() -> None:
     ap.add_argument("--step", type=float, default=0.02)
     ap.add_argument("--hold", action="store_true")
     a = ap.parse_args()
-    print("| type | exact log: max error [rad] | server log (0.005): max / mean [rad] | resent joints: max [rad] "
-          "| kick frame (true) |")
+    print(
+        "| type | exact log: max error [rad] | server log (0.005): max / mean [rad] | resent joints: max [rad] "
+        "| kick frame (true) |"
+    )
     print("|---|---|---|---|---|")
     for t in range(5):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             params = (UT / "paramfiles" / "defaultParams.txt", UT / "paramfiles" / f"defaultParams_t{t}.txt")
-            make = load_source(UT / "skills" / "kick.skl",
-                               SourceOptions(robot_type=t, params=params, skill="SKILL_KICK_RIGHT_LEG")).make_policy
+            make = load_source(
+                UT / "skills" / "kick.skl", SourceOptions(robot_type=t, params=params, skill="SKILL_KICK_RIGHT_LEG")
+            ).make_policy
         r = run_episode(KickWorld(WorldConfig(robot_type=t)), make(), max_time_s=3.0)
         every = int(round(a.step / r.dt_s))
         truth = r.q_rad[::every]
@@ -54,8 +57,10 @@ def main() -> None:
         moving = np.flatnonzero(np.linalg.norm(r.ball_vel_world, axis=1) > 0.5)
         true = f"{-(-moving[0] // every)}" if len(moving) else "no kick"  # the first log frame showing it
         found = ", ".join(str(k.frame) for k in kicks) or "none"
-        print(f"| {t} | {e0.max():.1e} | {e1.max():.4f} / {e1.mean():.5f} | {e1[exact].max():.1e} | {found} ({true}) |"
-              f"  > 1e-3: {100 * (e1 > 1e-3).mean():.0f} %")
+        print(
+            f"| {t} | {e0.max():.1e} | {e1.max():.4f} / {e1.mean():.5f} | {e1[exact].max():.1e} | {found} ({true}) |"
+            f"  > 1e-3: {100 * (e1 > 1e-3).mean():.0f} %"
+        )
 
 
 if __name__ == "__main__":

@@ -114,15 +114,30 @@ def _tangents(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return t1, np.cross(n, t1)
 
 
-def ode_step(ball: Ball, h: float, foot0: FootSample | None, foot1: FootSample | None,
-             foot_surface: Surface = FOOT_BALL, field_surface: Surface = BALL_FIELD) -> bool:
+def ode_step(
+    ball: Ball,
+    h: float,
+    foot0: FootSample | None,
+    foot1: FootSample | None,
+    foot_surface: Surface = FOOT_BALL,
+    field_surface: Surface = BALL_FIELD,
+) -> bool:
     """One dWorldStep for the ball: contacts found at the step start, velocities solved with
     the contact rows, then x += h·v_new. Returns whether the foot touched the ball."""
     rows_j, rows_c, rows_cfm, rows_known, normal = [], [], [], [], []
     contacts = []
     if ball.x[2] < R:  # field plane
-        contacts.append((ball.x - np.array([0.0, 0.0, ball.x[2]]), np.array([0.0, 0.0, 1.0]), R - ball.x[2],
-                         np.zeros(3), np.zeros(3), np.zeros(3), field_surface))
+        contacts.append(
+            (
+                ball.x - np.array([0.0, 0.0, ball.x[2]]),
+                np.array([0.0, 0.0, 1.0]),
+                R - ball.x[2],
+                np.zeros(3),
+                np.zeros(3),
+                np.zeros(3),
+                field_surface,
+            )
+        )
     touched = False
     if foot0 is not None:
         hit = sphere_box(ball.x, foot0)
@@ -182,8 +197,9 @@ def _lcp(A: np.ndarray, b: np.ndarray, bounded: np.ndarray) -> np.ndarray:
     return np.zeros(len(b))
 
 
-def simulate_ball(ball: Ball, h: float, feet: list[FootSample] | None, t_max: float = 12.0,
-                  foot_surface: Surface = FOOT_BALL) -> dict:
+def simulate_ball(
+    ball: Ball, h: float, feet: list[FootSample] | None, t_max: float = 12.0, foot_surface: Surface = FOOT_BALL
+) -> dict:
     """Step until the ball rests (speed < 0.01 m/s after the foot has gone) or t_max."""
     start = ball.x.copy()
     peak, launch_v, touched_at = 0.0, np.zeros(3), None
@@ -198,9 +214,13 @@ def simulate_ball(ball: Ball, h: float, feet: list[FootSample] | None, t_max: fl
             peak, launch_v = speed, ball.v.copy()
         if (feet is None or k + 1 >= len(feet)) and speed < 0.01 and k * h > 0.5:
             break
-    return {"distance_m": float(ball.x[0] - start[0]), "lateral_m": float(ball.x[1] - start[1]),
-            "launch_m_s": peak, "elev_deg": math.degrees(math.atan2(launch_v[2], math.hypot(*launch_v[:2]))),
-            "touch_s": touched_at}
+    return {
+        "distance_m": float(ball.x[0] - start[0]),
+        "lateral_m": float(ball.x[1] - start[1]),
+        "launch_m_s": peak,
+        "elev_deg": math.degrees(math.atan2(launch_v[2], math.hypot(*launch_v[:2]))),
+        "touch_s": touched_at,
+    }
 
 
 def record_foot(motion, config: WorldConfig, offset: tuple[float, float], kick_s: float = 3.0):
@@ -220,8 +240,16 @@ def record_foot(motion, config: WorldConfig, offset: tuple[float, float], kick_s
 
     def sample() -> None:
         mujoco.mj_objectVelocity(world.model, world.data, mujoco.mjtObj.mjOBJ_GEOM, g, vel, 0)
-        samples.append(FootSample(t[0], world.data.geom_xpos[g].copy(), world.data.geom_xmat[g].reshape(3, 3).copy(),
-                                  half, vel[3:].copy(), vel[:3].copy()))
+        samples.append(
+            FootSample(
+                t[0],
+                world.data.geom_xpos[g].copy(),
+                world.data.geom_xmat[g].reshape(3, 3).copy(),
+                half,
+                vel[3:].copy(),
+                vel[:3].copy(),
+            )
+        )
 
     real_step = mujoco.mj_step
 
@@ -256,10 +284,13 @@ def checks() -> None:
         a = (ball.v[0] - v_a) / (10 * h)
         vm = 0.5 * (v_a + ball.v[0])
         fcp = -0.01 * vm * abs(vm) - 1.0 * vm
-        res = simulate_ball(Ball(np.array([0.0, 0.0, R - 0.0017]), np.array([v0, 0, 0.0]),
-                                 np.array([0.0, v0 / R, 0.0])), h, None)
-        print(f"  rolling at {vm:4.2f} m/s: deceleration {a:6.3f} m/s² (FCP's SimSpark fit {fcp:6.3f}); "
-              f"rolls {res['distance_m']:.2f} m from {v0} m/s")
+        res = simulate_ball(
+            Ball(np.array([0.0, 0.0, R - 0.0017]), np.array([v0, 0, 0.0]), np.array([0.0, v0 / R, 0.0])), h, None
+        )
+        print(
+            f"  rolling at {vm:4.2f} m/s: deceleration {a:6.3f} m/s² (FCP's SimSpark fit {fcp:6.3f}); "
+            f"rolls {res['distance_m']:.2f} m from {v0} m/s"
+        )
     ball = Ball(np.array([0.0, 0.0, 1.0 + R]), np.zeros(3), np.zeros(3))
     apex, falling, vin = 0.0, True, 0.0
     for _ in range(200):
@@ -272,8 +303,10 @@ def checks() -> None:
             apex = max(apex, ball.x[2] - R)
             if ball.v[2] < 0:
                 break
-    print(f"  drop from 1 m: impact {vin:.2f} m/s, bounce apex {apex:.3f} m "
-          f"(restitution {math.sqrt(2 * 9.81 * apex) / vin:.2f} by energy, drag ignored)")
+    print(
+        f"  drop from 1 m: impact {vin:.2f} m/s, bounce apex {apex:.3f} m "
+        f"(restitution {math.sqrt(2 * 9.81 * apex) / vin:.2f} by energy, drag ignored)"
+    )
 
 
 def world_ball_flight(v0: float, elev_deg: float, simspark_drag: bool, t_max: float = 12.0) -> float:
@@ -305,8 +338,11 @@ def ball_only_table() -> None:
         ours = world_ball_flight(v0, elev, False)
         ours_ss = world_ball_flight(v0, elev, True)
         e = math.radians(elev)
-        ode = simulate_ball(Ball(np.array([0.0, 0.0, R - 0.0017]), np.array([v0 * math.cos(e), 0, v0 * math.sin(e)]),
-                                 np.zeros(3)), 0.02, None)["distance_m"]
+        ode = simulate_ball(
+            Ball(np.array([0.0, 0.0, R - 0.0017]), np.array([v0 * math.cos(e), 0, v0 * math.sin(e)]), np.zeros(3)),
+            0.02,
+            None,
+        )["distance_m"]
         print(f"  {v0:4.1f} m/s at {elev:4.1f}° {ours:10.2f} {ours_ss:25.2f} {ode:14.2f}")
 
 
@@ -314,8 +350,11 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--trials", type=int, default=5)
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--team-spot", action="store_true",
-                    help="ball where UT's optimiser put it (0.1876 m ahead, 0.0813 m right of the torso)")
+    ap.add_argument(
+        "--team-spot",
+        action="store_true",
+        help="ball where UT's optimiser put it (0.1876 m ahead, 0.0813 m right of the torso)",
+    )
     ap.add_argument("--no-checks", action="store_true", help="skip the ball checks and the ball-only table")
     args = ap.parse_args(argv)
     if not args.no_checks:
@@ -341,21 +380,31 @@ def main(argv: list[str] | None = None) -> int:
         feet, ball0, dt = record_foot(motion, config, offset)
         for name, h, surface in variants:
             stride = int(round(h / dt))
-            res = simulate_ball(Ball(ball0.copy() - np.array([0, 0, 0.0017]), np.zeros(3), np.zeros(3)), h,
-                                feet[::stride], foot_surface=surface)
+            res = simulate_ball(
+                Ball(ball0.copy() - np.array([0, 0, 0.0017]), np.zeros(3), np.zeros(3)),
+                h,
+                feet[::stride],
+                foot_surface=surface,
+            )
             results[name].append(res)
     spot = "UT's spot" if args.team_spot else "our default spot"
-    print(f"\nUT kick type 0, right foot recorded in our world, ball at {spot}, {args.trials} trials "
-          f"(seed {args.seed} offsets):")
-    print(f"  {'variant':30s} {'launch m/s':>11s} {'elev°':>6s} {'distance m':>12s} {'median [min, max]':>20s} "
-          f"{'lateral m':>9s}")
+    print(
+        f"\nUT kick type 0, right foot recorded in our world, ball at {spot}, {args.trials} trials "
+        f"(seed {args.seed} offsets):"
+    )
+    print(
+        f"  {'variant':30s} {'launch m/s':>11s} {'elev°':>6s} {'distance m':>12s} {'median [min, max]':>20s} "
+        f"{'lateral m':>9s}"
+    )
     for name, rows in results.items():
         la = np.array([r["launch_m_s"] for r in rows])
         el = np.array([r["elev_deg"] for r in rows])
         di = np.array([r["distance_m"] for r in rows])
         lat = np.array([r["lateral_m"] for r in rows])
-        print(f"  {name:30s} {la.mean():5.2f}±{la.std():4.2f} {el.mean():6.1f} {di.mean():6.2f}±{di.std():4.2f} "
-              f"{np.median(di):6.2f} [{di.min():5.2f}, {di.max():5.2f}] {lat.mean():+9.2f}")
+        print(
+            f"  {name:30s} {la.mean():5.2f}±{la.std():4.2f} {el.mean():6.1f} {di.mean():6.2f}±{di.std():4.2f} "
+            f"{np.median(di):6.2f} [{di.min():5.2f}, {di.max():5.2f}] {lat.mean():+9.2f}"
+        )
     return 0
 
 

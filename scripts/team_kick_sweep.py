@@ -87,16 +87,34 @@ def _ut_spot(t: int) -> tuple[float, float]:
 def kicks() -> dict[str, Kick]:
     out = {}
     for t in range(5):
-        out[f"ut{t}"] = Kick(f"ut{t}", UT / "skills" / "kick.skl", t,
-                             (UT / "paramfiles" / "defaultParams.txt", UT / "paramfiles" / f"defaultParams_t{t}.txt"),
-                             "SKILL_KICK_RIGHT_LEG", _ut_spot(t))
-    out["fcp_r0"] = Kick("fcp_r0", EXTERNAL / "fcportugal" / "slot" / "r0" / "Kick_Motion.xml", 0,
-                         spot_rel_torso_m=FCP_BALL_REL_TORSO_M[0])
-    out["fcp_r4"] = Kick("fcp_r4", EXTERNAL / "fcportugal" / "slot" / "r4" / "Kick_Motion.xml", 4,
-                         spot_rel_torso_m=FCP_BALL_REL_TORSO_M[4])
-    out["dw"] = Kick("dw", EXTERNAL / "dreamwing3d" / "Apollo_Open_Motion" / "Kick_15M_t0_Right.txt", 0,
-                     spot_rel_torso_m=DW_BALL_REL_TORSO_M)
+        out[f"ut{t}"] = Kick(
+            f"ut{t}",
+            UT / "skills" / "kick.skl",
+            t,
+            (UT / "paramfiles" / "defaultParams.txt", UT / "paramfiles" / f"defaultParams_t{t}.txt"),
+            "SKILL_KICK_RIGHT_LEG",
+            _ut_spot(t),
+        )
+    out["fcp_r0"] = Kick(
+        "fcp_r0",
+        EXTERNAL / "fcportugal" / "slot" / "r0" / "Kick_Motion.xml",
+        0,
+        spot_rel_torso_m=FCP_BALL_REL_TORSO_M[0],
+    )
+    out["fcp_r4"] = Kick(
+        "fcp_r4",
+        EXTERNAL / "fcportugal" / "slot" / "r4" / "Kick_Motion.xml",
+        4,
+        spot_rel_torso_m=FCP_BALL_REL_TORSO_M[4],
+    )
+    out["dw"] = Kick(
+        "dw",
+        EXTERNAL / "dreamwing3d" / "Apollo_Open_Motion" / "Kick_15M_t0_Right.txt",
+        0,
+        spot_rel_torso_m=DW_BALL_REL_TORSO_M,
+    )
     return out
+
 
 # SimSpark's foot–ball contact (nao-model-facts §1.4, mixed pair): ERP 0.55, CFM 0.02505, one
 # ODE step h = 0.02 s. ODE's spring/damper equivalent: kp = ERP/(h·CFM), kd = (1 − ERP)/CFM.
@@ -137,28 +155,44 @@ class Variant:
 VARIANTS: tuple[Variant, ...] = (
     Variant("base", "WorldConfig() defaults"),
     Variant("no_extrap", "defaults, roll simulated to the end", extrapolate_roll=False),
-    Variant("team_spot", "ball where the team's agent kicks from (UT: optimiser beam; FCP/DW: kick area centre)",
-            team_spot=True),
-    Variant("team_spot_fixed", "team spot, no random offset (UT's fixed-kick protocol)", team_spot=True,
-            config={"ball_offset_range_m": 0.0}),
-    Variant("return_stand", "after done, P-control back to the start pose instead of holding the last pose",
-            return_to_stand=True),
+    Variant(
+        "team_spot",
+        "ball where the team's agent kicks from (UT: optimiser beam; FCP/DW: kick area centre)",
+        team_spot=True,
+    ),
+    Variant(
+        "team_spot_fixed",
+        "team spot, no random offset (UT's fixed-kick protocol)",
+        team_spot=True,
+        config={"ball_offset_range_m": 0.0},
+    ),
+    Variant(
+        "return_stand",
+        "after done, P-control back to the start pose instead of holding the last pose",
+        return_to_stand=True,
+    ),
     Variant("team_spot_return", "team spot + return to the start pose", team_spot=True, return_to_stand=True),
     Variant("freeze_pen_4cm", "self-collision freeze when boxes penetrate > 4 cm", freeze_clearance_m=-0.04),
     Variant("freeze_touch", "self-collision freeze when boxes touch", freeze_clearance_m=0.0),
-    Variant("freeze_clear_4cm", "self-collision freeze when boxes come within 4 cm (legs only)",
-            freeze_clearance_m=0.04),
+    Variant(
+        "freeze_clear_4cm", "self-collision freeze when boxes come within 4 cm (legs only)", freeze_clearance_m=0.04
+    ),
     Variant("gap_0", "ball touching the toe (gap 0 instead of 3 cm)", config={"ball_gap_m": 0.0}),
     Variant("gap_6", "ball gap 6 cm", config={"ball_gap_m": 0.06}),
     Variant("lat_-2", "ball 2 cm right of the foot centre line", config={"ball_lateral_m": -0.02}),
     Variant("lat_-4", "ball 4 cm right of the foot centre line", config={"ball_lateral_m": -0.04}),
-    Variant("stand_18_30", "start pose = the kick's own first leg targets 18/-30/18",
-            stand_legs_deg=(18.0, -30.0, 18.0)),
+    Variant(
+        "stand_18_30", "start pose = the kick's own first leg targets 18/-30/18", stand_legs_deg=(18.0, -30.0, 18.0)
+    ),
     Variant("stand_30_60", "deeper start crouch 30/-60/30", stand_legs_deg=(30.0, -60.0, 30.0)),
-    Variant("ball_crit", "foot-ball contact critically damped, solref (0.062, 1): no bounce",
-            foot_ball_solref=(0.062, 1.0)),
-    Variant("ball_ode", "foot-ball contact = ODE's ERP/CFM spring-damper, mass-normalised (overdamped)",
-            foot_ball_solref=(-ODE_KP / BALL_MASS_KG, -ODE_KD / BALL_MASS_KG)),
+    Variant(
+        "ball_crit", "foot-ball contact critically damped, solref (0.062, 1): no bounce", foot_ball_solref=(0.062, 1.0)
+    ),
+    Variant(
+        "ball_ode",
+        "foot-ball contact = ODE's ERP/CFM spring-damper, mass-normalised (overdamped)",
+        foot_ball_solref=(-ODE_KP / BALL_MASS_KG, -ODE_KD / BALL_MASS_KG),
+    ),
     Variant("ball_mu_1", "ball friction 1.0", config={"ball_friction": 1.0}),
     Variant("ball_mu_2", "ball friction 2.0", config={"ball_friction": 2.0}),
     Variant("ball_mu_0.2", "ball friction 0.2", config={"ball_friction": 0.2}),
@@ -171,12 +205,27 @@ VARIANTS: tuple[Variant, ...] = (
     Variant("substeps_8", "8 substeps (2.5 ms)", config={"substeps": 8}),
     Variant("substeps_12", "12 substeps (1.7 ms)", config={"substeps": 12}),
     Variant("substeps_16", "16 substeps (1.25 ms)", config={"substeps": 16}),
-    Variant("simspark_drag", "SimSpark ball drag (lin 0.01, ang 5e-5) instead of our law",
-            simspark_ball_drag=True, extrapolate_roll=False),
-    Variant("team_spot_simspark_drag", "team spot + SimSpark ball drag", team_spot=True,
-            simspark_ball_drag=True, extrapolate_roll=False),
-    Variant("team_spot_fixed_simspark_drag", "team spot, no offset, SimSpark ball drag", team_spot=True,
-            simspark_ball_drag=True, extrapolate_roll=False, config={"ball_offset_range_m": 0.0}),
+    Variant(
+        "simspark_drag",
+        "SimSpark ball drag (lin 0.01, ang 5e-5) instead of our law",
+        simspark_ball_drag=True,
+        extrapolate_roll=False,
+    ),
+    Variant(
+        "team_spot_simspark_drag",
+        "team spot + SimSpark ball drag",
+        team_spot=True,
+        simspark_ball_drag=True,
+        extrapolate_roll=False,
+    ),
+    Variant(
+        "team_spot_fixed_simspark_drag",
+        "team spot, no offset, SimSpark ball drag",
+        team_spot=True,
+        simspark_ball_drag=True,
+        extrapolate_roll=False,
+        config={"ball_offset_range_m": 0.0},
+    ),
 )
 
 
@@ -199,7 +248,9 @@ class ProbeWorld(KickWorld):
             m.dof_damping[self._bv : self._bv + 3] = SIMSPARK_BALL_LIN_DRAG
             m.dof_damping[self._bv + 3 : self._bv + 6] = SIMSPARK_BALL_ANG_DRAG
         self._ball_geom = m.geom(BALL_GEOM).id
-        self._robot_pair_geoms = {int(m.pair_geom1[p]) for p in robot_pairs} | {int(m.pair_geom2[p]) for p in robot_pairs}
+        self._robot_pair_geoms = {int(m.pair_geom1[p]) for p in robot_pairs} | {
+            int(m.pair_geom2[p]) for p in robot_pairs
+        }
         self._robot_pair_geoms.discard(self._ball_geom)
         self._foot_ids = [m.geom(n).id for n in ("rfoot_geom", "rtoe_geom") if _geom(m, n)]
         self._vel6 = np.zeros(6)
@@ -294,9 +345,19 @@ class ReturnToStand:
         return Action(hold_velocity_rad_s(self.stand, obs.q_rad), self.stand.copy(), done=True)
 
 
-SC_EXEMPT = {frozenset(p) for p in (("torso", "lthigh"), ("torso", "rthigh"), ("lthigh", "lshank"),
-                                    ("rthigh", "rshank"), ("lshank", "lfoot"), ("rshank", "rfoot"),
-                                    ("lfoot", "ltoe"), ("rfoot", "rtoe"))}
+SC_EXEMPT = {
+    frozenset(p)
+    for p in (
+        ("torso", "lthigh"),
+        ("torso", "rthigh"),
+        ("lthigh", "lshank"),
+        ("rthigh", "rshank"),
+        ("lshank", "lfoot"),
+        ("rshank", "rfoot"),
+        ("lfoot", "ltoe"),
+        ("rfoot", "rtoe"),
+    )
+}
 """Pairs SimSpark's self-collision check skips (nao-model-facts §1.3)."""
 
 
@@ -325,13 +386,22 @@ class SelfCollisionFreeze:
         self.robot_type = inner.robot_type
         m = world.model
         torso = m.body("torso").id
-        boxes = [g for g in range(m.ngeom) if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX
-                 and m.body_rootid[m.geom_bodyid[g]] == torso and (m.geom_contype[g] or m.geom_conaffinity[g])]
+        boxes = [
+            g
+            for g in range(m.ngeom)
+            if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX
+            and m.body_rootid[m.geom_bodyid[g]] == torso
+            and (m.geom_contype[g] or m.geom_conaffinity[g])
+        ]
         name = {g: mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g).removesuffix("_geom") for g in boxes}
         legs_only = clearance_m > 0  # a positive clearance would flag the arms' own standing pose
-        self.pairs = [(a, b) for i, a in enumerate(boxes) for b in boxes[i + 1:]
-                      if frozenset((name[a], name[b])) not in SC_EXEMPT
-                      and not (legs_only and ("arm" in name[a] or "arm" in name[b]))]
+        self.pairs = [
+            (a, b)
+            for i, a in enumerate(boxes)
+            for b in boxes[i + 1 :]
+            if frozenset((name[a], name[b])) not in SC_EXEMPT
+            and not (legs_only and ("arm" in name[a] or "arm" in name[b]))
+        ]
         self.limb = {g: self._limb_joints(name[g]) for g in boxes}
         self.frozen_until = np.full(len(world.joint_names), -1)
         self.thaw_until = np.full(len(world.joint_names), -1)
@@ -358,8 +428,14 @@ class SelfCollisionFreeze:
         n = obs.step
         m, d = self.world.model, self.world.data
         for a, b in self.pairs:
-            sep = box_separation_m(d.geom_xpos[a], d.geom_xmat[a].reshape(3, 3), m.geom_size[a],
-                                   d.geom_xpos[b], d.geom_xmat[b].reshape(3, 3), m.geom_size[b])
+            sep = box_separation_m(
+                d.geom_xpos[a],
+                d.geom_xmat[a].reshape(3, 3),
+                m.geom_size[a],
+                d.geom_xpos[b],
+                d.geom_xmat[b].reshape(3, 3),
+                m.geom_size[b],
+            )
             if sep < self.clearance:
                 limb = self.limb[a] | self.limb[b]
                 can = limb & (self.frozen_until < n) & (self.thaw_until < n)
@@ -411,28 +487,54 @@ def run_variant(variant: Variant, kick: Kick, motion, trials: int, seed: int) ->
         offset = trial_ball_offset(seed, i, config.ball_offset_range_m)
         r = run_trial(world, policy, offset, protocol)
         v = probe.launch_vel
-        rows.append({
-            "distance_m": r.distance_m, "lateral_m": r.lateral_m, "fell": r.fell,
-            "launch_m_s": r.launch_speed_m_s,
-            "launch_elev_deg": math.degrees(math.atan2(v[2], math.hypot(v[0], v[1]))),
-            "launch_dir_deg": math.degrees(math.atan2(v[1], v[0])),
-            "spin_y_rad_s": float(probe.launch_spin[1]),
-            "foot_m_s": world.foot_speed_before_m_s,
-            "first_landing_m": world.landing_x_m,
-            "height_m": r.height_max_m,
-            "touch": world.first_touch_geom,
-            "freezes": list(getattr(policy, "events", [])),
-        })
+        rows.append(
+            {
+                "distance_m": r.distance_m,
+                "lateral_m": r.lateral_m,
+                "fell": r.fell,
+                "launch_m_s": r.launch_speed_m_s,
+                "launch_elev_deg": math.degrees(math.atan2(v[2], math.hypot(v[0], v[1]))),
+                "launch_dir_deg": math.degrees(math.atan2(v[1], v[0])),
+                "spin_y_rad_s": float(probe.launch_spin[1]),
+                "foot_m_s": world.foot_speed_before_m_s,
+                "first_landing_m": world.landing_x_m,
+                "height_m": r.height_max_m,
+                "touch": world.first_touch_geom,
+                "freezes": list(getattr(policy, "events", [])),
+            }
+        )
+
     def stat(key: str) -> tuple[float, float]:
         a = np.array([row[key] for row in rows], dtype=float)
         a = a[np.isfinite(a)]
         return (float(a.mean()), float(a.std())) if len(a) else (math.nan, math.nan)
-    summary = {k: stat(k) for k in ("distance_m", "lateral_m", "launch_m_s", "launch_elev_deg", "launch_dir_deg",
-                                     "spin_y_rad_s", "foot_m_s", "first_landing_m", "height_m")}
+
+    summary = {
+        k: stat(k)
+        for k in (
+            "distance_m",
+            "lateral_m",
+            "launch_m_s",
+            "launch_elev_deg",
+            "launch_dir_deg",
+            "spin_y_rad_s",
+            "foot_m_s",
+            "first_landing_m",
+            "height_m",
+        )
+    }
     summary["fall_rate"] = float(np.mean([row["fell"] for row in rows]))
     summary["ratio_ball_foot"] = summary["launch_m_s"][0] / summary["foot_m_s"][0]
-    return {"name": variant.name, "what": variant.what, "trials": trials, "seed": seed, **extra,
-            "summary": summary, "wall_s": time.perf_counter() - t0, "rows": rows}
+    return {
+        "name": variant.name,
+        "what": variant.what,
+        "trials": trials,
+        "seed": seed,
+        **extra,
+        "summary": summary,
+        "wall_s": time.perf_counter() - t0,
+        "rows": rows,
+    }
 
 
 def load_kick(kick: Kick):
@@ -461,8 +563,9 @@ def main(argv: list[str] | None = None) -> int:
     names = {v.name for v in VARIANTS}
     unknown = set(args.only or ()) - names
     if unknown:
-        print(f"team_kick_sweep: unknown variant(s) {sorted(unknown)}; valid: {', '.join(sorted(names))}",
-              file=sys.stderr)
+        print(
+            f"team_kick_sweep: unknown variant(s) {sorted(unknown)}; valid: {', '.join(sorted(names))}", file=sys.stderr
+        )
         return 2
     table = kicks()
     if args.kick not in table:
@@ -470,21 +573,28 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     kick = table[args.kick]
     motion = load_kick(kick)
-    print(f"kick {kick.name}: {kick.path.name} type {kick.robot_type}, team ball spot rel. torso "
-          f"{kick.spot_rel_torso_m}, {args.trials} trials, seed {args.seed}")
+    print(
+        f"kick {kick.name}: {kick.path.name} type {kick.robot_type}, team ball spot rel. torso "
+        f"{kick.spot_rel_torso_m}, {args.trials} trials, seed {args.seed}"
+    )
     out = []
-    header = (f"{'variant':28s} {'dist m':>13s} {'lat m':>6s} {'launch m/s':>12s} {'elev°':>6s} "
-              f"{'foot m/s':>9s} {'ball/foot':>9s} {'1st land m':>10s} {'spin_y':>7s} {'falls':>5s}")
+    header = (
+        f"{'variant':28s} {'dist m':>13s} {'lat m':>6s} {'launch m/s':>12s} {'elev°':>6s} "
+        f"{'foot m/s':>9s} {'ball/foot':>9s} {'1st land m':>10s} {'spin_y':>7s} {'falls':>5s}"
+    )
     print(header)
     for v in VARIANTS:
         if args.only and v.name not in args.only:
             continue
         res = run_variant(v, kick, motion, args.trials, args.seed)
         s = res["summary"]
-        print(f"{v.name:28s} {s['distance_m'][0]:6.2f} ± {s['distance_m'][1]:4.2f} {s['lateral_m'][0]:+6.2f} "
-              f"{s['launch_m_s'][0]:5.2f} ± {s['launch_m_s'][1]:4.2f} {s['launch_elev_deg'][0]:6.1f} "
-              f"{s['foot_m_s'][0]:9.2f} {s['ratio_ball_foot']:9.2f} {s['first_landing_m'][0]:10.2f} "
-              f"{s['spin_y_rad_s'][0]:7.1f} {100 * s['fall_rate']:4.0f}%", flush=True)
+        print(
+            f"{v.name:28s} {s['distance_m'][0]:6.2f} ± {s['distance_m'][1]:4.2f} {s['lateral_m'][0]:+6.2f} "
+            f"{s['launch_m_s'][0]:5.2f} ± {s['launch_m_s'][1]:4.2f} {s['launch_elev_deg'][0]:6.1f} "
+            f"{s['foot_m_s'][0]:9.2f} {s['ratio_ball_foot']:9.2f} {s['first_landing_m'][0]:10.2f} "
+            f"{s['spin_y_rad_s'][0]:7.1f} {100 * s['fall_rate']:4.0f}%",
+            flush=True,
+        )
         out.append(res)
     if args.json:
         write_atomic(args.json, json.dumps(out, indent=1))

@@ -13,13 +13,17 @@ PARAMS = EXTERNAL / "utaustinvilla" / "paramfiles"
 
 def external(rel: str) -> Path:
     path = EXTERNAL / rel
-    assert path.is_file(), f"shared keyframe file missing: {path} (the format tests need ../shared beside the repository)"
+    assert path.is_file(), (
+        f"shared keyframe file missing: {path} (the format tests need ../shared beside the repository)"
+    )
     return path
 
 
 def ut_params(robot_type: int) -> list[Path]:
-    return [external("utaustinvilla/paramfiles/defaultParams.txt"),
-            external(f"utaustinvilla/paramfiles/defaultParams_t{robot_type}.txt")]
+    return [
+        external("utaustinvilla/paramfiles/defaultParams.txt"),
+        external(f"utaustinvilla/paramfiles/defaultParams_t{robot_type}.txt"),
+    ]
 
 
 # Every shared motion file a reader handles: (relative path, load_motion keyword arguments).

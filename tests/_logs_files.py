@@ -8,11 +8,15 @@ from pathlib import Path
 
 from _formats_files import external, ut_params
 
-EXTERNAL_LOG = Path(__file__).resolve().parents[1].parent / "shared" / "external-logs" / "dainamite_course_sparkmonitor.log"
+EXTERNAL_LOG = (
+    Path(__file__).resolve().parents[1].parent / "shared" / "external-logs" / "dainamite_course_sparkmonitor.log"
+)
 
 
 def external_log() -> Path:
-    assert EXTERNAL_LOG.is_file(), f"shared log missing: {EXTERNAL_LOG} (the log tests need ../shared beside the repository)"
+    assert EXTERNAL_LOG.is_file(), (
+        f"shared log missing: {EXTERNAL_LOG} (the log tests need ../shared beside the repository)"
+    )
     return EXTERNAL_LOG
 
 
@@ -26,6 +30,8 @@ def ut_kick_rollout(robot_type: int, seconds: float = 3.0):
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        make = load_source(external("utaustinvilla/skills/kick.skl"), SourceOptions(
-            robot_type=robot_type, params=tuple(ut_params(robot_type)), skill="SKILL_KICK_RIGHT_LEG")).make_policy
+        make = load_source(
+            external("utaustinvilla/skills/kick.skl"),
+            SourceOptions(robot_type=robot_type, params=tuple(ut_params(robot_type)), skill="SKILL_KICK_RIGHT_LEG"),
+        ).make_policy
     return run_episode(KickWorld(WorldConfig(robot_type=robot_type)), make(), max_time_s=seconds)

@@ -62,8 +62,15 @@ class SyntheticRunner:
 
 
 def run(history: Path, out: Path, optimizer: str, budget: int, sleep_s: float = 0.0, resume: bool = False):
-    return tune(SyntheticSpace(), FitnessConfig(trials=3), OptimizerConfig(optimizer, budget, seed=7, popsize=4),
-                SyntheticRunner(3, sleep_s), history, out, resume=resume)
+    return tune(
+        SyntheticSpace(),
+        FitnessConfig(trials=3),
+        OptimizerConfig(optimizer, budget, seed=7, popsize=4),
+        SyntheticRunner(3, sleep_s),
+        history,
+        out,
+        resume=resume,
+    )
 
 
 if __name__ == "__main__":

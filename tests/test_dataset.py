@@ -27,7 +27,9 @@ from k2p.motion.robot import body_positions_pin, com_pin, pinocchio_model
 D = math.radians
 MOTION = KeyframeMotion(
     (Keyframe(0.2, {"rlj3": D(30), "rlj4": D(-60), "rlj5": D(30)}), Keyframe(0.3, {"rlj3": D(50)})),
-    robot_type=0, execution=Execution.REACH, name="test",
+    robot_type=0,
+    execution=Execution.REACH,
+    name="test",
 )
 
 
@@ -52,7 +54,7 @@ def test_contents(dataset, source_file):
     end = int(np.argmax(dataset.end_flag))
     assert n - 1 - end == 5
     assert dataset.time_s[end] == pytest.approx(dataset.motion_duration_s)
-    np.testing.assert_allclose(dataset.q_rad[end:], np.repeat(dataset.q_rad[end:end + 1], 6, axis=0))
+    np.testing.assert_allclose(dataset.q_rad[end:], np.repeat(dataset.q_rad[end : end + 1], 6, axis=0))
     assert np.all(dataset.qd_rad_s[end:] == 0)
     assert dataset.phase[0] == 0 and np.all(dataset.phase[end:] == 1) and np.all(np.diff(dataset.phase) >= 0)
     # velocities: central differences of the angles inside the motion
@@ -107,8 +109,11 @@ def test_schema_2_names_carry_units_and_schema_1_files_still_load(dataset, tmp_p
     for name, arr in arrays.items():
         arr = np.ascontiguousarray(arr, dtype="<f8")
         h.update(name.encode() + str(arr.shape).encode() + arr.tobytes())
-    header.update(schema_version=1, arrays_sha256=h.hexdigest(),
-                  units={old_names.get(k, k): u for k, u in header["units"].items()})
+    header.update(
+        schema_version=1,
+        arrays_sha256=h.hexdigest(),
+        units={old_names.get(k, k): u for k, u in header["units"].items()},
+    )
     old = tmp_path / "d1.npz"
     np.savez_compressed(old, header=np.array(json.dumps(header)), **arrays)
     back = load_dataset(old)
@@ -197,7 +202,8 @@ def test_build_rejects_what_it_cannot_save():
         build_dataset(traj, hold_s=-1)
     from k2p.motion.trajectory import Trajectory
 
-    uneven = Trajectory(time_s=np.array([0.0, 0.02, 0.05]), q_rad=traj.q_rad[:3],
-                        joint_names=traj.joint_names, robot_type=0)
+    uneven = Trajectory(
+        time_s=np.array([0.0, 0.02, 0.05]), q_rad=traj.q_rad[:3], joint_names=traj.joint_names, robot_type=0
+    )
     with pytest.raises(ConfigError, match="dt_s"):
         build_dataset(uneven)

@@ -45,9 +45,21 @@ def test_dataset_from_an_fcp_kick_retargeted_to_type_4(tmp_path, capsys):
 
 def test_dataset_from_a_ut_skill_with_parameters(tmp_path, capsys):
     out = tmp_path / "ut.npz"
-    code = main(["dataset", str(UT / "skills" / "kick.skl"), "-o", str(out), "--interp", "pchip", "--dt", "0.04",
-                 "--params", str(UT / "paramfiles" / "defaultParams.txt"),
-                 str(UT / "paramfiles" / "defaultParams_t0.txt")])
+    code = main(
+        [
+            "dataset",
+            str(UT / "skills" / "kick.skl"),
+            "-o",
+            str(out),
+            "--interp",
+            "pchip",
+            "--dt",
+            "0.04",
+            "--params",
+            str(UT / "paramfiles" / "defaultParams.txt"),
+            str(UT / "paramfiles" / "defaultParams_t0.txt"),
+        ]
+    )
     assert code == 0
     text = capsys.readouterr().out
     assert "interpolation: pchip" in text and "every 40 ms" in text

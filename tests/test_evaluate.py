@@ -51,8 +51,18 @@ def test_eval_json_keys(tmp_path, capsys):
     save_motion(bench_motion(0), path)
     assert main(["eval", str(path), "--trials", "2", "--json", "--workers", "1"]) == 0
     out = json.loads(capsys.readouterr().out)
-    for key in ("trials", "accuracy", "distance_mean_m", "distance_std_m", "distance_counted_mean_m",
-                "lateral_mean_m", "lateral_abs_mean_m", "height_max_mean_m", "fall_rate", "seed"):
+    for key in (
+        "trials",
+        "accuracy",
+        "distance_mean_m",
+        "distance_std_m",
+        "distance_counted_mean_m",
+        "lateral_mean_m",
+        "lateral_abs_mean_m",
+        "height_max_mean_m",
+        "fall_rate",
+        "seed",
+    ):
         assert key in out
     assert out["trials"] == 2
 
@@ -89,17 +99,26 @@ def test_ut_austin_villa_kick_end_to_end():
     ut = EXTERNAL / "utaustinvilla"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        source = load_source(ut / "skills" / "kick.skl", SourceOptions(
-            params=(ut / "paramfiles" / "defaultParams.txt", ut / "paramfiles" / "defaultParams_t0.txt"),
-            skill="SKILL_KICK_RIGHT_LEG",
-        ))
+        source = load_source(
+            ut / "skills" / "kick.skl",
+            SourceOptions(
+                params=(ut / "paramfiles" / "defaultParams.txt", ut / "paramfiles" / "defaultParams_t0.txt"),
+                skill="SKILL_KICK_RIGHT_LEG",
+            ),
+        )
         name, make, robot_type = source.name, source.make_policy, source.robot_type
     report = evaluate(make, WorldConfig(robot_type=robot_type), trials=2, seed=0, source=name)
     assert report.accuracy == 1.0 and report.fall_rate == 0.0, report.summary_line()
     assert 4.0 < report.distance_mean_m < 8.0, report.summary_line()
     # finishing the roll with the drag law gives the simulated rest point (measured: 2.6 mm)
-    simulated = evaluate(make, WorldConfig(robot_type=robot_type), trials=2, seed=0, source=name,
-                         protocol=Protocol(extrapolate_roll=False))
+    simulated = evaluate(
+        make,
+        WorldConfig(robot_type=robot_type),
+        trials=2,
+        seed=0,
+        source=name,
+        protocol=Protocol(extrapolate_roll=False),
+    )
     for a, b in zip(report.results, simulated.results, strict=True):
         assert a.distance_m == pytest.approx(b.distance_m, abs=0.01)
         assert a.lateral_m == pytest.approx(b.lateral_m, abs=0.01)

@@ -26,8 +26,15 @@ def test_rules():
     falls = Figure("x", "falls", "fraction", "outcome", 0.0, {"mujoco": 1.0, "simspark": 0.5})
     assert falls.agrees() is True
     t = np.array([0.0, 0.1, 0.2])
-    rms = Figure("x", "q", "rad", "rms", 0.02, {"mujoco": 0.2, "simspark": 0.2},
-                 {"mujoco": t, "simspark": t + np.array([0.0, 0.0, 0.03])})
+    rms = Figure(
+        "x",
+        "q",
+        "rad",
+        "rms",
+        0.02,
+        {"mujoco": 0.2, "simspark": 0.2},
+        {"mujoco": t, "simspark": t + np.array([0.0, 0.0, 0.03])},
+    )
     assert rms.difference() == pytest.approx(math.sqrt(0.03**2 / 3)) and rms.agrees()
     assert Figure("x", "h", "m", "report", 0.0, {"mujoco": 1.0, "simspark": 2.0}).agrees() is None
     only_one = Figure("x", "d", "m", "relative", 0.05, {"mujoco": 1.0})
@@ -83,6 +90,7 @@ def test_mujoco_joint_probe_is_one_cycle_late_and_stays_in_range():
 
 
 # ---- against the real server ----------------------------------------------------------------
+
 
 @pytest.fixture(scope="module")
 def paired():

@@ -73,11 +73,21 @@ def test_normaliser_matches_numpy_statistics():
 
 def _state(**kw) -> StepState:
     base = dict(
-        ball_prev_world=np.array([0.2, 0.0, 0.042]), ball_world=np.array([0.2, 0.0, 0.042]),
-        ball_start_world=np.array([0.2, 0.0, 0.042]), target_dir=np.array([1.0, 0.0]),
-        q_rad=np.zeros(2), q_ref_rad=np.zeros(2), joint_weights=np.ones(2), torso_height_m=0.37,
-        stand_height_m=0.37, foot_prev_world=np.zeros(3), foot_world=np.zeros(3), ball_touched=False,
-        fell=False, terminal=False, roll_left_m=np.zeros(2),
+        ball_prev_world=np.array([0.2, 0.0, 0.042]),
+        ball_world=np.array([0.2, 0.0, 0.042]),
+        ball_start_world=np.array([0.2, 0.0, 0.042]),
+        target_dir=np.array([1.0, 0.0]),
+        q_rad=np.zeros(2),
+        q_ref_rad=np.zeros(2),
+        joint_weights=np.ones(2),
+        torso_height_m=0.37,
+        stand_height_m=0.37,
+        foot_prev_world=np.zeros(3),
+        foot_world=np.zeros(3),
+        ball_touched=False,
+        fell=False,
+        terminal=False,
+        roll_left_m=np.zeros(2),
     )
     base.update(kw)
     return StepState(**base)
@@ -135,13 +145,21 @@ def clone() -> CloneNet:
         q[:, joint_names(0).index(name)] += sign * bend
     end = (t > 0.5).astype(float)
     samples = samples_from_arrays(t, t / t[-1], q, np.gradient(q, t, axis=0), end, input="time")
-    return fit(samples, 0, TrainConfig(epochs=600, target_mae_rad=0.003, target_max_error_rad=0.0, fast_weight=0.0,
-                                       seed=1)).net
+    return fit(
+        samples, 0, TrainConfig(epochs=600, target_mae_rad=0.003, target_max_error_rad=0.0, fast_weight=0.0, seed=1)
+    ).net
 
 
 def small_config(**kw) -> FinetuneConfig:
-    base = dict(samples=192, workers=1, envs_per_worker=2, steps_per_env=16, hold_s=0.1, checkpoint_every=2,
-                ppo=PPOConfig(update_epochs=2, minibatches=2))
+    base = dict(
+        samples=192,
+        workers=1,
+        envs_per_worker=2,
+        steps_per_env=16,
+        hold_s=0.1,
+        checkpoint_every=2,
+        ppo=PPOConfig(update_epochs=2, minibatches=2),
+    )
     base.update(kw)
     return FinetuneConfig(**base)
 
@@ -164,7 +182,7 @@ def test_hybrid_start_sends_the_clones_commands_cycle_by_cycle(clone):
             obs = world.step(action)
         commands.append(rows)
     assert 20 <= reference.kick_cycles <= 30
-    for (v_clone, done_clone), (v_ours, done_ours) in zip(*commands):
+    for (v_clone, done_clone), (v_ours, done_ours) in zip(*commands, strict=True):
         assert np.array_equal(v_clone, v_ours) and done_clone == done_ours
 
 
@@ -251,9 +269,29 @@ def test_resume_after_sigkill_gives_the_uninterrupted_weights(clone, tmp_path):
     from k2p.imitation.checkpoint import save_checkpoint
 
     save_checkpoint(tmp_path / "clone.pt", clone)
-    args = [sys.executable, "-m", "k2p.cli", "finetune", str(tmp_path / "clone.pt"), "--samples", "640",
-            "--workers", "1", "--envs-per-worker", "2", "--steps-per-env", "16", "--epochs", "2", "--target-kl", "0",
-            "--checkpoint-every", "2", "--seed", "5"]
+    args = [
+        sys.executable,
+        "-m",
+        "k2p.cli",
+        "finetune",
+        str(tmp_path / "clone.pt"),
+        "--samples",
+        "640",
+        "--workers",
+        "1",
+        "--envs-per-worker",
+        "2",
+        "--steps-per-env",
+        "16",
+        "--epochs",
+        "2",
+        "--target-kl",
+        "0",
+        "--checkpoint-every",
+        "2",
+        "--seed",
+        "5",
+    ]
     subprocess.run([*args, "-o", str(tmp_path / "whole")], check=True, capture_output=True)
     run = tmp_path / "killed"
     proc = subprocess.Popen([*args, "-o", str(run)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -288,11 +326,11 @@ def test_finetune_checkpoint_is_a_kick_source(clone, tmp_path):
 def test_bad_checkpoint_is_a_one_line_error(tmp_path):
     bad = tmp_path / "x.pt"
     torch.save({"kind": "k2p-finetune", "schema_version": 1, "config": "{"}, bad)
-    proc = subprocess.run([sys.executable, "-m", "k2p.cli", "eval", str(bad), "--trials", "1"], capture_output=True,
-                          text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "k2p.cli", "eval", str(bad), "--trials", "1"], capture_output=True, text=True
+    )
     errors = [line for line in proc.stderr.splitlines() if ": error:" in line]
     assert proc.returncode == 2 and len(errors) == 1 and "Traceback" not in proc.stderr and "x.pt" in errors[0]
-
 
 
 @pytest.mark.slow
@@ -302,10 +340,37 @@ def test_two_ranks_on_loopback_train_one_model(clone, tmp_path):
     save_checkpoint(tmp_path / "clone.pt", clone)
     runs = []
     for name in ("a", "b"):
-        cmd = [sys.executable, "-m", "torch.distributed.run", "--nproc_per_node", "2", "--master_addr", "127.0.0.1",
-               "--master_port", str(29617 + len(runs)), "-m", "k2p.cli", "finetune", str(tmp_path / "clone.pt"),
-               "-o", str(tmp_path / name), "--samples", "128", "--workers", "1", "--envs-per-worker", "2",
-               "--steps-per-env", "16", "--epochs", "2", "--target-kl", "0", "--seed", "3"]
+        cmd = [
+            sys.executable,
+            "-m",
+            "torch.distributed.run",
+            "--nproc_per_node",
+            "2",
+            "--master_addr",
+            "127.0.0.1",
+            "--master_port",
+            str(29617 + len(runs)),
+            "-m",
+            "k2p.cli",
+            "finetune",
+            str(tmp_path / "clone.pt"),
+            "-o",
+            str(tmp_path / name),
+            "--samples",
+            "128",
+            "--workers",
+            "1",
+            "--envs-per-worker",
+            "2",
+            "--steps-per-env",
+            "16",
+            "--epochs",
+            "2",
+            "--target-kl",
+            "0",
+            "--seed",
+            "3",
+        ]
         subprocess.run(cmd, check=True, capture_output=True, timeout=600)
         runs.append(load_checkpoint(tmp_path / name / "checkpoint.pt"))
     a, b = runs
@@ -314,7 +379,8 @@ def test_two_ranks_on_loopback_train_one_model(clone, tmp_path):
     assert all(torch.equal(wa[k], v) for k, v in _weights(b).items())
     start = build_model(a.config, clone, 22).state_dict()
     assert not torch.equal(start["log_std"], wa["log_std"]) or not all(
-        torch.equal(start[k], wa[k]) for k in wa if k.startswith("base."))
+        torch.equal(start[k], wa[k]) for k in wa if k.startswith("base.")
+    )
 
 
 def test_exports_onnx_with_normalisation_and_keyframes_that_replay_the_policy(clone, tmp_path):

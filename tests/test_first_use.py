@@ -70,12 +70,15 @@ def test_convert_keeps_the_robot_type(tmp_path, capsys):
     assert rc == 0 and json.loads(text)["robot_type"] == 4
 
 
-@pytest.mark.parametrize("rel, kw", [
-    ("fcportugal/slot/r4/Kick_Motion.xml", {}),
-    ("utaustinvilla/skills/kick.skl", {"params": [PARAMS / "defaultParams.txt", PARAMS / "defaultParams_t4.txt"]}),
-    ("dreamwing3d/Apollo_Open_Motion/Kick_15M_t0_Right.txt", {}),
-    ("miracle3d/skills/dajiao_master.skl", {"robot_type": 4}),
-])
+@pytest.mark.parametrize(
+    "rel, kw",
+    [
+        ("fcportugal/slot/r4/Kick_Motion.xml", {}),
+        ("utaustinvilla/skills/kick.skl", {"params": [PARAMS / "defaultParams.txt", PARAMS / "defaultParams_t4.txt"]}),
+        ("dreamwing3d/Apollo_Open_Motion/Kick_15M_t0_Right.txt", {}),
+        ("miracle3d/skills/dajiao_master.skl", {"robot_type": 4}),
+    ],
+)
 def test_every_writer_keeps_every_field_its_format_holds(tmp_path, rel, kw):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -233,8 +236,16 @@ def test_repeated_params_flags_accumulate(capsys):
 def test_outputs_of_the_wrong_kind_are_refused_before_any_work(tmp_path, capsys):
     _one_line_error(capsys, "clone", tmp_path / "missing.npz", "-o", tmp_path / "out.onnx", match="k2p export")
     _one_line_error(capsys, "dataset", OUR_KICK, "-o", tmp_path / "out.csv", match="written as .npz")
-    _one_line_error(capsys, "export", tmp_path / "missing.pt", "-o", tmp_path / "x.kf.toml", "--to", "onnx",
-                    match="--to onnx writes an .onnx file")
+    _one_line_error(
+        capsys,
+        "export",
+        tmp_path / "missing.pt",
+        "-o",
+        tmp_path / "x.kf.toml",
+        "--to",
+        "onnx",
+        match="--to onnx writes an .onnx file",
+    )
     assert not list(tmp_path.iterdir())
 
 
@@ -330,7 +341,11 @@ def test_shared_options_are_defined_once_with_the_configs_defaults():
     args = build_parser("clone").parse_args(["clone", "d.npz", "-o", "c.pt"])
     config = TrainConfig()
     assert (args.epochs, args.target_mae, args.target_max_error, args.lr) == (
-        config.epochs, config.target_mae_rad, config.target_max_error_rad, config.lr)
+        config.epochs,
+        config.target_mae_rad,
+        config.target_max_error_rad,
+        config.lr,
+    )
 
 
 def test_the_source_registry_lives_in_the_library_and_keyframes_never_import_torch():

@@ -61,7 +61,7 @@ def test_writable_formats_round_trip_through_native(tmp_path, rel, kw, fmt):
     m = _load(rel, kw)
     save_motion(m, tmp_path / "m.kf.toml")
     native = load_motion(tmp_path / "m.kf.toml")
-    out = tmp_path / f"r{m.robot_type}" / f"{external(rel).name.split('.')[0]}.{ 'skl' if fmt == 'ut' else 'xml'}"
+    out = tmp_path / f"r{m.robot_type}" / f"{external(rel).name.split('.')[0]}.{'skl' if fmt == 'ut' else 'xml'}"
     save_motion(native, out, fmt=fmt)
     back = load_motion(out, robot_type=m.robot_type)
     assert back == m
@@ -75,8 +75,12 @@ def test_kinematic_execution_differs_when_a_target_changes(tmp_path):
 
     m = _load("fcportugal/slot/r0/Kick_Motion.xml", {})
     f0 = m.frames[0]
-    changed = KeyframeMotion((Keyframe(f0.duration_s, {**f0.targets_rad, "llj3": f0.targets_rad["llj3"] + 1e-3}),
-                              *m.frames[1:]), m.robot_type, m.execution, m.name)
+    changed = KeyframeMotion(
+        (Keyframe(f0.duration_s, {**f0.targets_rad, "llj3": f0.targets_rad["llj3"] + 1e-3}), *m.frames[1:]),
+        m.robot_type,
+        m.execution,
+        m.name,
+    )
     start = standing_pose_rad(0)
     diff = np.max(np.abs(execute_kinematic(m, start).q_rad - execute_kinematic(changed, start).q_rad))
     assert diff > 1e-4
@@ -120,13 +124,24 @@ def test_cli_convert_mirror_and_formats(tmp_path, capsys):
     left = _load("dreamwing3d/Apollo_Open_Motion/Kick_15M_t0_Left.txt", {})
     assert load_motion(out).frames == left.frames
     skl = tmp_path / "kick_r.skl"
-    argv = ["convert", str(external("utaustinvilla/skills/kick.skl")), "-o", str(skl), "--skill",
-            "KICK_RIGHT_LEG", "--robot-type", "4", "--params", *map(str, ut_params(4))]
+    argv = [
+        "convert",
+        str(external("utaustinvilla/skills/kick.skl")),
+        "-o",
+        str(skl),
+        "--skill",
+        "KICK_RIGHT_LEG",
+        "--robot-type",
+        "4",
+        "--params",
+        *map(str, ut_params(4)),
+    ]
     assert main(argv) == 0
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FormatWarning)
         assert load_motion(skl, robot_type=4) == load_motion(
-            external("utaustinvilla/skills/kick.skl"), params=ut_params(4), skill="KICK_RIGHT_LEG", robot_type=4)
+            external("utaustinvilla/skills/kick.skl"), params=ut_params(4), skill="KICK_RIGHT_LEG", robot_type=4
+        )
     xml = tmp_path / "r0" / "Kick_Motion.xml"
     assert main(["convert", str(external("fcportugal/slot/r0/Kick_Motion.xml")), "-o", str(xml)]) == 0
     assert load_motion(xml) == _load("fcportugal/slot/r0/Kick_Motion.xml", {})

@@ -27,11 +27,44 @@ SEEDS: dict[str, list[str]] = {
     "bhuman-mof": ["spl-bhuman/Config/mof/sitDown.mof"],
     "runswift-pos": ["spl-runswift/pos/getupFront.pos"],
 }
-AIUT = (b"500 0 0 -84 0 -67 -52 0 0 12 -26 20 0 0 0 12 -26 20 0 -84 0 67 52 25 45\n"
-        b"200 0 0 -84 0 -67 -52 0 10 12 -130 47 -10 0 10 12 -26 23 -10 -84 0 67 52 52 52\n")
-SPECIAL = [b"nan", b"inf", b"-inf", b"1e999", b"-0", b"0", b"", b"((((", b")", b"$", b"$kick_p1", b"--",
-           b"end", b"\x00", b"\xff\xfe", b"99999999999999999999", b"<", b"&lol;", b"[[frame]]", b"=",
-           b"\n", b"\t", b"#", b"//", b"\"", b"!", b"-", b"*", b"1e-320", b"(", b"ENDSTATE", b"STARTSTATE"]
+AIUT = (
+    b"500 0 0 -84 0 -67 -52 0 0 12 -26 20 0 0 0 12 -26 20 0 -84 0 67 52 25 45\n"
+    b"200 0 0 -84 0 -67 -52 0 10 12 -130 47 -10 0 10 12 -26 23 -10 -84 0 67 52 52 52\n"
+)
+SPECIAL = [
+    b"nan",
+    b"inf",
+    b"-inf",
+    b"1e999",
+    b"-0",
+    b"0",
+    b"",
+    b"((((",
+    b")",
+    b"$",
+    b"$kick_p1",
+    b"--",
+    b"end",
+    b"\x00",
+    b"\xff\xfe",
+    b"99999999999999999999",
+    b"<",
+    b"&lol;",
+    b"[[frame]]",
+    b"=",
+    b"\n",
+    b"\t",
+    b"#",
+    b"//",
+    b'"',
+    b"!",
+    b"-",
+    b"*",
+    b"1e-320",
+    b"(",
+    b"ENDSTATE",
+    b"STARTSTATE",
+]
 MAX_CASE_S = 5.0
 """CPU seconds per case (process time, so a loaded machine does not make it flaky)."""
 
@@ -80,8 +113,14 @@ def mutated(draw, seeds: list[bytes]) -> bytes:
 
 def _check(name: str, data: bytes, tmp_dir: Path) -> None:
     spec = get_format(name)
-    ext = {"k2p": ".kf.toml", "ut": ".skl", "fcp": ".xml", "magma": ".mfb", "bhuman-mof": ".mof",
-           "runswift-pos": ".pos"}.get(name, ".txt")
+    ext = {
+        "k2p": ".kf.toml",
+        "ut": ".skl",
+        "fcp": ".xml",
+        "magma": ".mfb",
+        "bhuman-mof": ".mof",
+        "runswift-pos": ".pos",
+    }.get(name, ".txt")
     path = tmp_dir / f"fuzz{ext}"
     start = time.process_time()
     with warnings.catch_warnings():
@@ -100,8 +139,9 @@ def _fuzz_test(name: str, n: int):
     def run(tmp_path_factory):
         tmp = tmp_path_factory.mktemp(f"fuzz_{name}")
         seeds = _seeds(tmp)[name]
-        cfg = settings(max_examples=n, deadline=None, database=None, derandomize=True,
-                       suppress_health_check=list(HealthCheck))
+        cfg = settings(
+            max_examples=n, deadline=None, database=None, derandomize=True, suppress_health_check=list(HealthCheck)
+        )
 
         @cfg
         @given(st.binary(max_size=2000))
@@ -131,8 +171,10 @@ def test_fuzz_10k(name, tmp_path_factory):
 
 
 @settings(max_examples=200, deadline=None, database=None, derandomize=True, suppress_health_check=list(HealthCheck))
-@given(st.sampled_from([".txt", ".skl", ".xml", ".kf.toml", ".toml", ".mfb", ".mof", ".pos", ".dat", ""]),
-       st.binary(max_size=600) | st.sampled_from([AIUT, AIUT.replace(b" 25 45", b""), b"1 " + b"0 " * 22]))
+@given(
+    st.sampled_from([".txt", ".skl", ".xml", ".kf.toml", ".toml", ".mfb", ".mof", ".pos", ".dat", ""]),
+    st.binary(max_size=600) | st.sampled_from([AIUT, AIUT.replace(b" 25 45", b""), b"1 " + b"0 " * 22]),
+)
 def test_fuzz_detection_and_load_motion(ext, data):
     import tempfile
 

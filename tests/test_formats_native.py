@@ -192,7 +192,11 @@ def test_hand_edit_keeps_comments(tmp_path):
 
 
 def test_radian_files_read_bit_for_bit_and_clip(tmp_path):
-    text = GOOD.replace('angle_unit = "deg"', 'angle_unit = "rad"').replace("rlj4 = -30", "rlj4 = -0.3").replace("5.5", "0.05")
+    text = (
+        GOOD.replace('angle_unit = "deg"', 'angle_unit = "rad"')
+        .replace("rlj4 = -30", "rlj4 = -0.3")
+        .replace("5.5", "0.05")
+    )
     m = load_motion(_write(tmp_path, text.replace("rlj3 = 18.0", "rlj3 = 0.1234567890123")))
     assert m.frames[0].targets_rad == {"rlj3": 0.1234567890123, "rlj4": -0.3}
     with pytest.warns(ClipWarning, match="rlj3"):

@@ -23,15 +23,29 @@ def _quiet(path, **kw):
 
 # --- FC Portugal -------------------------------------------------------------------------
 
+
 def test_fcp_kick_values_signs_and_type_from_folder():
     m = load_motion(external("fcportugal/slot/r0/Kick_Motion.xml"))
     assert (m.name, m.robot_type, m.execution.value) == ("Kick_Motion", 0, "reach")
     assert [f.duration_s for f in m.frames] == [0.22, 0.12]
     # id 5 = rlj2 is sign-flipped in FCP: angle -10 is raw +10
-    assert m.frames[0].targets_rad == {"rlj2": R(10), "llj3": R(40), "rlj3": R(65), "llj4": R(-60),
-                                       "rlj4": R(-115), "llj5": R(60), "rlj5": R(10)}
-    assert m.frames[1].targets_rad == {"rlj1": R(-45), "llj3": R(-25), "rlj3": R(80), "llj4": R(0),
-                                       "rlj4": R(0), "llj5": R(30)}
+    assert m.frames[0].targets_rad == {
+        "rlj2": R(10),
+        "llj3": R(40),
+        "rlj3": R(65),
+        "llj4": R(-60),
+        "rlj4": R(-115),
+        "llj5": R(60),
+        "rlj5": R(10),
+    }
+    assert m.frames[1].targets_rad == {
+        "rlj1": R(-45),
+        "llj3": R(-25),
+        "rlj3": R(80),
+        "llj4": R(0),
+        "rlj4": R(0),
+        "llj5": R(30),
+    }
     assert [f.source_line for f in m.frames] == [4, 13]
     assert load_motion(external("fcportugal/slot/r4/Kick_Motion.xml")).robot_type == 4
 
@@ -47,8 +61,12 @@ def test_fcp_get_up_clips_flipped_joint_with_its_line():
 
 
 def test_fcp_native_fcp_round_trip_exact(tmp_path):
-    for rel in ("fcportugal/slot/r0/Kick_Motion.xml", "fcportugal/slot/r4/Kick_Motion.xml",
-                "fcportugal/slot/r0/Get_Up_Front.xml", "fcportugal/slot/common/Squat.xml"):
+    for rel in (
+        "fcportugal/slot/r0/Kick_Motion.xml",
+        "fcportugal/slot/r4/Kick_Motion.xml",
+        "fcportugal/slot/r0/Get_Up_Front.xml",
+        "fcportugal/slot/common/Squat.xml",
+    ):
         m = _quiet(external(rel))
         save_motion(m, tmp_path / "m.kf.toml")
         native = load_motion(tmp_path / "m.kf.toml")
@@ -66,7 +84,7 @@ def test_fcp_native_fcp_round_trip_exact(tmp_path):
         ('<behavior>\n<slot delta="0.1">\n<move id="24" angle="3"/></slot></behavior>', 3, "id 0..23"),
         ('<behavior>\n<slot delta="0.1">\n<move id="2" angle="x"/></slot></behavior>', 3, "not a number"),
         ('<behavior>\n<slot delta="0.1">\n<move id="14" angle="3">\n</slot></behavior>', 4, "bad XML"),
-        ('<behaviour>\n</behaviour>', 1, "<behavior>"),
+        ("<behaviour>\n</behaviour>", 1, "<behavior>"),
     ],
 )
 def test_fcp_errors_name_the_line(tmp_path, xml, line, needle):
@@ -78,8 +96,10 @@ def test_fcp_errors_name_the_line(tmp_path, xml, line, needle):
 
 
 def test_fcp_refuses_entity_expansion(tmp_path):
-    bomb = ('<?xml version="1.0"?><!DOCTYPE lolz [<!ENTITY lol "lol"><!ENTITY lol2 "&lol;&lol;&lol;">]>'
-            '<behavior><slot delta="0.1"><move id="2" angle="&lol2;"/></slot></behavior>')
+    bomb = (
+        '<?xml version="1.0"?><!DOCTYPE lolz [<!ENTITY lol "lol"><!ENTITY lol2 "&lol;&lol;&lol;">]>'
+        '<behavior><slot delta="0.1"><move id="2" angle="&lol2;"/></slot></behavior>'
+    )
     path = tmp_path / "bomb.xml"
     path.write_text(bomb)
     with pytest.raises(FormatError, match="refused XML|bad XML"):
@@ -88,14 +108,21 @@ def test_fcp_refuses_entity_expansion(tmp_path):
 
 # --- column formats ----------------------------------------------------------------------
 
+
 def test_robonewbie_kick_values():
     m = load_motion(external("robonewbie/kick_Rijeka2013.txt"))
     assert (m.execution.value, len(m.frames), m.duration_s) == ("linear", 8, 4.5)
     f = m.frames[4]  # "500 0.0 0.0 -90.0 60.0 0.0 0.0 0.0 15.0 70.0 -40.0 -45.0 -15.0 0.0 10.0 ..."
     assert f.duration_s == 0.5
-    assert (f.targets_rad["laj1"], f.targets_rad["laj2"], f.targets_rad["llj2"], f.targets_rad["llj3"],
-            f.targets_rad["llj4"], f.targets_rad["llj5"], f.targets_rad["raj1"]) == (
-        R(-90), R(60), R(15), R(70), R(-40), R(-45), R(-90))
+    assert (
+        f.targets_rad["laj1"],
+        f.targets_rad["laj2"],
+        f.targets_rad["llj2"],
+        f.targets_rad["llj3"],
+        f.targets_rad["llj4"],
+        f.targets_rad["llj5"],
+        f.targets_rad["raj1"],
+    ) == (R(-90), R(60), R(15), R(70), R(-40), R(-45), R(-90))
 
 
 def test_robonewbie_min_max_columns_are_the_joint_limits():
@@ -115,10 +142,19 @@ def test_dreamwing_values_fcp_signs_and_type_from_name():
     assert [f.duration_s for f in m.frames[:3]] == [0.2, 0.3, 0.02]
     f = m.frames[0]  # 0.2 -0.0 -0.0 5.99 6.0 37.0 37.0 -70.02 -70.01 38.01 38.01 -5.99 -6.0 -50.02 ...
     assert (f.targets_rad["llj2"], f.targets_rad["rlj2"], f.targets_rad["llj6"], f.targets_rad["rlj6"]) == (
-        R(5.99), R(-6.0), R(-5.99), R(6.0))
-    assert (f.targets_rad["laj2"], f.targets_rad["raj2"], f.targets_rad["laj3"], f.targets_rad["raj3"],
-            f.targets_rad["laj4"], f.targets_rad["raj4"]) == (R(29.99), R(-29.99), R(-0.08), R(0.08),
-                                                             R(-49.97), R(49.97))
+        R(5.99),
+        R(-6.0),
+        R(-5.99),
+        R(6.0),
+    )
+    assert (
+        f.targets_rad["laj2"],
+        f.targets_rad["raj2"],
+        f.targets_rad["laj3"],
+        f.targets_rad["raj3"],
+        f.targets_rad["laj4"],
+        f.targets_rad["raj4"],
+    ) == (R(29.99), R(-29.99), R(-0.08), R(0.08), R(-49.97), R(49.97))
     assert "llj7" not in m.joints_used and "hj1" not in m.joints_used
 
 
@@ -134,8 +170,10 @@ def test_dreamwing_right_mirrored_is_left_and_mirror_twice_is_identity():
 def test_aiut_line_equals_dajiao_state_0(tmp_path):
     # keyframe-formats.md §5: the AIUT sample's first line equals Miracle3D dajiao_master state 0
     path = tmp_path / "type0-sample-kick.txt"
-    path.write_text("500 0 0 -84 0 -67 -52 0 0 12 -26 20 0 0 0 12 -26 20 0 -84 0 67 52 25 45\n"
-                    "200 0 0 -84 0 -67 -52 0 10 12 -130 47 -10 0 10 12 -26 23 -10 -84 0 67 52 52 52\n")
+    path.write_text(
+        "500 0 0 -84 0 -67 -52 0 0 12 -26 20 0 0 0 12 -26 20 0 -84 0 67 52 25 45\n"
+        "200 0 0 -84 0 -67 -52 0 10 12 -130 47 -10 0 10 12 -26 23 -10 -84 0 67 52 52 52\n"
+    )
     aiut = load_motion(path, robot_type=4)
     dajiao = load_motion(external("miracle3d/skills/dajiao_master.skl"), robot_type=4)
     assert aiut.execution.value == "pcontrol" and detect_format(path, path.read_bytes()).name == "aiut"
@@ -147,8 +185,12 @@ def test_aiut_line_equals_dajiao_state_0(tmp_path):
 
 
 def test_txt_detection_and_ambiguity(tmp_path):
-    assert detect_format(external("robonewbie/kick_Rijeka2013.txt"),
-                         external("robonewbie/kick_Rijeka2013.txt").read_bytes()).name == "robonewbie"
+    assert (
+        detect_format(
+            external("robonewbie/kick_Rijeka2013.txt"), external("robonewbie/kick_Rijeka2013.txt").read_bytes()
+        ).name
+        == "robonewbie"
+    )
     p = external("dreamwing3d/Apollo_Open_Motion/Kick_15M_t0_Left.txt")
     assert detect_format(p, p.read_bytes()).name == "dreamwing"
     odd = tmp_path / "odd.txt"
@@ -170,6 +212,7 @@ def test_column_errors_name_the_line(tmp_path):
 
 
 # --- magma ---------------------------------------------------------------------------------
+
 
 def test_magma_linear_and_sine_sampled_at_50_hz():
     head = _quiet(external("magma/TurnHead.mfb"))
@@ -195,16 +238,34 @@ def test_magma_unsupported_function_names_the_line(tmp_path):
 
 # --- SPL ---------------------------------------------------------------------------------
 
+
 def test_bhuman_mof_signs_keep_and_dropped_joints():
     with pytest.warns(FormatWarning, match="dropped LWY .line 8,10.*no wrists or hands"):
         m = load_motion(external("spl-bhuman/Config/mof/sitDown.mof"))
     assert (m.name, m.execution.value, [f.duration_s for f in m.frames]) == ("sitDown", "linear", [2.0, 0.5, 0.5, 0.1])
     f = m.frames[0]  # 0.0 -0.7 40.8 9.4 4.6 -2.6 -90.0 0.0 40.8 -9.4 -4.6 2.6 90.0 0.0 0.0 0.0 -50.0 124.0 -67.8 0.0
-    assert (f.targets_rad["hj2"], f.targets_rad["laj1"], f.targets_rad["laj2"], f.targets_rad["laj3"],
-            f.targets_rad["laj4"], f.targets_rad["llj3"], f.targets_rad["llj4"], f.targets_rad["llj5"]) == (
-        R(0.7), R(-40.8), R(9.4), R(4.6), R(-2.6), R(50.0), R(-124.0), R(67.8))
-    assert set(m.frames[1].targets_rad) == {"laj1", "laj2", "laj3", "laj4", "raj1", "raj2", "raj3", "raj4",
-                                            "llj3", "rlj3"}  # '-' keeps
+    assert (
+        f.targets_rad["hj2"],
+        f.targets_rad["laj1"],
+        f.targets_rad["laj2"],
+        f.targets_rad["laj3"],
+        f.targets_rad["laj4"],
+        f.targets_rad["llj3"],
+        f.targets_rad["llj4"],
+        f.targets_rad["llj5"],
+    ) == (R(0.7), R(-40.8), R(9.4), R(4.6), R(-2.6), R(50.0), R(-124.0), R(67.8))
+    assert set(m.frames[1].targets_rad) == {
+        "laj1",
+        "laj2",
+        "laj3",
+        "laj4",
+        "raj1",
+        "raj2",
+        "raj3",
+        "raj4",
+        "llj3",
+        "rlj3",
+    }  # '-' keeps
     assert m.frames[3].targets_rad == {}
 
 
@@ -212,8 +273,14 @@ def test_runswift_pos_rows_and_shared_hip_yaw_pitch():
     m = _quiet(external("spl-runswift/pos/getupFront.pos"))
     assert (len(m.frames), m.frames[0].duration_s, m.frames[0].source_line) == (23, 0.6, 5)
     f = m.frames[0]  # ! 0 29 90 10 0 0 0 0 0 0 0 30 0 0 0 0 30 0 90 -10 0 0 0 0 0 600
-    assert (f.targets_rad["hj2"], f.targets_rad["laj1"], f.targets_rad["laj2"], f.targets_rad["llj5"],
-            f.targets_rad["raj1"], f.targets_rad["raj2"]) == (R(-29), R(-90), R(10), R(-30), R(-90), R(-10))
+    assert (
+        f.targets_rad["hj2"],
+        f.targets_rad["laj1"],
+        f.targets_rad["laj2"],
+        f.targets_rad["llj5"],
+        f.targets_rad["raj1"],
+        f.targets_rad["raj2"],
+    ) == (R(-29), R(-90), R(10), R(-30), R(-90), R(-10))
     g = m.frames[1]  # LHYP -70 drives both sim hips
     assert g.targets_rad["llj1"] == g.targets_rad["rlj1"] == R(-70)
 

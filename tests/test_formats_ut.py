@@ -47,16 +47,30 @@ def test_kick_values_hand_computed_from_default_params():
     f = m.frames[13]
     assert f.targets_rad == {"llj3": R(50 + -19.557993714343954), "llj4": R(-130.0), "llj5": R(-45.0)}
     # state 15 (frame 14): setscale 3 + kick_scale*, targets 90 + kick_p4 (clipped), 0 + kick_p5 (clipped)
-    assert m.frames[14].scales == {"llj3": 3 + 5.295086273579072, "llj4": 3 + 1.9096575829831766,
-                                   "llj5": 3 + 0.7896144070184505}
+    assert m.frames[14].scales == {
+        "llj3": 3 + 5.295086273579072,
+        "llj4": 3 + 1.9096575829831766,
+        "llj5": 3 + 0.7896144070184505,
+    }
     assert m.frames[14].targets_rad == {"llj3": R(100.0), "llj4": R(1.0), "llj5": R(-15 + 76.4847755838874)}
     # inctar chain: state 3 RL3 18+10, RL4 -30-10; state 4 RL4 -40+10, RL5 18-10, settar RL1 -5
     assert m.frames[3].targets_rad == {"rlj3": R(28.0), "rlj4": R(-40.0)}
     assert m.frames[4].targets_rad == {"rlj4": R(-30.0), "rlj5": R(8.0), "rlj1": R(-5.0)}
     # reset LEG_LEFT LEG_RIGHT (no toes on type 0)
     assert m.frames[16].targets_rad == {
-        "llj1": 0.0, "llj2": R(6.0), "llj3": R(18.0), "llj4": R(-30.0), "llj5": R(18.0), "llj6": R(-6.0),
-        "rlj1": 0.0, "rlj2": R(-6.0), "rlj3": R(18.0), "rlj4": R(-30.0), "rlj5": R(18.0), "rlj6": R(6.0)}
+        "llj1": 0.0,
+        "llj2": R(6.0),
+        "llj3": R(18.0),
+        "llj4": R(-30.0),
+        "llj5": R(18.0),
+        "llj6": R(-6.0),
+        "rlj1": 0.0,
+        "rlj2": R(-6.0),
+        "rlj3": R(18.0),
+        "rlj4": R(-30.0),
+        "rlj5": R(18.0),
+        "rlj6": R(6.0),
+    }
     # waits 0.3 0.1 0.1 0.1 0.1 0.06 0.06 0.06 0.06 0.4 0.2 0.2 0.2 0.5 0.5 0.1 0.8
     waits = [0.3, 0.1, 0.1, 0.1, 0.1, 0.06, 0.06, 0.06, 0.06, 0.4, 0.2, 0.2, 0.2, 0.5, 0.5, 0.1, 0.8]
     assert [round(f.duration_s * 50) for f in m.frames] == [round(w * 50) for w in waits]
@@ -78,7 +92,10 @@ def test_reflectskill_is_the_mirror_with_the_head_kept():
 def test_clipping_is_reported_with_line_and_strict_fails():
     with pytest.warns(ClipWarning) as record:
         load_motion(external("utaustinvilla/skills/kick.skl"), params=ut_params(0))
-    assert {(w.message.line, w.message.joint) for w in record if isinstance(w.message, ClipWarning)} >= {(89, "llj4"), (96, "llj3")}
+    assert {(w.message.line, w.message.joint) for w in record if isinstance(w.message, ClipWarning)} >= {
+        (89, "llj4"),
+        (96, "llj3"),
+    }
     with pytest.raises(FormatError, match=r"kick\.skl:89: joint llj4: target -211.33"):
         load_motion(external("utaustinvilla/skills/kick.skl"), params=ut_params(0), strict=True)
 
@@ -105,14 +122,22 @@ end   # a settar over two lines
 wait $w end
 ENDSTATE"""
     m = _skill(tmp_path, body, "p\t-8.5\nq\t-4.25\nw\t0.001 \n")
-    assert m.frames[0].targets_rad == {"raj3": R(-87.5), "rlj6": R(-11.0), "llj3": R(-8.5),
-                                       "llj4": R(-99.25), "llj5": R(2.0), "llj1": R(-1.0)}
+    assert m.frames[0].targets_rad == {
+        "raj3": R(-87.5),
+        "rlj6": R(-11.0),
+        "llj3": R(-8.5),
+        "llj4": R(-99.25),
+        "llj5": R(2.0),
+        "llj1": R(-1.0),
+    }
     assert m.frames[0].duration_s == 0.02  # wait 0.001 lasts one cycle
 
 
 def test_durations_follow_ut_state_timing(tmp_path):
-    body = "\n".join(f"STARTSTATE\nsettar EFF_LL1 0 end\n{w}\nENDSTATE" for w in
-                     ("wait 0.05 end", "wait 0.04 end", "wait -1 end", "", "wait 0.0201 end", "wait 1.0 end"))
+    body = "\n".join(
+        f"STARTSTATE\nsettar EFF_LL1 0 end\n{w}\nENDSTATE"
+        for w in ("wait 0.05 end", "wait 0.04 end", "wait -1 end", "", "wait 0.0201 end", "wait 1.0 end")
+    )
     m = _skill(tmp_path, body)
     assert [round(f.duration_s * 50) for f in m.frames] == [3, 2, 1, 1, 1, 50]
 

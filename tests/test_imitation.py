@@ -74,7 +74,9 @@ def test_input_is_normalised_and_clamped_inside_the_module():
     first = net.mlp[0]
     t = torch.tensor([[0.0], [1.0], [2.0], [3.0], [-1.0]])
     h = first((t.clamp(0, 2) - 1.0) / 1.0)
-    assert torch.allclose(net.mlp[0]((torch.minimum(torch.maximum(t, net.in_lo), net.in_hi) - net.in_offset) / net.in_scale), h)
+    assert torch.allclose(
+        net.mlp[0]((torch.minimum(torch.maximum(t, net.in_lo), net.in_hi) - net.in_offset) / net.in_scale), h
+    )
     y = net(t)
     assert torch.equal(y[3], y[2]) and torch.equal(y[4], y[0])  # beyond the motion: its end poses
 
@@ -259,7 +261,9 @@ def test_the_flag_ends_the_motion(trained):
     zeros3 = np.zeros(3)
 
     def done_at(t: float) -> bool:
-        obs = Observation(t, round(t / CYCLE_S), np.zeros(22), np.zeros(22), zeros3, np.array([1.0, 0, 0, 0]), zeros3, zeros3, zeros3)
+        obs = Observation(
+            t, round(t / CYCLE_S), np.zeros(22), np.zeros(22), zeros3, np.array([1.0, 0, 0, 0]), zeros3, zeros3, zeros3
+        )
         return policy.act(obs).done
 
     assert not done_at(0.0) and not done_at(duration / 2)
@@ -336,8 +340,25 @@ def cli_clone(tmp_path_factory, dataset_file):
     ckpt = tmp_path_factory.mktemp("clone") / "clone.pt"
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
-        code = main(["clone", str(dataset_file), "-o", str(ckpt), "--seed", "1", "--target-mae", "0.006",
-                     "--target-max-error", "0", "--fast-weight", "0", "--targets", "dataset", "--json"])
+        code = main(
+            [
+                "clone",
+                str(dataset_file),
+                "-o",
+                str(ckpt),
+                "--seed",
+                "1",
+                "--target-mae",
+                "0.006",
+                "--target-max-error",
+                "0",
+                "--fast-weight",
+                "0",
+                "--targets",
+                "dataset",
+                "--json",
+            ]
+        )
     assert code == 0
     return ckpt, json.loads(out.getvalue())
 
@@ -440,7 +461,9 @@ def test_world_command_path_reproduces_the_keyframe_players_commands():
     arrays = world_command_arrays(motion)
     end = int(np.flatnonzero(arrays.end_flag > 0.5)[0])
     assert end == KeyframePlayer(motion).total_cycles + 1 and arrays.targets == "world"
-    frames = tuple(Keyframe(CYCLE_S, dict(zip(motion.joint_names, row, strict=True))) for row in arrays.q_rad[2 : end + 1])
+    frames = tuple(
+        Keyframe(CYCLE_S, dict(zip(motion.joint_names, row, strict=True))) for row in arrays.q_rad[2 : end + 1]
+    )
     replay = KeyframeMotion(frames, robot_type=0, execution=Execution.REACH)
     world = KickWorld()
     steps = (end + 10) * CYCLE_S
@@ -458,8 +481,12 @@ def test_world_command_path_reproduces_the_keyframe_players_commands():
     dataset = build_dataset(interpolate(motion))
     kin = training_arrays(dataset, "dataset").q_rad
     frames = tuple(Keyframe(CYCLE_S, dict(zip(motion.joint_names, row, strict=True))) for row in kin[2 : end + 1])
-    c = run_episode(world, KeyframePlayer(KeyframeMotion(frames, robot_type=0, execution=Execution.REACH)),
-                    max_time_s=steps, ball_offset_m=(0.0, 0.0))
+    c = run_episode(
+        world,
+        KeyframePlayer(KeyframeMotion(frames, robot_type=0, execution=Execution.REACH)),
+        max_time_s=steps,
+        ball_offset_m=(0.0, 0.0),
+    )
     assert np.abs(c.q_rad[: active + 1] - a.q_rad[: active + 1]).max() > 0.01
 
 
@@ -494,8 +521,9 @@ def test_the_clone_of_the_default_kick_kicks_like_it():
         assert result.mae_rad <= config.target_mae_rad
         assert result.max_error_rad == pytest.approx(largest[seed], rel=0.1), (seed, result.max_error_rad)
         net = result.net.eval()
-        clone = run_protocol(lambda net=net: ClonePolicy(net.config, torch_evaluator(net)), trials=100, seed=0,
-                             workers=2)
+        clone = run_protocol(
+            lambda net=net: ClonePolicy(net.config, torch_evaluator(net)), trials=100, seed=0, workers=2
+        )
         assert clone.accuracy == keyframe.accuracy == 1.0 and clone.fall_rate == 0.0, (seed, clone.summary_line())
         share = clone.distance_mean_m / keyframe.distance_mean_m
         assert 0.96 <= share <= 0.99, (seed, share)  # docs/cloning.md: 97.3-97.7 %

@@ -21,11 +21,13 @@ def _motion(frames, execution=Execution.REACH, robot_type=0):
     return KeyframeMotion(tuple(frames), robot_type=robot_type, execution=execution)
 
 
-SLOW = _motion([
-    Keyframe(0.4, {"rlj3": D(30), "llj2": D(10)}),
-    Keyframe(0.3, {"rlj3": D(10)}),
-    Keyframe(0.5, {"rlj3": D(40), "llj2": D(-5)}),
-])
+SLOW = _motion(
+    [
+        Keyframe(0.4, {"rlj3": D(30), "llj2": D(10)}),
+        Keyframe(0.3, {"rlj3": D(10)}),
+        Keyframe(0.5, {"rlj3": D(40), "llj2": D(-5)}),
+    ]
+)
 
 
 def test_sample_grid():

@@ -49,7 +49,9 @@ def _load(rel: str, kw: dict):
         return load_motion(OUR_KICK if rel == "ours" else external(rel), **kw)
 
 
-@pytest.mark.parametrize("rel, kw, foot", KICKS + [("ours", {}, "right")], ids=lambda x: x if isinstance(x, str) else "")
+@pytest.mark.parametrize(
+    "rel, kw, foot", KICKS + [("ours", {}, "right")], ids=lambda x: x if isinstance(x, str) else ""
+)
 def test_kicking_foot_of_every_team_kick_and_of_its_mirror(rel, kw, foot):
     motion = _load(rel, kw)
     for m, expected in ((motion, foot), (mirror_motion(motion), "left" if foot == "right" else "right")):
@@ -58,10 +60,13 @@ def test_kicking_foot_of_every_team_kick_and_of_its_mirror(rel, kw, foot):
         assert estimate.foot == expected
         assert estimate.margin_m > 0.10 and estimate.clear, estimate  # a clear decision, not a coin toss
     # the mirror's evidence is the original's, sides swapped
-    mirrored = kicking_foot(motion.robot_type, execute_kinematic(mirror_motion(motion), standing_pose_rad(
-        motion.robot_type), hold_s=0.2).q_rad)
-    original = kicking_foot(motion.robot_type, execute_kinematic(motion, standing_pose_rad(motion.robot_type),
-                                                                 hold_s=0.2).q_rad)
+    mirrored = kicking_foot(
+        motion.robot_type,
+        execute_kinematic(mirror_motion(motion), standing_pose_rad(motion.robot_type), hold_s=0.2).q_rad,
+    )
+    original = kicking_foot(
+        motion.robot_type, execute_kinematic(motion, standing_pose_rad(motion.robot_type), hold_s=0.2).q_rad
+    )
     assert mirrored.lift_m["left"] == pytest.approx(original.lift_m["right"], abs=1e-9)
     assert mirrored.reach_m["right"] == pytest.approx(original.reach_m["left"], abs=1e-9)
 
@@ -104,8 +109,9 @@ def test_forced_foot_places_the_ball_in_front_of_it():
     assert left[0] == pytest.approx(right[0], abs=1e-4)
     assert left[1] == pytest.approx(-right[1], abs=1e-3)
     assert right[1] < 0 < left[1]
-    report = evaluate(keyframe_source(_load("ours", {})), WorldConfig(), trials=2, seed=0,
-                      protocol=Protocol(foot="left"))
+    report = evaluate(
+        keyframe_source(_load("ours", {})), WorldConfig(), trials=2, seed=0, protocol=Protocol(foot="left")
+    )
     assert report.foot == "left" and report.accuracy == 0.0  # the right foot swings past a ball on the left
 
 

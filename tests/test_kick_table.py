@@ -29,14 +29,17 @@ def test_grid_spec():
     assert g.angle_rad == pytest.approx((math.radians(-30), math.radians(45)))
 
 
-@pytest.mark.parametrize("spec, message", [
-    ("strength=0.5:1:3,offset=-0.02:0.02:3", "missing axis angle"),
-    ("strength=1:0.5:3,offset=-0.02:0.02:3,angle=0:0", "LO < HI"),
-    ("strength=0.5:1:1,offset=-0.02:0.02:3,angle=0:0", "integer N >= 2"),
-    ("strength=0.5:1:3,offset=-0.02:0.02:3,angle=10:0", "angle"),
-    ("power=0.5:1:3", "unknown axis 'power'"),
-    ("strength=a:b:c", "numbers"),
-])
+@pytest.mark.parametrize(
+    "spec, message",
+    [
+        ("strength=0.5:1:3,offset=-0.02:0.02:3", "missing axis angle"),
+        ("strength=1:0.5:3,offset=-0.02:0.02:3,angle=0:0", "LO < HI"),
+        ("strength=0.5:1:1,offset=-0.02:0.02:3,angle=0:0", "integer N >= 2"),
+        ("strength=0.5:1:3,offset=-0.02:0.02:3,angle=10:0", "angle"),
+        ("power=0.5:1:3", "unknown axis 'power'"),
+        ("strength=a:b:c", "numbers"),
+    ],
+)
 def test_grid_spec_errors(spec, message):
     with pytest.raises(ConfigError, match=message):
         GridSpec.parse(spec)
@@ -44,11 +47,15 @@ def test_grid_spec_errors(spec, message):
 
 def _motion() -> KeyframeMotion:
     deg = math.radians
-    return KeyframeMotion((
-        Keyframe(0.2, {"rlj3": deg(10.0), "rlj4": deg(-60.0)}),
-        Keyframe(0.1, {"rlj3": deg(60.0), "rlj4": deg(-10.0), "llj2": deg(5.0)}),  # the swing: 100 deg of right leg
-        Keyframe(0.3, {"rlj3": deg(20.0), "rlj4": deg(-40.0)}),  # back: 70 deg
-    ), robot_type=0, execution=Execution.REACH)
+    return KeyframeMotion(
+        (
+            Keyframe(0.2, {"rlj3": deg(10.0), "rlj4": deg(-60.0)}),
+            Keyframe(0.1, {"rlj3": deg(60.0), "rlj4": deg(-10.0), "llj2": deg(5.0)}),  # the swing: 100 deg of right leg
+            Keyframe(0.3, {"rlj3": deg(20.0), "rlj4": deg(-40.0)}),  # back: 70 deg
+        ),
+        robot_type=0,
+        execution=Execution.REACH,
+    )
 
 
 def test_kick_frame_and_strength_scaling():
@@ -86,8 +93,17 @@ def _linear_table(success=None) -> KickTable:
     rest = np.stack([rest, rest * 0.9])
     height = np.stack([np.full(s_grid.shape, 0.05), np.full(s_grid.shape, 0.5)])
     ok = np.ones((2, 3, 3)) if success is None else success
-    return KickTable(("low", "lob"), s, o, (math.radians(-40), math.radians(40)), rest, np.zeros((2, 3, 3)),
-                     height, ok, {"kick_frames": [[2, 2], [2, 2]]})
+    return KickTable(
+        ("low", "lob"),
+        s,
+        o,
+        (math.radians(-40), math.radians(40)),
+        rest,
+        np.zeros((2, 3, 3)),
+        height,
+        ok,
+        {"kick_frames": [[2, 2], [2, 2]]},
+    )
 
 
 def _analytic(source: int, s: float, o: float, a: float) -> np.ndarray:
@@ -138,10 +154,21 @@ def test_table_file_round_trip(tmp_path):
 
 def test_cli_errors_are_one_line(tmp_path, capsys):
     _linear_table().save(tmp_path / "t.npz")
-    assert "LO < HI" in cli_error(["kick-table", str(NATIVE), "--grid", "strength=1:0:3,offset=0:0.01:2,angle=0:0",
-                                    "-o", str(tmp_path / "x.npz")], capsys)
+    assert "LO < HI" in cli_error(
+        [
+            "kick-table",
+            str(NATIVE),
+            "--grid",
+            "strength=1:0:3,offset=0:0.01:2,angle=0:0",
+            "-o",
+            str(tmp_path / "x.npz"),
+        ],
+        capsys,
+    )
     assert "needs --grid" in cli_error(["kick-table", str(NATIVE)], capsys)
-    assert "no such file" in cli_error(["kick-table", "query", str(tmp_path / "none.npz"), "--target", "1", "1"], capsys)
+    assert "no such file" in cli_error(
+        ["kick-table", "query", str(tmp_path / "none.npz"), "--target", "1", "1"], capsys
+    )
     assert "needs --target" in cli_error(["kick-table", "query", str(tmp_path / "t.npz")], capsys)
     (tmp_path / "bad.npz").write_text("not a table")
     assert "bad.npz" in cli_error(["kick-table", "query", str(tmp_path / "bad.npz"), "--target", "1", "1"], capsys)
@@ -152,8 +179,23 @@ def test_small_real_table(tmp_path, capsys):
     from k2p.cli import main
 
     out = tmp_path / "t.npz"
-    assert main(["kick-table", str(NATIVE), "--grid", "strength=0.6:1.0:2,offset=-0.01:0.01:2,angle=-20:20",
-                 "--trials", "1", "--workers", "1", "-o", str(out)]) == 0
+    assert (
+        main(
+            [
+                "kick-table",
+                str(NATIVE),
+                "--grid",
+                "strength=0.6:1.0:2,offset=-0.01:0.01:2,angle=-20:20",
+                "--trials",
+                "1",
+                "--workers",
+                "1",
+                "-o",
+                str(out),
+            ]
+        )
+        == 0
+    )
     table = KickTable.load(out)
     assert table.rest_xy_m.shape == (1, 2, 2, 2)
     assert table.rest_xy_m[0, 1, :, 0].mean() > table.rest_xy_m[0, 0, :, 0].mean()  # stronger goes further

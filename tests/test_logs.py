@@ -31,6 +31,7 @@ def _first_kick_row(rollout) -> int | None:
 
 # ---- S-expressions, lines, streams --------------------------------------------------------------
 
+
 def test_line_nesting_and_errors():
     msg = parse_line("((time 0.2)) (RDS 0 1) ((nd)(nd (SLT 1 2)))")
     assert (msg.state, msg.kind, msg.nodes) == ({"time": ["0.2"]}, "RDS", [["nd"], ["nd", ["SLT", "1", "2"]]])
@@ -82,6 +83,7 @@ def test_reader_memory_does_not_grow_with_the_log(tmp_path):
 
 # ---- joint recovery -----------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("robot_type", range(5))
 def test_recovery_inverts_the_kinematics(robot_type):
     """Random joint angles -> MuJoCo body poses -> server part frames -> the same angles."""
@@ -104,6 +106,7 @@ def test_recovery_inverts_the_kinematics(robot_type):
 
 
 # ---- ground truth: our rollouts written as the server logs them ------------------------------------
+
 
 @pytest.mark.parametrize("robot_type", range(5))
 def test_round_trip_per_type(robot_type, tmp_path):
@@ -151,6 +154,7 @@ def test_right_side_robot_and_coarse_step(tmp_path):
 
 # ---- the shared real log ----------------------------------------------------------------------------
 
+
 def test_the_shared_server_log():
     content = import_log(external_log())
     assert (content.lines, content.full_frames) == (326, 24)
@@ -160,7 +164,14 @@ def test_the_shared_server_log():
     assert robot.frames == 46 + 13 + 11 + 48  # lines 120-165, 231-243, 254-264, 271-318 (SOURCES.md)
     assert robot.residual_max_rad < 1e-3  # every relative rotation is one about the hinge axis
     moved = np.ptp(robot.q_rad, axis=0) > np.radians(5)
-    assert {n for n, m in zip(robot.joint_names, moved, strict=True) if m} <= {"hj1", "hj2", "laj1", "laj2", "laj3", "laj4"}
+    assert {n for n, m in zip(robot.joint_names, moved, strict=True) if m} <= {
+        "hj1",
+        "hj2",
+        "laj1",
+        "laj2",
+        "laj3",
+        "laj4",
+    }
     assert moved.any()
     warnings = " ".join(content.warnings)
     assert "first: line 2" in warnings and "SPL" in warnings and "resampled" in warnings
@@ -169,11 +180,16 @@ def test_the_shared_server_log():
 
 # ---- bad input --------------------------------------------------------------------------------------
 
+
 def test_bad_lines_are_named(tmp_path):
     lines = list(log_lines(ut_kick_rollout(0), LogWriteConfig(step_s=0.1)))
     path = tmp_path / "bad.log"
-    bad = ([lines[0].replace("(nd SMN (setVisible 1) (load StdCapsule", "(nd Foo (setVisible 1) (load StdCapsule")]
-           + lines[1:3] + [lines[3][: len(lines[3]) // 2], "garbage here"] + lines[4:])
+    bad = (
+        [lines[0].replace("(nd SMN (setVisible 1) (load StdCapsule", "(nd Foo (setVisible 1) (load StdCapsule")]
+        + lines[1:3]
+        + [lines[3][: len(lines[3]) // 2], "garbage here"]
+        + lines[4:]
+    )
     path.write_text("\n".join(bad) + "\n")
     content = import_log(path)
     text = "\n".join(content.warnings)
@@ -187,6 +203,7 @@ def test_bad_lines_are_named(tmp_path):
 
 
 # ---- the command --------------------------------------------------------------------------------------
+
 
 def test_command_list_json_and_files(tmp_path, capsys):
     log = tmp_path / "kick.log"
@@ -227,8 +244,22 @@ def test_command_errors_are_one_line(tmp_path, capsys):
 def test_export_rollout_as_simspark_log(tmp_path, capsys):
     rollout = ut_kick_rollout(0)
     rollout.save(tmp_path / "r.npz")
-    assert main(["export", str(tmp_path / "r.npz"), "--to", "simspark-log", "-o", str(tmp_path / "r.log.gz"),
-                 "--log-step", "0.04", "--json"]) == 0
+    assert (
+        main(
+            [
+                "export",
+                str(tmp_path / "r.npz"),
+                "--to",
+                "simspark-log",
+                "-o",
+                str(tmp_path / "r.log.gz"),
+                "--log-step",
+                "0.04",
+                "--json",
+            ]
+        )
+        == 0
+    )
     info = json.loads(capsys.readouterr().out)
     assert info["lines"] == 75 and info["full_messages"] == 1  # 2.96 s: no second full scene (after > 3 s)
     content = import_log(tmp_path / "r.log.gz")
@@ -250,8 +281,9 @@ def test_full_scenes_every_period_and_the_scene_shape_check(tmp_path):
 def test_two_robots_of_two_teams(tmp_path):
     ours, theirs = ut_kick_rollout(0), ut_kick_rollout(4)
     path = tmp_path / "two.log"
-    write_log(ours, path, LogWriteConfig(team="Home"),
-              others=[(theirs, LogWriteConfig(side="right", unum=3, team="Away"))])
+    write_log(
+        ours, path, LogWriteConfig(team="Home"), others=[(theirs, LogWriteConfig(side="right", unum=3, team="Away"))]
+    )
     content = import_log(path)
     assert content.teams == {"left": "Home", "right": "Away"}
     left, right = content.robots

@@ -24,8 +24,22 @@ def test_clone_of_an_imported_kick_kicks_like_the_original(tmp_path, capsys):
     capsys.readouterr()
     common = ["--trials", "20", "--workers", "2", "--json"]
     params = [str(p) for p in ut_params(0)]
-    assert main(["eval", str(external("utaustinvilla/skills/kick.skl")), "--params", *params,
-                 "--skill", "SKILL_KICK_RIGHT_LEG", "--robot-type", "0", *common]) == 0
+    assert (
+        main(
+            [
+                "eval",
+                str(external("utaustinvilla/skills/kick.skl")),
+                "--params",
+                *params,
+                "--skill",
+                "SKILL_KICK_RIGHT_LEG",
+                "--robot-type",
+                "0",
+                *common,
+            ]
+        )
+        == 0
+    )
     original = json.loads(capsys.readouterr().out)
     assert main(["eval", str(tmp_path / "clone.pt"), *common]) == 0
     clone = json.loads(capsys.readouterr().out)

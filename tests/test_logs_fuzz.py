@@ -41,8 +41,9 @@ def _check(data: bytes, path: Path) -> None:
 
 def _fuzz(n: int, tmp: Path) -> None:
     seeds = _seeds()
-    cfg = settings(max_examples=n, deadline=None, database=None, derandomize=True,
-                   suppress_health_check=list(HealthCheck))
+    cfg = settings(
+        max_examples=n, deadline=None, database=None, derandomize=True, suppress_health_check=list(HealthCheck)
+    )
 
     @cfg
     @given(st.binary(max_size=2000) | st.binary(max_size=500).map(lambda b: gzip.compress(b)[: len(b) // 2 + 12]))

@@ -42,8 +42,10 @@ def _play_ut_kick(tmp_path, monkeypatch):
     monkeypatch.setattr(srv, "write_scripts", recording)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        make = load_source(external("utaustinvilla/skills/kick.skl"),
-                           SourceOptions(robot_type=0, params=tuple(ut_params(0)), skill="SKILL_KICK_RIGHT_LEG")).make_policy
+        make = load_source(
+            external("utaustinvilla/skills/kick.skl"),
+            SourceOptions(robot_type=0, params=tuple(ut_params(0)), skill="SKILL_KICK_RIGHT_LEG"),
+        ).make_policy
     stand = standing_pose_rad(0)
     config = WorldConfig()
     percepts: dict[float, np.ndarray] = {}
@@ -73,8 +75,17 @@ def _play_ut_kick(tmp_path, monkeypatch):
             monitor.drain()
             if p.game_time_s:
                 percepts[round(p.game_time_s, 2)] = p.q_rad.copy()
-            obs = Observation(0.02 * (k + 1), k + 1, p.q_rad, np.zeros_like(p.q_rad), zero3, np.array([1.0, 0, 0, 0]),
-                              zero3, zero3, zero3)
+            obs = Observation(
+                0.02 * (k + 1),
+                k + 1,
+                p.q_rad,
+                np.zeros_like(p.q_rad),
+                zero3,
+                np.array([1.0, 0, 0, 0]),
+                zero3,
+                zero3,
+                zero3,
+            )
         agent.close()
         monitor.close()
         server_log = tmp_path / "sparkmonitor.log"
@@ -104,9 +115,11 @@ def test_real_server_logs_of_a_known_kick(tmp_path, monkeypatch):
         assert robot.robot_type == 0 and robot.side == "left" and len(q_log) >= CYCLES - 5
         assert content.step_s == 0.02 and content.step_source == "game time"
         err = np.abs(q_log - q_seen)  # perceptors print 2 decimals of a degree: 1e-4 rad
-        print(f"{path.name}: {len(q_log)} frames paired, joint error max {err.max():.5f} mean {err.mean():.6f} "
-              f"median {np.median(err):.6f} rad; where both parts were resent max {err[exact].max():.6f} rad "
-              f"({100 * exact.mean():.0f} % of the values)")
+        print(
+            f"{path.name}: {len(q_log)} frames paired, joint error max {err.max():.5f} mean {err.mean():.6f} "
+            f"median {np.median(err):.6f} rad; where both parts were resent max {err[exact].max():.6f} rad "
+            f"({100 * exact.mean():.0f} % of the values)"
+        )
         assert err[exact].max() <= 1e-3  # the hinge sign and axes are the perceptors' own
         assert err.mean() <= 1e-3 and err.max() <= 0.03
         kicks = find_kicks(content.robots, content.ball, content.step_s)

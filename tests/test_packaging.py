@@ -57,9 +57,20 @@ HEAVY = ("mujoco", "pinocchio", "torch", "viser", "trimesh")
 
 @pytest.mark.parametrize(
     "module",
-    ["k2p.motion", "k2p.motion.formats", "k2p.motion.player", "k2p.motion.world.actuation", "k2p.motion.world.config",
-     "k2p.motion.robot.spec", "k2p.motion.dataset", "k2p.motion.rollout", "k2p.motion.command", "k2p.motion.world.stand",
-     "k2p.motion.interpolate", *LAZY_PACKAGES],
+    [
+        "k2p.motion",
+        "k2p.motion.formats",
+        "k2p.motion.player",
+        "k2p.motion.world.actuation",
+        "k2p.motion.world.config",
+        "k2p.motion.robot.spec",
+        "k2p.motion.dataset",
+        "k2p.motion.rollout",
+        "k2p.motion.command",
+        "k2p.motion.world.stand",
+        "k2p.motion.interpolate",
+        *LAZY_PACKAGES,
+    ],
 )
 def test_light_modules_load_no_engine(module):
     """Numpy-only modules (and the packages' re-exports) load neither MuJoCo nor Pinocchio."""
@@ -100,8 +111,20 @@ def test_ci_fails_a_skip_and_a_missing_chromium(tmp_path):
     )
     env = {k: v for k, v in os.environ.items() if k not in ("CI", "K2P_CHROMIUM")}
     env["PATH"] = str(tmp_path)  # no chromium on it
-    cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--strict-markers", "-m", "browser or not browser",
-           "-o", "markers=browser: test", str(tmp_path)]
+    cmd = [
+        sys.executable,
+        "-m",
+        "pytest",
+        "-q",
+        "-p",
+        "no:cacheprovider",
+        "--strict-markers",
+        "-m",
+        "browser or not browser",
+        "-o",
+        "markers=browser: test",
+        str(tmp_path),
+    ]
     local = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=tmp_path)
     assert local.returncode == 0 and "2 skipped" in local.stdout, local.stdout
     ci = subprocess.run(cmd, capture_output=True, text=True, env={**env, "CI": "true"}, cwd=tmp_path)

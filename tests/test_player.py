@@ -42,8 +42,10 @@ def test_player_is_a_policy():
 
 
 def test_pcontrol_hand_computed():
-    m = _motion("pcontrol", [Keyframe(0.04, {"rlj3": math.radians(10)}, scales={"rlj3": 2.0}),
-                             Keyframe(0.02, {"rlj3": math.radians(4)})])
+    m = _motion(
+        "pcontrol",
+        [Keyframe(0.04, {"rlj3": math.radians(10)}, scales={"rlj3": 2.0}), Keyframe(0.02, {"rlj3": math.radians(4)})],
+    )
     p = KeyframePlayer(m)
     q = np.zeros(len(NAMES))
     p.reset(_obs(q))
@@ -113,8 +115,10 @@ def test_kinematic_execution_reaches_targets(execution):
 
 def test_kinematic_matches_physics_in_the_air():
     """The robot hung in the air (torso welded): physics follows the kinematic execution."""
-    m = _motion("pcontrol", [Keyframe(0.3, {"rlj3": 0.6, "rlj4": -1.0, "laj1": -1.2}),
-                             Keyframe(0.3, {"rlj3": -0.2, "rlj4": -0.3})])
+    m = _motion(
+        "pcontrol",
+        [Keyframe(0.3, {"rlj3": 0.6, "rlj4": -1.0, "laj1": -1.2}), Keyframe(0.3, {"rlj3": -0.2, "rlj4": -0.3})],
+    )
     world = KickWorld(WorldConfig(settle_s=0.0))
     world.reset()
     d, mdl = world.data, world.model

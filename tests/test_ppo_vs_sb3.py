@@ -22,8 +22,10 @@ def test_our_ppo_reaches_sb3s_return_at_equal_samples():
     for seed in (0, 1):
         model = train_gym(ENV, SAMPLES, seed=seed)
         with torch.no_grad():
-            ours.append(mean_return(ENV, lambda o: model(torch.as_tensor(o, dtype=torch.float32)[None])[0].numpy()))
+            ours.append(
+                mean_return(ENV, lambda o, model=model: model(torch.as_tensor(o, dtype=torch.float32)[None])[0].numpy())
+            )
         sb3 = SB3PPO("MlpPolicy", ENV, seed=seed, device="cpu", verbose=0).learn(SAMPLES)
-        theirs.append(mean_return(ENV, lambda o: sb3.predict(o, deterministic=True)[0]))
+        theirs.append(mean_return(ENV, lambda o, sb3=sb3: sb3.predict(o, deterministic=True)[0]))
     print(f"{ENV} after {SAMPLES} samples, seeds 0 and 1: ours {ours}, SB3 {theirs}")
     assert sum(ours) / 2 >= sum(theirs) / 2

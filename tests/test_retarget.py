@@ -40,8 +40,12 @@ def _kick(robot_type: int = 0, side: str = "r") -> KeyframeMotion:
     """A small one-leg kick: lean, lift, back-swing, swing, return; ``side`` kicks."""
     s = side
     frames = [
-        Keyframe(0.3, {"llj2": D(-8), "rlj2": D(-8), "llj6": D(8), "rlj6": D(8)} if s == "r"
-                 else {"llj2": D(8), "rlj2": D(8), "llj6": D(-8), "rlj6": D(-8)}),
+        Keyframe(
+            0.3,
+            {"llj2": D(-8), "rlj2": D(-8), "llj6": D(8), "rlj6": D(8)}
+            if s == "r"
+            else {"llj2": D(8), "rlj2": D(8), "llj6": D(-8), "rlj6": D(-8)},
+        ),
         Keyframe(0.3, {f"{s}lj3": D(35), f"{s}lj4": D(-80), f"{s}lj5": D(40)}),
         Keyframe(0.2, {f"{s}lj3": D(15), f"{s}lj4": D(-90), f"{s}lj5": D(45)}),
         Keyframe(0.2, {f"{s}lj3": D(50), f"{s}lj4": D(-45), f"{s}lj5": D(15)}),
@@ -212,8 +216,12 @@ def test_speed_limit_binds_when_the_source_is_too_fast(kick_trajectory):
     """A source sped up 10x cannot be followed: the retarget stays within the limit and says so."""
     from k2p.motion.trajectory import Trajectory
 
-    fast = Trajectory(time_s=kick_trajectory.time_s / 10, q_rad=kick_trajectory.q_rad,
-                      joint_names=kick_trajectory.joint_names, robot_type=0)
+    fast = Trajectory(
+        time_s=kick_trajectory.time_s / 10,
+        q_rad=kick_trajectory.q_rad,
+        joint_names=kick_trajectory.joint_names,
+        robot_type=0,
+    )
     result = retarget(fast, nao_adapter(0), nao_adapter(0))
     assert result.report.speed_violations == 0
     assert result.report.limited_samples > 0
@@ -230,8 +238,12 @@ def test_ground_inequality_stops_a_penetrating_path():
     q = robot.configuration(np.zeros(22), base)
     # ask for the right sole 2 cm below the left one
     rel = pin.SE3(np.eye(3), np.array([0.0, -0.11, -0.02]))
-    tasks = (FramePoseTask(s, pin.SE3.Identity(), 1000, 300), RelativePoseTask(k, s, rel, 200, 10),
-             PostureTask(np.zeros(22), 0.3), GroundTask(robot.contact_points["right"], 3000.0))
+    tasks = (
+        FramePoseTask(s, pin.SE3.Identity(), 1000, 300),
+        RelativePoseTask(k, s, rel, 200, 10),
+        PostureTask(np.zeros(22), 0.3),
+        GroundTask(robot.contact_points["right"], 3000.0),
+    )
     sol = solve_pose(robot, q, tasks, joint_box(robot, None, None))
     z = robot.features(sol.q).contact_points_m["right"][:, 2]
     assert z.min() > -1e-4 and sol.on_ground
@@ -286,7 +298,8 @@ def test_a_robot_from_an_mjcf_file_with_its_own_joint_names(tmp_path, kick_traje
         torso_frame="torso",
         contact_points={s: [FramePoint(f"{s[0]}foot", c) for c in corners] for s in ("left", "right")},
         hip_frame={"left": "x_llj1", "right": "x_rlj1"},
-        lower_rad=lo[order], upper_rad=hi[order],
+        lower_rad=lo[order],
+        upper_rad=hi[order],
         max_speed_rad_s=np.full(len(names), 6.1395),
         robot_type=0,  # a Trajectory still needs a Nao type
     )

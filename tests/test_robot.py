@@ -190,9 +190,7 @@ def _lowest_collider_point(model: mujoco.MjModel, data: mujoco.MjData) -> float:
     return lowest
 
 
-@pytest.mark.parametrize(
-    "robot_type,height", [(0, 0.385), (1, 0.42164), (2, 0.385), (3, 0.44074), (4, 0.385)]
-)
+@pytest.mark.parametrize("robot_type,height", [(0, 0.385), (1, 0.42164), (2, 0.385), (3, 0.44074), (4, 0.385)])
 def test_torso_height_above_sole(robot_type, height):
     mj = mujoco_model(robot_type)
     data = mujoco.MjData(mj)
@@ -235,10 +233,22 @@ def test_asymmetric_ranges_as_in_the_server():
     """nao-model-facts.md §1.2, degrees, right then left."""
     mj = mujoco_model(4)
     expected = {
-        "raj2": (-95, 1), "laj2": (-1, 95), "raj4": (-1, 90), "laj4": (-90, 1),
-        "rlj2": (-45, 25), "llj2": (-25, 45), "rlj6": (-25, 45), "llj6": (-45, 25),
-        "llj3": (-25, 100), "rlj4": (-130, 1), "llj5": (-45, 75), "llj1": (-90, 1),
-        "hj1": (-120, 120), "hj2": (-45, 45), "llj7": (-1, 70), "rlj7": (-1, 70),
+        "raj2": (-95, 1),
+        "laj2": (-1, 95),
+        "raj4": (-1, 90),
+        "laj4": (-90, 1),
+        "rlj2": (-45, 25),
+        "llj2": (-25, 45),
+        "rlj6": (-25, 45),
+        "llj6": (-45, 25),
+        "llj3": (-25, 100),
+        "rlj4": (-130, 1),
+        "llj5": (-45, 75),
+        "llj1": (-90, 1),
+        "hj1": (-120, 120),
+        "hj2": (-45, 45),
+        "llj7": (-1, 70),
+        "rlj7": (-1, 70),
     }
     for name, deg in expected.items():
         np.testing.assert_allclose(np.degrees(mj.jnt_range[mj.joint(name).id]), deg, atol=1e-9)
@@ -252,10 +262,15 @@ def test_axes_in_our_frame(robot_type):
     expected = {"hj1": (0, 0, 1), "hj2": (0, -1, 0), "rlj1": (0, s, s), "llj1": (0, s, -s)}
     for side in SIDES:
         expected |= {
-            f"{side}aj1": (0, -1, 0), f"{side}aj2": (0, 0, 1),
-            f"{side}aj3": (1, 0, 0), f"{side}aj4": (0, 0, 1),
-            f"{side}lj2": (1, 0, 0), f"{side}lj3": (0, -1, 0), f"{side}lj4": (0, -1, 0),
-            f"{side}lj5": (0, -1, 0), f"{side}lj6": (1, 0, 0),
+            f"{side}aj1": (0, -1, 0),
+            f"{side}aj2": (0, 0, 1),
+            f"{side}aj3": (1, 0, 0),
+            f"{side}aj4": (0, 0, 1),
+            f"{side}lj2": (1, 0, 0),
+            f"{side}lj3": (0, -1, 0),
+            f"{side}lj4": (0, -1, 0),
+            f"{side}lj5": (0, -1, 0),
+            f"{side}lj6": (1, 0, 0),
         }
         if robot_type == 4:
             expected[f"{side}lj7"] = (0, -1, 0)
@@ -364,8 +379,11 @@ def test_left_right_mirror(robot_type):
     rng = np.random.default_rng(7)
     names = J.joint_names(robot_type)
     for _ in range(10):
-        left = {n: rng.uniform(J.joint_info(robot_type, n).min_rad, J.joint_info(robot_type, n).max_rad)
-                for n in names if n[0] == "l"}
+        left = {
+            n: rng.uniform(J.joint_info(robot_type, n).min_rad, J.joint_info(robot_type, n).max_rad)
+            for n in names
+            if n[0] == "l"
+        }
         angles = dict(left)
         for n, v in left.items():
             m = J.mirror_name(n)
@@ -434,11 +452,17 @@ def test_type4_toe_geometry():
 def test_inertia_is_the_uniform_solid():
     """§1.1 / §2.3 inertia columns (SimSpark axes Ixx, Iyy, Izz; ours is (Iyy, Ixx, Izz))."""
     facts_ss = {
-        0: {"torso": (4.300e-3, 4.300e-3, 2.029e-3), "neck": (4.50e-5, 4.50e-5, 5.4e-6),
-            "head": (5.915e-4,) * 3, "rupperarm": (1.250e-4, 1.063e-4, 1.413e-4),
-            "rlowerarm": (2.433e-4, 8.33e-5, 2.433e-4), "rthigh": (5.615e-4, 5.615e-4, 2.246e-4),
-            "rshank": (3.188e-4, 3.469e-4, 2.119e-4), "lfoot": (4.333e-4, 1.133e-4, 5.333e-4),
-            "lshoulder": (2.8e-6,) * 3},
+        0: {
+            "torso": (4.300e-3, 4.300e-3, 2.029e-3),
+            "neck": (4.50e-5, 4.50e-5, 5.4e-6),
+            "head": (5.915e-4,) * 3,
+            "rupperarm": (1.250e-4, 1.063e-4, 1.413e-4),
+            "rlowerarm": (2.433e-4, 8.33e-5, 2.433e-4),
+            "rthigh": (5.615e-4, 5.615e-4, 2.246e-4),
+            "rshank": (3.188e-4, 3.469e-4, 2.119e-4),
+            "lfoot": (4.333e-4, 1.133e-4, 5.333e-4),
+            "lshoulder": (2.8e-6,) * 3,
+        },
         4: {"lfoot": (2.355e-4, 1.008e-4, 3.244e-4), "rtoe": (2.52e-6, 1.202e-5, 1.417e-5)},
     }
     for robot_type, rows in facts_ss.items():

@@ -36,6 +36,7 @@ def _trial(d, lat=0.0, counted=True, fell=False):
 
 # ---- fitness ------------------------------------------------------------------------------
 
+
 def test_fitness_by_hand():
     # kappa 0.5, P 5, lambda 0.5: scores 4 - 0.1 = 3.9, 6 - 0.2 = 5.8, and -5 (missed), -5 (fell)
     results = [_trial(4.0, 0.2), _trial(6.0, -0.4), _trial(5.0, counted=False), _trial(7.0, fell=True)]
@@ -65,6 +66,7 @@ def test_fitness_config_is_validated(bad):
 
 # ---- parameters applied to motions -------------------------------------------------------
 
+
 @pytest.fixture(scope="module")
 def ut_space():
     return UtSpace(external(KICK_SKL), tuple(ut_params(0)), "SKILL_KICK_RIGHT_LEG", ("kick_p1", "kick_p13=-8:0"))
@@ -83,11 +85,18 @@ def test_ut_parameter_changes_the_targets_it_names(ut_space):
     base = ut_space.motion(ut_space.base)
     moved = ut_space.motion(np.array([-10.0, -2.0]))
     # state 14: settar EFF_LL3 ( 50 + $kick_p1 ), reflected onto the right hip pitch
-    k = next(i for i, f in enumerate(base.frames) if f.targets_rad.get("rlj3") == pytest.approx(math.radians(50 - 19.557993714343954)))
+    k = next(
+        i
+        for i, f in enumerate(base.frames)
+        if f.targets_rad.get("rlj3") == pytest.approx(math.radians(50 - 19.557993714343954))
+    )
     assert moved.frames[k].targets_rad["rlj3"] == pytest.approx(math.radians(40.0))
     # state 9: EFF_LL2 ( 12 + $kick_p13 ), mirrored: the right leg's hip roll is −(12 + p13)
-    j = next(i for i, f in enumerate(moved.frames) if "rlj2" in f.targets_rad
-             and f.targets_rad["rlj2"] == pytest.approx(math.radians(-10.0)))
+    j = next(
+        i
+        for i, f in enumerate(moved.frames)
+        if "rlj2" in f.targets_rad and f.targets_rad["rlj2"] == pytest.approx(math.radians(-10.0))
+    )
     assert base.frames[j].targets_rad["rlj2"] == pytest.approx(math.radians(-(12 - 4.139927460294173)))
     changed = [i for i, (a, b) in enumerate(zip(base.frames, moved.frames, strict=True)) if a != b]
     assert changed == sorted({k, j})
@@ -124,10 +133,16 @@ def test_native_offsets_and_durations(tmp_path):
     assert load_motion(out) == space.motion(np.array([5.0, 0.26, -3.0, 0.0]))
 
 
-@pytest.mark.parametrize("spec, message", [
-    ("12.rlj3", "frame F in 1..8"), ("2.xyz", "not on a type-0 Nao"), ("2.rlj3=1:0", "LOW < HIGH"),
-    ("2.rlj3=a:b", "two numbers"), ("2.duration_s=0.5:0.9", "outside the bounds"),
-])
+@pytest.mark.parametrize(
+    "spec, message",
+    [
+        ("12.rlj3", "frame F in 1..8"),
+        ("2.xyz", "not on a type-0 Nao"),
+        ("2.rlj3=1:0", "LOW < HIGH"),
+        ("2.rlj3=a:b", "two numbers"),
+        ("2.duration_s=0.5:0.9", "outside the bounds"),
+    ],
+)
 def test_native_bad_specs(spec, message):
     with pytest.raises(ConfigError, match=message):
         FrameSpace(load_motion(NATIVE), (spec,))
@@ -139,6 +154,7 @@ def test_parse_spec():
 
 
 # ---- optimisers on a cheap synthetic objective -------------------------------------------
+
 
 def _quadratic_run(name: str, seed: int, budget: int = 40):
     seen: list[np.ndarray] = []
@@ -195,8 +211,9 @@ def test_resume_refuses_another_run(tmp_path):
         synthetic_run(tmp_path / "h.json", tmp_path / "o.txt", "sa", 4, resume=True)
 
 
-@pytest.mark.parametrize("name", ["cma", pytest.param("ga", marks=pytest.mark.slow),
-                                  pytest.param("sa", marks=pytest.mark.slow)])
+@pytest.mark.parametrize(
+    "name", ["cma", pytest.param("ga", marks=pytest.mark.slow), pytest.param("sa", marks=pytest.mark.slow)]
+)
 def test_resume_after_sigkill_ends_where_an_uninterrupted_run_does(name, tmp_path):
     """Kill the search with SIGKILL part-way, resume it, and compare with a run never killed."""
     budget = 16
@@ -204,8 +221,9 @@ def test_resume_after_sigkill_ends_where_an_uninterrupted_run_does(name, tmp_pat
     script = Path(__file__).with_name("_search_synthetic.py")
     history = tmp_path / "killed.json"
     env = {**os.environ, "PYTHONPATH": str(script.parent)}
-    proc = subprocess.Popen([sys.executable, str(script), str(history), str(tmp_path / "killed.txt"), name,
-                             str(budget), "0.05"], env=env)
+    proc = subprocess.Popen(
+        [sys.executable, str(script), str(history), str(tmp_path / "killed.txt"), name, str(budget), "0.05"], env=env
+    )
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline:
         if history.exists() and len(json.loads(history.read_text())["evaluations"]) >= 6:
@@ -215,8 +233,11 @@ def test_resume_after_sigkill_ends_where_an_uninterrupted_run_does(name, tmp_pat
     proc.wait()
     partial = json.loads(history.read_text())
     assert 6 <= len(partial["evaluations"]) < budget + 1 and "done" not in partial
-    subprocess.run([sys.executable, str(script), str(history), str(tmp_path / "killed.txt"), name, str(budget)],
-                   env=env, check=True)
+    subprocess.run(
+        [sys.executable, str(script), str(history), str(tmp_path / "killed.txt"), name, str(budget)],
+        env=env,
+        check=True,
+    )
     whole = json.loads((tmp_path / "whole.json").read_text())
     resumed = json.loads(history.read_text())
     strip = lambda d: [{k: v for k, v in e.items()} for e in d["evaluations"]]
@@ -227,15 +248,19 @@ def test_resume_after_sigkill_ends_where_an_uninterrupted_run_does(name, tmp_pat
 
 # ---- the command line --------------------------------------------------------------------
 
+
 def test_cli_errors_are_one_line(tmp_path, capsys):
     skl = str(external(KICK_SKL))
     params = [str(p) for p in ut_params(0)]
-    assert "does not use $kick_p99" in cli_error(["tune", skl, "--params", *params, "--search", "kick_p99",
-                                                  "-o", str(tmp_path / "o.txt")], capsys)
+    assert "does not use $kick_p99" in cli_error(
+        ["tune", skl, "--params", *params, "--search", "kick_p99", "-o", str(tmp_path / "o.txt")], capsys
+    )
     assert "--search: name the frame parameters" in cli_error(
-        ["tune", str(NATIVE), "-o", str(tmp_path / "o.kf.toml")], capsys).replace("--params", "--search")
-    assert "budget must be" in cli_error(["tune", str(NATIVE), "--search", "2.rlj3", "--budget", "0",
-                                          "-o", str(tmp_path / "o.kf.toml")], capsys)
+        ["tune", str(NATIVE), "-o", str(tmp_path / "o.kf.toml")], capsys
+    ).replace("--params", "--search")
+    assert "budget must be" in cli_error(
+        ["tune", str(NATIVE), "--search", "2.rlj3", "--budget", "0", "-o", str(tmp_path / "o.kf.toml")], capsys
+    )
     assert "no such file" in cli_error(["tune", str(tmp_path / "none.skl"), "-o", str(tmp_path / "o")], capsys)
 
 
@@ -244,8 +269,28 @@ def test_tune_cli_end_to_end_small(tmp_path, capsys):
     from k2p.cli import main
 
     out = tmp_path / "tuned.kf.toml"
-    assert main(["tune", str(NATIVE), "--search", "4.rlj3=-3:3", "--optimizer", "sa", "--budget", "2",
-                 "--trials-per-eval", "1", "--workers", "1", "-o", str(out), "--json"]) == 0
+    assert (
+        main(
+            [
+                "tune",
+                str(NATIVE),
+                "--search",
+                "4.rlj3=-3:3",
+                "--optimizer",
+                "sa",
+                "--budget",
+                "2",
+                "--trials-per-eval",
+                "1",
+                "--workers",
+                "1",
+                "-o",
+                str(out),
+                "--json",
+            ]
+        )
+        == 0
+    )
     summary = json.loads(capsys.readouterr().out)
     assert summary["evaluations"] == 2 and summary["base"]["distance_mean_m"] > 1.0
     assert load_motion(out).robot_type == 0
@@ -268,9 +313,29 @@ def test_tune_in_simspark_smallest(tmp_path, capsys):
         pytest.skip(str(exc))
 
     out = tmp_path / "tuned.txt"
-    argv = ["tune", str(external(KICK_SKL)), "--params", *map(str, ut_params(0)), "--skill", "SKILL_KICK_RIGHT_LEG",
-            "--search", "kick_p1", "--optimizer", "sa", "--budget", "1", "--trials-per-eval", "1", "--workers", "1",
-            "--sim", "simspark", "-o", str(out), "--json"]
+    argv = [
+        "tune",
+        str(external(KICK_SKL)),
+        "--params",
+        *map(str, ut_params(0)),
+        "--skill",
+        "SKILL_KICK_RIGHT_LEG",
+        "--search",
+        "kick_p1",
+        "--optimizer",
+        "sa",
+        "--budget",
+        "1",
+        "--trials-per-eval",
+        "1",
+        "--workers",
+        "1",
+        "--sim",
+        "simspark",
+        "-o",
+        str(out),
+        "--json",
+    ]
     assert main(argv) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["evaluations"] == 1 and summary["base"]["distance_mean_m"] > 2.0
@@ -293,15 +358,34 @@ def _children(pid: int) -> list[int]:
 def test_cli_resume_after_sigkill_with_worker_processes(tmp_path):
     """The real command with 2 worker processes, killed and resumed, against an unkilled run;
     the killed run's workers go away with it."""
-    base = [sys.executable, "-m", "k2p.cli", "tune", str(NATIVE), "--search", "4.rlj3=-4:4", "4.rlj5=-6:6",
-            "--optimizer", "cma", "--popsize", "4", "--budget", "8", "--trials-per-eval", "2", "--workers", "2"]
+    base = [
+        sys.executable,
+        "-m",
+        "k2p.cli",
+        "tune",
+        str(NATIVE),
+        "--search",
+        "4.rlj3=-4:4",
+        "4.rlj5=-6:6",
+        "--optimizer",
+        "cma",
+        "--popsize",
+        "4",
+        "--budget",
+        "8",
+        "--trials-per-eval",
+        "2",
+        "--workers",
+        "2",
+    ]
     subprocess.run([*base, "-o", str(tmp_path / "whole.kf.toml")], check=True, capture_output=True)
     out = tmp_path / "killed.kf.toml"
     history = Path(f"{out}.history.json")
     proc = subprocess.Popen([*base, "-o", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 300
-    while time.monotonic() < deadline and not (history.exists()
-                                               and len(json.loads(history.read_text())["evaluations"]) >= 5):
+    while time.monotonic() < deadline and not (
+        history.exists() and len(json.loads(history.read_text())["evaluations"]) >= 5
+    ):
         time.sleep(0.05)
     workers = _children(proc.pid)
     proc.send_signal(signal.SIGKILL)

@@ -26,12 +26,15 @@ from k2p.motion.simspark.wire import MessageSocket, frame, parse_sexp
 
 def _percept_text(angles_deg: dict[str, float], gyro=(10.0, 20.0, 30.0), extra: str = "") -> str:
     hj = "".join(f"(HJ (n {n}) (ax {a:.2f}))" for n, a in angles_deg.items())
-    return (f"(time (now 12.34))(GS (unum 1) (team left) (t 1.22) (pm PlayOn))"
-            f"(GYR (n torso) (rt {gyro[0]} {gyro[1]} {gyro[2]}))(ACC (n torso) (a 0.1 0.2 9.81)){hj}"
-            f"(FRP (n rf) (c 0.01 0.02 -0.01) (f 1 2 30)){extra}(See (B (pol 1 2 3)))")
+    return (
+        f"(time (now 12.34))(GS (unum 1) (team left) (t 1.22) (pm PlayOn))"
+        f"(GYR (n torso) (rt {gyro[0]} {gyro[1]} {gyro[2]}))(ACC (n torso) (a 0.1 0.2 9.81)){hj}"
+        f"(FRP (n rf) (c 0.01 0.02 -0.01) (f 1 2 30)){extra}(See (B (pol 1 2 3)))"
+    )
 
 
 # ---- wire --------------------------------------------------------------------------------------
+
 
 def test_sexp_round_trip_and_errors():
     assert parse_sexp("(a (b 1) c)(d)") == [["a", ["b", "1"], "c"], ["d"]]
@@ -47,6 +50,7 @@ def test_frame_is_big_endian_length_prefix():
 
 
 # ---- perceptors and effectors ------------------------------------------------------------------
+
 
 def test_percept_angles_radians_in_canonical_order_and_frames():
     angles = {n: 10.0 + i for i, n in enumerate(reversed(JOINTS_22))}  # the server's order is not ours
@@ -95,6 +99,7 @@ def test_frames_conversion():
 
 # ---- the scene graph ---------------------------------------------------------------------------
 
+
 def _slt(pos, full=True) -> str:
     m = np.eye(4)
     m[:3, 3] = pos
@@ -103,13 +108,16 @@ def _slt(pos, full=True) -> str:
 
 def _rsg(ball_pos, torso_pos) -> str:
     parts = "".join(
-        f"(nd TRF {_slt(torso_pos if k == 0 else (k, 0, 0))}(nd StaticMesh (load models/{'naobody0' if k == 0 else 'x'}.obj)))"
+        f"(nd TRF {_slt(torso_pos if k == 0 else (k, 0, 0))}"
+        f"(nd StaticMesh (load models/{'naobody0' if k == 0 else 'x'}.obj)))"
         for k in range(len(PART_NAMES_22))
     )
-    return ("((time 1.5)(play_modes BeforeKickOff PlayOn)(play_mode 1))(RSG 0 1)("
-            f"(nd TRF {_slt((0, 0, 0))}(nd Light))"
-            f"(nd TRF {_slt(ball_pos)}(nd StaticMesh (load models/soccerball.obj)))"
-            f"(nd TRF {_slt((0, 0, 0))}{parts}))")
+    return (
+        "((time 1.5)(play_modes BeforeKickOff PlayOn)(play_mode 1))(RSG 0 1)("
+        f"(nd TRF {_slt((0, 0, 0))}(nd Light))"
+        f"(nd TRF {_slt(ball_pos)}(nd StaticMesh (load models/soccerball.obj)))"
+        f"(nd TRF {_slt((0, 0, 0))}{parts}))"
+    )
 
 
 def _rds(ball_pos) -> str:
@@ -136,13 +144,17 @@ def test_scene_graph_full_then_delta():
 
 # ---- the server's scripts -------------------------------------------------------------------------
 
+
 def test_server_scripts_are_copies_with_our_settings(tmp_path):
     share = tmp_path / "share"
     share.mkdir()
     (share / "rcssserver3d.rb").write_text(
-        "$recordLogfile = true\n$enableRealTimeMode = true\nsparkSetupServer()\nrun \"naosoccersim.rb\"\n")
+        '$recordLogfile = true\n$enableRealTimeMode = true\nsparkSetupServer()\nrun "naosoccersim.rb"\n'
+    )
     (share / "naosoccersim.rb").write_text(
-        "addSoccerVar('RuleHalfTime', 5.0 * 60)\naddSoccerVar('BeamNoiseXY',0.05)\naddSoccerVar('BeamNoiseAngle',10.0)\n")
+        "addSoccerVar('RuleHalfTime', 5.0 * 60)\naddSoccerVar('BeamNoiseXY',0.05)\n"
+        "addSoccerVar('BeamNoiseAngle',10.0)\n"
+    )
     out = tmp_path / "run"
     out.mkdir()
     main_rb = write_scripts(ServerInstall(tmp_path / "rcssserver3d", share, ()), out).read_text()
@@ -174,6 +186,7 @@ def test_server_address_parse():
 
 # ---- failure paths against a fake server -----------------------------------------------------
 
+
 class FakeServer:
     """Accepts one connection on loopback and does ``behaviour(conn)``."""
 
@@ -199,12 +212,15 @@ class FakeServer:
         self.sock.close()
 
 
-@pytest.mark.parametrize("behaviour, match", [
-    (lambda c: c.sendall(b"\xff\xff\xff\xff garbage"), "length prefix"),
-    (lambda c: c.close(), "closed"),
-    (lambda c: None, "no message"),
-    (lambda c: c.sendall(frame("(time (now 1))(HJ (n hj1")), "unclosed"),
-])
+@pytest.mark.parametrize(
+    "behaviour, match",
+    [
+        (lambda c: c.sendall(b"\xff\xff\xff\xff garbage"), "length prefix"),
+        (lambda c: c.close(), "closed"),
+        (lambda c: None, "no message"),
+        (lambda c: c.sendall(frame("(time (now 1))(HJ (n hj1")), "unclosed"),
+    ],
+)
 def test_bad_servers_give_one_line_errors(behaviour, match):
     fake = FakeServer(behaviour)
     try:
@@ -230,8 +246,20 @@ def test_eval_without_server_is_one_line_error(tmp_path, capsys):
     path = tmp_path / "kick.kf.toml"
     save_motion(bench_motion(0), path)
     port = _closed_port()
-    code = main(["eval", str(path), "--sim", "simspark", "--server", f"127.0.0.1:{port}",
-                 "--monitor-port", str(port), "--trials", "1"])
+    code = main(
+        [
+            "eval",
+            str(path),
+            "--sim",
+            "simspark",
+            "--server",
+            f"127.0.0.1:{port}",
+            "--monitor-port",
+            str(port),
+            "--trials",
+            "1",
+        ]
+    )
     err = capsys.readouterr().err
     assert code == 2
     errors = [line for line in err.splitlines() if ": error:" in line]
@@ -244,10 +272,22 @@ def test_eval_with_garbage_server_is_one_line_error(tmp_path, capsys):
 
     path = tmp_path / "kick.kf.toml"
     save_motion(bench_motion(0), path)
-    fake = FakeServer(lambda c: c.sendall(frame("(((") ))
+    fake = FakeServer(lambda c: c.sendall(frame("(((")))
     try:
-        code = main(["eval", str(path), "--sim", "simspark", "--server", "127.0.0.1:1",
-                     "--monitor-port", str(fake.port), "--trials", "1"])
+        code = main(
+            [
+                "eval",
+                str(path),
+                "--sim",
+                "simspark",
+                "--server",
+                "127.0.0.1:1",
+                "--monitor-port",
+                str(fake.port),
+                "--trials",
+                "1",
+            ]
+        )
     finally:
         fake.close()
     err = capsys.readouterr().err

@@ -47,8 +47,10 @@ def _ut_kick():
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # UT's kick has targets beyond the joint ranges (clipped)
-        source = load_source(external("utaustinvilla/skills/kick.skl"),
-                             SourceOptions(robot_type=0, params=tuple(ut_params(0)), skill="SKILL_KICK_RIGHT_LEG"))
+        source = load_source(
+            external("utaustinvilla/skills/kick.skl"),
+            SourceOptions(robot_type=0, params=tuple(ut_params(0)), skill="SKILL_KICK_RIGHT_LEG"),
+        )
     return source.make_policy
 
 
@@ -159,8 +161,11 @@ def test_standing_start_matches_the_kick_world(install):
         assert obs.torso_pos_world[2] == pytest.approx(kick.torso_pos_world[2], abs=3e-3)
         np.testing.assert_allclose(obs.torso_pos_world[:2], kick.torso_pos_world[:2], atol=2e-3)
         np.testing.assert_allclose(obs.q_rad, kick.q_rad, atol=math.radians(0.5))
-        np.testing.assert_allclose(obs.ball_pos_world[:2] - obs.torso_pos_world[:2],
-                                   kick.ball_pos_world[:2] - kick.torso_pos_world[:2], atol=1e-3)
+        np.testing.assert_allclose(
+            obs.ball_pos_world[:2] - obs.torso_pos_world[:2],
+            kick.ball_pos_world[:2] - kick.torso_pos_world[:2],
+            atol=1e-3,
+        )
         assert np.linalg.norm(obs.ball_vel_world) < 0.05
     np.testing.assert_allclose(again.q_rad, first.q_rad, atol=math.radians(0.05))
     np.testing.assert_allclose(again.ball_pos_world, first.ball_pos_world, atol=2e-4)

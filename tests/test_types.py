@@ -68,10 +68,22 @@ def test_trajectory_checks_shapes():
 def _rollout(n=4):
     j = 22
     return Rollout(
-        time_s=np.arange(n) * 0.02, qpos=np.zeros((n, 36)), q_rad=np.zeros((n, j)), q_target_rad=np.ones((n, j)),
-        joint_velocity_cmd_rad_s=np.zeros((n, j)), torso_pos_world=np.zeros((n, 3)), torso_quat_wxyz=np.tile([1, 0, 0, 0], (n, 1)),
-        ball_pos_world=np.zeros((n, 3)), ball_vel_world=np.zeros((n, 3)), foot_contacts=np.zeros((n, 2), bool),
-        robot_type=0, joint_names=joint_names(0), dt_s=0.02, source="test", seed=3, extra={"trial": 1},
+        time_s=np.arange(n) * 0.02,
+        qpos=np.zeros((n, 36)),
+        q_rad=np.zeros((n, j)),
+        q_target_rad=np.ones((n, j)),
+        joint_velocity_cmd_rad_s=np.zeros((n, j)),
+        torso_pos_world=np.zeros((n, 3)),
+        torso_quat_wxyz=np.tile([1, 0, 0, 0], (n, 1)),
+        ball_pos_world=np.zeros((n, 3)),
+        ball_vel_world=np.zeros((n, 3)),
+        foot_contacts=np.zeros((n, 2), bool),
+        robot_type=0,
+        joint_names=joint_names(0),
+        dt_s=0.02,
+        source="test",
+        seed=3,
+        extra={"trial": 1},
     )
 
 
@@ -126,11 +138,13 @@ def test_atomic_write_leaves_the_umask_alone(tmp_path):
 
     # In a child with umask 027 where os.umask may not be called at all (a library must not flip
     # process-wide state, even briefly: another thread would create files under umask 0).
-    code = ("import os; os.umask(0o027)\n"
-            "def refuse(mask): raise AssertionError('os.umask called')\n"
-            "os.umask = refuse\n"
-            "from k2p.motion.fileio import write_atomic\n"
-            f"write_atomic({str(tmp_path / 'c.txt')!r}, 'z')\n")
+    code = (
+        "import os; os.umask(0o027)\n"
+        "def refuse(mask): raise AssertionError('os.umask called')\n"
+        "os.umask = refuse\n"
+        "from k2p.motion.fileio import write_atomic\n"
+        f"write_atomic({str(tmp_path / 'c.txt')!r}, 'z')\n"
+    )
     subprocess.run([sys.executable, "-c", code], check=True)
     assert (tmp_path / "c.txt").stat().st_mode & 0o777 == 0o640
 

@@ -58,11 +58,13 @@ def world_model(robot_type: int) -> mujoco.MjModel:
 
 def quat_rotate(wxyz: np.ndarray, v: np.ndarray) -> np.ndarray:
     w, x, y, z = wxyz
-    r = np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])
+    r = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
     return r @ v
 
 
@@ -398,18 +400,38 @@ def test_any_policy_kind_is_shown_and_evaluated_unchanged():
 def _rollout(t: np.ndarray, ball: np.ndarray, vel: np.ndarray) -> Rollout:
     n = len(t)
     return Rollout(
-        time_s=t, qpos=np.zeros((n, 38)), q_rad=np.zeros((n, 22)), q_target_rad=np.zeros((n, 22)),
-        joint_velocity_cmd_rad_s=np.zeros((n, 22)), torso_pos_world=np.zeros((n, 3)),
-        torso_quat_wxyz=np.tile([1.0, 0, 0, 0], (n, 1)), ball_pos_world=ball, ball_vel_world=vel,
-        foot_contacts=np.zeros((n, 2), dtype=bool), robot_type=0, joint_names=tuple(f"j{i}" for i in range(22)),
+        time_s=t,
+        qpos=np.zeros((n, 38)),
+        q_rad=np.zeros((n, 22)),
+        q_target_rad=np.zeros((n, 22)),
+        joint_velocity_cmd_rad_s=np.zeros((n, 22)),
+        torso_pos_world=np.zeros((n, 3)),
+        torso_quat_wxyz=np.tile([1.0, 0, 0, 0], (n, 1)),
+        ball_pos_world=ball,
+        ball_vel_world=vel,
+        foot_contacts=np.zeros((n, 2), dtype=bool),
+        robot_type=0,
+        joint_names=tuple(f"j{i}" for i in range(22)),
         dt_s=0.02,
     )
 
 
 def _cut(r: Rollout, steps: int, qpos_width: int | None = None) -> Rollout:
-    arrays = {name: getattr(r, name)[:steps] for name in (
-        "time_s", "qpos", "q_rad", "q_target_rad", "joint_velocity_cmd_rad_s", "torso_pos_world",
-        "torso_quat_wxyz", "ball_pos_world", "ball_vel_world", "foot_contacts")}
+    arrays = {
+        name: getattr(r, name)[:steps]
+        for name in (
+            "time_s",
+            "qpos",
+            "q_rad",
+            "q_target_rad",
+            "joint_velocity_cmd_rad_s",
+            "torso_pos_world",
+            "torso_quat_wxyz",
+            "ball_pos_world",
+            "ball_vel_world",
+            "foot_contacts",
+        )
+    }
     if qpos_width is not None:
         arrays["qpos"] = arrays["qpos"][:, :qpos_width]
     return Rollout(**arrays, robot_type=r.robot_type, joint_names=r.joint_names, dt_s=r.dt_s, source=r.source)
@@ -424,9 +446,25 @@ def test_view_command_serves_prints_the_url_and_warns_off_localhost(tmp_path):
     import urllib.request
 
     proc = subprocess.Popen(
-        [sys.executable, "-m", "k2p.cli", "view", str(FCP_KICK), str(NEWBIE_KICK), "--robot-type", "0",
-         "--host", "0.0.0.0", "--port", "0", "--record", str(tmp_path)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        [
+            sys.executable,
+            "-m",
+            "k2p.cli",
+            "view",
+            str(FCP_KICK),
+            str(NEWBIE_KICK),
+            "--robot-type",
+            "0",
+            "--host",
+            "0.0.0.0",
+            "--port",
+            "0",
+            "--record",
+            str(tmp_path),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
     )
     try:
         line = proc.stdout.readline()
@@ -467,11 +505,18 @@ def test_view_command_errors_are_one_line(tmp_path, capsys):
 def test_same_stem_sources_are_named_by_their_shortest_distinguishing_path():
     from k2p.motion.viewer.names import distinct_names
 
-    paths = ["ext/fcportugal/slot/r0/Kick_Motion.xml", "ext/fcportugal/slot/r4/Kick_Motion.xml",
-             "ext/magma/r0/Kick_Motion.xml", "keyframes/k2p_kick_right.kf.toml"]
+    paths = [
+        "ext/fcportugal/slot/r0/Kick_Motion.xml",
+        "ext/fcportugal/slot/r4/Kick_Motion.xml",
+        "ext/magma/r0/Kick_Motion.xml",
+        "keyframes/k2p_kick_right.kf.toml",
+    ]
     names = ["Kick_Motion", "Kick_Motion", "Kick_Motion", "k2p_kick_right"]
     assert distinct_names(names, paths) == [
-        "slot/r0/Kick_Motion", "r4/Kick_Motion", "magma/r0/Kick_Motion", "k2p_kick_right",
+        "slot/r0/Kick_Motion",
+        "r4/Kick_Motion",
+        "magma/r0/Kick_Motion",
+        "k2p_kick_right",
     ]
     # a unique name stays as the source gave it; the same file twice is numbered
     assert distinct_names(["SKILL_KICK", "a"], ["x/ut.kf.toml", "a.txt"]) == ["SKILL_KICK", "a"]

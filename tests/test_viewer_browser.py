@@ -93,8 +93,10 @@ def test_viewer_is_legible_at_1280x720():
     paths = (*KICKS, FCP_KICK_T4)
     loaded = [load_source(path, SourceOptions(robot_type=4 if path == FCP_KICK_T4 else 0)) for path in paths]
     names = distinct_names([s.name for s in loaded], paths)
-    sources = [simulate_source(n, s.make_policy, WorldConfig(robot_type=s.robot_type), seed=0)
-               for n, s in zip(names, loaded, strict=True)]
+    sources = [
+        simulate_source(n, s.make_policy, WorldConfig(robot_type=s.robot_type), seed=0)
+        for n, s in zip(names, loaded, strict=True)
+    ]
     assert names[0] != names[3] and names[0].endswith("Kick_Motion")
     with KickViewer(sources, port=0) as viewer, HeadlessChromium(1280, 720) as browser:
         browser.open(viewer.url)

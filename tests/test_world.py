@@ -132,6 +132,7 @@ def test_ball_drag_is_the_joint_damping(world):
 
 # ---- actuation rules (no physics) ----------------------------------------------------------
 
+
 def test_command_lags_exactly_one_cycle():
     act = Actuation(0)
     n = len(act.lower_rad)

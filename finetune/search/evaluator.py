@@ -87,8 +87,16 @@ class TrialRunner:
     """Runs every candidate of a batch on the same ``trials`` ball offsets (common random
     numbers: candidates differ by their motion only)."""
 
-    def __init__(self, world_config: WorldConfig, *, sim: str = "mujoco", trials: int, trial_seed: int,
-                 workers: int = 1, protocol: Protocol | None = None) -> None:
+    def __init__(
+        self,
+        world_config: WorldConfig,
+        *,
+        sim: str = "mujoco",
+        trials: int,
+        trial_seed: int,
+        workers: int = 1,
+        protocol: Protocol | None = None,
+    ) -> None:
         world_factory(sim)  # a bad name fails here, not in a worker
         if workers < 1:
             raise ConfigError(f"workers must be >= 1, got {workers}")
@@ -99,9 +107,13 @@ class TrialRunner:
         self.workers = workers
         self._pool: ProcessPoolExecutor | None = None
 
-    def run(self, motions: Sequence[KeyframeMotion], progress: Callable[[int], None] | None = None,
-            offsets: Sequence[tuple[float, float]] | None = None,
-            configs: Sequence[WorldConfig] | None = None) -> list[list[TrialResult]]:
+    def run(
+        self,
+        motions: Sequence[KeyframeMotion],
+        progress: Callable[[int], None] | None = None,
+        offsets: Sequence[tuple[float, float]] | None = None,
+        configs: Sequence[WorldConfig] | None = None,
+    ) -> list[list[TrialResult]]:
         """The trials of each motion, in order: ``result[k][i]`` is motion k's trial i; motion k
         runs in a world of ``configs[k]`` (default: the runner's) from each of ``offsets``
         (default: the runner's)."""
@@ -109,17 +121,24 @@ class TrialRunner:
         configs = list(configs) if configs is not None else [self.world_config] * len(motions)
         flat = self.run_trials([(m, c, o) for m, c in zip(motions, configs, strict=False) for o in offsets], progress)
         n = len(offsets)
-        return [flat[k * n:(k + 1) * n] for k in range(len(motions))]
+        return [flat[k * n : (k + 1) * n] for k in range(len(motions))]
 
-    def run_trials(self, trials: Sequence[tuple[KeyframeMotion, WorldConfig, tuple[float, float]]],
-                   progress: Callable[[int], None] | None = None) -> list[TrialResult]:
+    def run_trials(
+        self,
+        trials: Sequence[tuple[KeyframeMotion, WorldConfig, tuple[float, float]]],
+        progress: Callable[[int], None] | None = None,
+    ) -> list[TrialResult]:
         """One protocol trial per (motion, world configuration, ball offset), in order."""
         jobs: list[Job] = [(m, self.sim, c, o, self.protocol) for m, c, o in trials]
         flat: list[TrialResult] = []
         if self.workers > 1 and len(jobs) > 1:
             if self._pool is None:
-                self._pool = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"),
-                                                 initializer=_watch_parent, initargs=(os.getpid(),))
+                self._pool = ProcessPoolExecutor(
+                    self.workers,
+                    mp_context=multiprocessing.get_context("spawn"),
+                    initializer=_watch_parent,
+                    initargs=(os.getpid(),),
+                )
             results = (f.result() for f in [self._pool.submit(run_job, j) for j in jobs])
         else:
             results = (run_job(j) for j in jobs)

@@ -24,8 +24,7 @@ SCHEMA_VERSION = 1
 
 
 class Journal:
-    def __init__(self, path: Path, header: Mapping, entries: list[dict] | None = None,
-                 wall_s: float = 0.0) -> None:
+    def __init__(self, path: Path, header: Mapping, entries: list[dict] | None = None, wall_s: float = 0.0) -> None:
         self.path = Path(path)
         self.header = dict(header)
         self.entries: list[dict] = list(entries or [])
@@ -44,15 +43,16 @@ class Journal:
         except (OSError, ValueError) as exc:
             raise FormatError(path, None, f"not a k2p tune history ({exc})", "the JSON history of k2p tune") from None
         if not isinstance(data, dict) or data.get("schema_version") != SCHEMA_VERSION:
-            raise FormatError(path, None, "not a k2p tune history of this version",
-                              f"schema_version {SCHEMA_VERSION}")
+            raise FormatError(path, None, "not a k2p tune history of this version", f"schema_version {SCHEMA_VERSION}")
         old = data.get("header", {})
         for key in sorted(set(old) | set(header)):
             if key in ("command",):
                 continue
             if _plain(old.get(key)) != _plain(header.get(key)):
-                raise ConfigError(f"--resume: {path} is from a run with other settings ({key}: "
-                                  f"{old.get(key)!r} there, {header.get(key)!r} now); use another -o or drop --resume")
+                raise ConfigError(
+                    f"--resume: {path} is from a run with other settings ({key}: "
+                    f"{old.get(key)!r} there, {header.get(key)!r} now); use another -o or drop --resume"
+                )
         return cls(path, header, data.get("evaluations", []), float(data.get("wall_s", 0.0)))
 
     def replayed(self, index: int, unit: np.ndarray) -> dict | None:
@@ -61,8 +61,10 @@ class Journal:
             return None
         entry = self.entries[index]
         if not np.allclose(entry["unit"], unit, rtol=0.0, atol=1e-12):
-            raise ConfigError(f"--resume: evaluation {index} of {self.path} is at another point than this run "
-                              "asks for; the history is not from this run (same settings, other code?)")
+            raise ConfigError(
+                f"--resume: evaluation {index} of {self.path} is at another point than this run "
+                "asks for; the history is not from this run (same settings, other code?)"
+            )
         return entry
 
     def add(self, entry: dict) -> None:
@@ -72,8 +74,14 @@ class Journal:
         return max(self.entries, key=lambda e: e["fitness"]["value"], default=None)
 
     def save(self, **extra) -> None:
-        data = {"schema_version": SCHEMA_VERSION, "header": self.header, "wall_s": round(self.wall_s, 3),
-                **extra, "best": self.best(), "evaluations": self.entries}
+        data = {
+            "schema_version": SCHEMA_VERSION,
+            "header": self.header,
+            "wall_s": round(self.wall_s, 3),
+            **extra,
+            "best": self.best(),
+            "evaluations": self.entries,
+        }
         write_atomic(self.path, json.dumps(data, indent=1) + "\n")
 
 

@@ -58,8 +58,15 @@ def random_targets(query: TableQuery, n: int, seed: int) -> np.ndarray:
     return np.array(out)
 
 
-def measure_misses(query: TableQuery, motions: Sequence[KeyframeMotion], runner: TrialRunner, targets: np.ndarray,
-                   *, lob: bool = False, progress: Callable[[int], None] | None = None) -> MissReport:
+def measure_misses(
+    query: TableQuery,
+    motions: Sequence[KeyframeMotion],
+    runner: TrialRunner,
+    targets: np.ndarray,
+    *,
+    lob: bool = False,
+    progress: Callable[[int], None] | None = None,
+) -> MissReport:
     """Kick each target once with the table's choice (module docstring)."""
     t = query.table
     choices = [query.query(tuple(x), lob=lob) for x in targets]
@@ -76,8 +83,23 @@ def measure_misses(query: TableQuery, motions: Sequence[KeyframeMotion], runner:
         rest = turned(np.array([r.distance_m, r.lateral_m]), c.angle_rad)
         miss = float(np.linalg.norm(rest - x))
         misses.append(miss)
-        rows.append({"target_m": [float(v) for v in x], "choice": c.to_dict(), "rest_m": [float(v) for v in rest],
-                     "miss_m": miss, "counted": r.counted, "fell": r.fell})
+        rows.append(
+            {
+                "target_m": [float(v) for v in x],
+                "choice": c.to_dict(),
+                "rest_m": [float(v) for v in rest],
+                "miss_m": miss,
+                "counted": r.counted,
+                "fell": r.fell,
+            }
+        )
     m = np.array(misses)
-    return MissReport(len(m), float(np.median(m)), float(m.mean()), float(np.percentile(m, 90)), float(m.max()),
-                      float(np.median([c.predicted_miss_m for c in choices])), tuple(rows))
+    return MissReport(
+        len(m),
+        float(np.median(m)),
+        float(m.mean()),
+        float(np.percentile(m, 90)),
+        float(m.max()),
+        float(np.median([c.predicted_miss_m for c in choices])),
+        tuple(rows),
+    )

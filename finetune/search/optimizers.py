@@ -62,8 +62,13 @@ class OptimizerConfig:
         return self.popsize or 4 + int(3 * math.log(n))
 
     def to_dict(self) -> dict:
-        return {"name": self.name, "budget": self.budget, "seed": self.seed, "popsize": self.popsize,
-                "sigma0": self.sigma0}
+        return {
+            "name": self.name,
+            "budget": self.budget,
+            "seed": self.seed,
+            "popsize": self.popsize,
+            "sigma0": self.sigma0,
+        }
 
 
 def optimize(loss: BatchLoss, x0: np.ndarray, config: OptimizerConfig) -> None:
@@ -80,8 +85,15 @@ def _sa(loss: BatchLoss, x0: np.ndarray, config: OptimizerConfig) -> None:
     from scipy.optimize import dual_annealing
 
     n = len(x0)
-    dual_annealing(lambda u: float(loss(u[None, :])[0]), [(0.0, 1.0)] * n, x0=x0, rng=config.seed,
-                   no_local_search=True, maxiter=10**9, maxfun=10**9)
+    dual_annealing(
+        lambda u: float(loss(u[None, :])[0]),
+        [(0.0, 1.0)] * n,
+        x0=x0,
+        rng=config.seed,
+        no_local_search=True,
+        maxiter=10**9,
+        maxfun=10**9,
+    )
 
 
 def _ga(loss: BatchLoss, x0: np.ndarray, config: OptimizerConfig) -> None:
@@ -93,8 +105,19 @@ def _ga(loss: BatchLoss, x0: np.ndarray, config: OptimizerConfig) -> None:
     def batch_map(_func, points) -> list[float]:
         return list(loss(np.array(list(points))))
 
-    differential_evolution(lambda u: 0.0, [(0.0, 1.0)] * n, x0=x0, rng=config.seed, popsize=multiplier,
-                           maxiter=10**9, tol=0.0, atol=0.0, polish=False, updating="deferred", workers=batch_map)
+    differential_evolution(
+        lambda u: 0.0,
+        [(0.0, 1.0)] * n,
+        x0=x0,
+        rng=config.seed,
+        popsize=multiplier,
+        maxiter=10**9,
+        tol=0.0,
+        atol=0.0,
+        polish=False,
+        updating="deferred",
+        workers=batch_map,
+    )
 
 
 def _cma(loss: BatchLoss, x0: np.ndarray, config: OptimizerConfig) -> None:
@@ -102,9 +125,17 @@ def _cma(loss: BatchLoss, x0: np.ndarray, config: OptimizerConfig) -> None:
         warnings.simplefilter("ignore")  # pycma warns that matplotlib is missing (plots only)
         import cma
 
-    options = {"seed": config.seed + 1, "bounds": [0.0, 1.0], "popsize": config.population(len(x0)),
-               "verbose": -9, "tolfun": 0.0, "tolfunhist": 0.0, "tolflatfitness": 10**9, "tolx": 1e-12,
-               "maxfevals": 10**9}
+    options = {
+        "seed": config.seed + 1,
+        "bounds": [0.0, 1.0],
+        "popsize": config.population(len(x0)),
+        "verbose": -9,
+        "tolfun": 0.0,
+        "tolfunhist": 0.0,
+        "tolflatfitness": 10**9,
+        "tolx": 1e-12,
+        "maxfevals": 10**9,
+    }
     es = cma.CMAEvolutionStrategy(list(x0), config.sigma0, options)
     while not es.stop():
         points = es.ask()

@@ -89,15 +89,17 @@ class TableQuery:
             if not len(near):
                 continue
             k = near[np.argmax(height[near])] if lob else near[np.argmin(height[near])]
-            key = (-height[k] if lob else height[k])
+            key = -height[k] if lob else height[k]
             if choice is None or key < choice[0]:
                 choice = (key, i, pts[k], si[k], oi[k])
         _, i, start, si, oi = choice
         t = self.table
         good = _good_cells(t.success[i] >= 1.0)
         # Refine within the candidate's cell and its neighbours, over good cells only.
-        bounds = [(t.strength[max(0, si - 1)], t.strength[min(len(t.strength) - 1, si + 2)]),
-                  (t.offset_m[max(0, oi - 1)], t.offset_m[min(len(t.offset_m) - 1, oi + 2)])]
+        bounds = [
+            (t.strength[max(0, si - 1)], t.strength[min(len(t.strength) - 1, si + 2)]),
+            (t.offset_m[max(0, oi - 1)], t.offset_m[min(len(t.offset_m) - 1, oi + 2)]),
+        ]
         lo, hi = np.array([b[0] for b in bounds]), np.array([b[1] for b in bounds])
 
         def loss(x: np.ndarray) -> float:
@@ -106,14 +108,23 @@ class TableQuery:
                 return 1e6
             return float(self.miss(self._rest[i](x[None, :])[0], target))
 
-        res = minimize(loss, start, method="Nelder-Mead", bounds=bounds,
-                       options={"xatol": 1e-7, "fatol": 1e-9, "maxiter": 600})
+        res = minimize(
+            loss, start, method="Nelder-Mead", bounds=bounds, options={"xatol": 1e-7, "fatol": 1e-9, "maxiter": 600}
+        )
         x = np.clip(res.x, lo, hi) if res.fun <= loss(start) else start
         p = self._rest[i](x[None, :])[0]
         a = float(self.angle_for(p, target))
         rest = turned(p, a)
-        return KickChoice(t.sources[i], i, float(x[0]), float(x[1]), a, (float(rest[0]), float(rest[1])),
-                          float(np.linalg.norm(rest - target)), float(self._height[i](x[None, :])[0]))
+        return KickChoice(
+            t.sources[i],
+            i,
+            float(x[0]),
+            float(x[1]),
+            a,
+            (float(rest[0]), float(rest[1])),
+            float(np.linalg.norm(rest - target)),
+            float(self._height[i](x[None, :])[0]),
+        )
 
     def predicted_rest(self, source_index: int, strength: float, offset_m: float, angle_rad: float) -> np.ndarray:
         p = self._rest[source_index](np.array([[strength, offset_m]]))[0]

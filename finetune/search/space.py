@@ -48,8 +48,9 @@ class Parameter:
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.low) and math.isfinite(self.high) and self.low < self.high):
-            raise ConfigError(f"parameter {self.name}: bounds must be finite with LOW < HIGH, got "
-                              f"{self.low!r}:{self.high!r}")
+            raise ConfigError(
+                f"parameter {self.name}: bounds must be finite with LOW < HIGH, got {self.low!r}:{self.high!r}"
+            )
 
 
 def parse_spec(spec: str) -> tuple[str, tuple[float, float] | None]:
@@ -113,8 +114,9 @@ class SearchSpace:
 def _check_base_in_bounds(params: tuple[Parameter, ...]) -> None:
     for p in params:
         if not p.low <= p.base <= p.high:
-            raise ConfigError(f"parameter {p.name}: the file's value {p.base:g} is outside the bounds "
-                              f"{p.low:g}:{p.high:g}")
+            raise ConfigError(
+                f"parameter {p.name}: the file's value {p.base:g} is outside the bounds {p.low:g}:{p.high:g}"
+            )
 
 
 class UtSpace(SearchSpace):
@@ -122,8 +124,14 @@ class UtSpace(SearchSpace):
 
     kind = "ut"
 
-    def __init__(self, skill_path: Path, param_files: tuple[Path, ...], skill: str | None,
-                 specs: tuple[str, ...] = (), robot_type: int | None = None) -> None:
+    def __init__(
+        self,
+        skill_path: Path,
+        param_files: tuple[Path, ...],
+        skill: str | None,
+        specs: tuple[str, ...] = (),
+        robot_type: int | None = None,
+    ) -> None:
         self.skill_path = Path(skill_path)
         self.param_files = tuple(Path(p) for p in param_files)
         self.skill = skill
@@ -137,13 +145,17 @@ class UtSpace(SearchSpace):
         params = []
         for name, bounds in names_bounds:
             if name not in used:
-                raise ConfigError(f"--search {name}: {self.skill_path.name} does not use ${name}; "
-                                  f"it uses {', '.join(used) or 'no parameters'}")
+                raise ConfigError(
+                    f"--search {name}: {self.skill_path.name} does not use ${name}; "
+                    f"it uses {', '.join(used) or 'no parameters'}"
+                )
             try:
                 base = float(self._params[name])
             except (KeyError, ValueError):
-                raise ConfigError(f"--search {name}: no numeric value for it in "
-                                  f"{', '.join(p.name for p in self.param_files) or 'the parameter files'}") from None
+                raise ConfigError(
+                    f"--search {name}: no numeric value for it in "
+                    f"{', '.join(p.name for p in self.param_files) or 'the parameter files'}"
+                ) from None
             if bounds is None:
                 span = max(1.0, abs(base) / 2)
                 bounds = (base - span, base + span)
@@ -168,8 +180,13 @@ class UtSpace(SearchSpace):
         write_atomic(path, "\n".join(lines) + "\n")
 
     def describe(self) -> dict:
-        return {**super().describe(), "skill_file": str(self.skill_path), "skill": self._skill_name,
-                "param_files": [str(p) for p in self.param_files], "robot_type": self.robot_type}
+        return {
+            **super().describe(),
+            "skill_file": str(self.skill_path),
+            "skill": self._skill_name,
+            "param_files": [str(p) for p in self.param_files],
+            "robot_type": self.robot_type,
+        }
 
 
 _FRAME_PARAM = re.compile(r"^(\d+)\.([a-z0-9_]+)$")
@@ -182,8 +199,10 @@ class FrameSpace(SearchSpace):
 
     def __init__(self, motion: KeyframeMotion, specs: tuple[str, ...], source_path: Path | None = None) -> None:
         if not specs:
-            raise ConfigError("--params: name the frame parameters to search, e.g. 3.rlj3 3.duration_s "
-                              "(frame 3's right hip pitch offset in degrees and its duration)")
+            raise ConfigError(
+                "--params: name the frame parameters to search, e.g. 3.rlj3 3.duration_s "
+                "(frame 3's right hip pitch offset in degrees and its duration)"
+            )
         self.base_motion = motion
         self.source_path = source_path
         from k2p.motion.world.stand import standing_pose_rad  # lazy: the world imports MuJoCo
@@ -233,12 +252,20 @@ class FrameSpace(SearchSpace):
         save_motion(replace(motion, source=note), path)
 
     def describe(self) -> dict:
-        return {**super().describe(), "source": str(self.source_path or self.base_motion.source),
-                "robot_type": self.base_motion.robot_type}
+        return {
+            **super().describe(),
+            "source": str(self.source_path or self.base_motion.source),
+            "robot_type": self.base_motion.robot_type,
+        }
 
 
-def space_for(path: Path, specs: tuple[str, ...], param_files: tuple[Path, ...] = (), skill: str | None = None,
-              robot_type: int | None = None) -> SearchSpace:
+def space_for(
+    path: Path,
+    specs: tuple[str, ...],
+    param_files: tuple[Path, ...] = (),
+    skill: str | None = None,
+    robot_type: int | None = None,
+) -> SearchSpace:
     """The search space of a keyframe file: UT ``$`` parameters for a ``.skl``, frames otherwise."""
     path = Path(path)
     if path.suffix.lower() == ".skl":

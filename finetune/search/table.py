@@ -56,14 +56,18 @@ class GridSpec:
                 raise ConfigError(f"--grid {item!r}: expected numbers separated by ':'") from None
         missing = [a for a in ("strength", "offset", "angle") if a not in axes]
         if missing:
-            raise ConfigError(f"--grid {text!r}: missing axis {', '.join(missing)}; expected "
-                              "strength=LO:HI:N,offset=LO:HI:N,angle=LO:HI")
+            raise ConfigError(
+                f"--grid {text!r}: missing axis {', '.join(missing)}; expected "
+                "strength=LO:HI:N,offset=LO:HI:N,angle=LO:HI"
+            )
 
         def line(name: str) -> tuple[float, ...]:
             v = axes[name]
             if len(v) != 3 or not (v[2] >= 2 and v[2] == int(v[2]) and v[0] < v[1]):
-                raise ConfigError(f"--grid {name}: expected LO:HI:N with LO < HI and an integer N >= 2, got "
-                                  f"{':'.join(f'{x:g}' for x in v)}")
+                raise ConfigError(
+                    f"--grid {name}: expected LO:HI:N with LO < HI and an integer N >= 2, got "
+                    f"{':'.join(f'{x:g}' for x in v)}"
+                )
             return tuple(float(x) for x in np.linspace(v[0], v[1], int(v[2])))
 
         angle = axes["angle"]
@@ -88,8 +92,13 @@ class KickTable:
     header: dict = dataclasses.field(default_factory=dict)
 
     def save(self, path: Path) -> None:
-        header = {**self.header, "kind": KIND, "schema_version": SCHEMA_VERSION, "sources": list(self.sources),
-                  "angle_rad": list(self.angle_rad)}
+        header = {
+            **self.header,
+            "kind": KIND,
+            "schema_version": SCHEMA_VERSION,
+            "sources": list(self.sources),
+            "angle_rad": list(self.angle_rad),
+        }
         write_npz(path, header, {n: getattr(self, n) for n in _ARRAYS})
 
     @classmethod
@@ -98,9 +107,14 @@ class KickTable:
         return cls(tuple(header["sources"]), angle_rad=tuple(header["angle_rad"]), header=header, **arrays)
 
 
-def build_table(sources: Sequence[tuple[str, KeyframeMotion]], grid: GridSpec, runner: TrialRunner,
-                progress: Callable[[int], None] | None = None, header: dict | None = None,
-                kick_frames: Sequence[tuple[int, int] | None] | None = None) -> KickTable:
+def build_table(
+    sources: Sequence[tuple[str, KeyframeMotion]],
+    grid: GridSpec,
+    runner: TrialRunner,
+    progress: Callable[[int], None] | None = None,
+    header: dict | None = None,
+    kick_frames: Sequence[tuple[int, int] | None] | None = None,
+) -> KickTable:
     """Measure every (source, strength, offset) of the grid with the runner's trials.
     ``kick_frames[i]``: source i's kick phase (first, last from 0); None: the detected frame."""
     shape = (len(sources), len(grid.strength), len(grid.offset_m))
@@ -119,8 +133,21 @@ def build_table(sources: Sequence[tuple[str, KeyframeMotion]], grid: GridSpec, r
     spread = np.sqrt(((rest - mean[:, None, :]) ** 2).sum(axis=2).mean(axis=1))
     height = np.array([np.mean([r.height_max_m for r in t]) for t in trials])
     ok = np.array([np.mean([r.counted and not r.fell for r in t]) for t in trials])
-    info = {**(header or {}), "kick_frames": frames, "trials": len(runner.offsets),
-            "world": dataclasses.asdict(runner.world_config), "sim": runner.sim}
-    return KickTable(tuple(name for name, _ in sources), np.array(grid.strength), np.array(grid.offset_m),
-                     grid.angle_rad, mean.reshape(*shape, 2), spread.reshape(shape), height.reshape(shape),
-                     ok.reshape(shape), info)
+    info = {
+        **(header or {}),
+        "kick_frames": frames,
+        "trials": len(runner.offsets),
+        "world": dataclasses.asdict(runner.world_config),
+        "sim": runner.sim,
+    }
+    return KickTable(
+        tuple(name for name, _ in sources),
+        np.array(grid.strength),
+        np.array(grid.offset_m),
+        grid.angle_rad,
+        mean.reshape(*shape, 2),
+        spread.reshape(shape),
+        height.reshape(shape),
+        ok.reshape(shape),
+        info,
+    )

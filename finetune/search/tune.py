@@ -37,17 +37,32 @@ class TuneResult:
     """Wall time of all evaluations over all sessions [s]."""
 
 
-def run_header(space: SearchSpace, fitness_config: FitnessConfig, optimizer: OptimizerConfig,
-               runner: TrialRunner) -> dict:
+def run_header(
+    space: SearchSpace, fitness_config: FitnessConfig, optimizer: OptimizerConfig, runner: TrialRunner
+) -> dict:
     """The settings that make a run (a resumed run must have the same)."""
-    return {"space": space.describe(), "fitness": fitness_config.to_dict(), "optimizer": optimizer.to_dict(),
-            "sim": runner.sim, "world": dataclasses.asdict(runner.world_config),
-            "protocol": dataclasses.asdict(runner.protocol)}
+    return {
+        "space": space.describe(),
+        "fitness": fitness_config.to_dict(),
+        "optimizer": optimizer.to_dict(),
+        "sim": runner.sim,
+        "world": dataclasses.asdict(runner.world_config),
+        "protocol": dataclasses.asdict(runner.protocol),
+    }
 
 
-def tune(space: SearchSpace, fitness_config: FitnessConfig, optimizer: OptimizerConfig, runner: TrialRunner,
-         history: Path, out: Path, *, resume: bool = False, progress: Callable[[int, dict], None] | None = None,
-         note: str = "") -> TuneResult:
+def tune(
+    space: SearchSpace,
+    fitness_config: FitnessConfig,
+    optimizer: OptimizerConfig,
+    runner: TrialRunner,
+    history: Path,
+    out: Path,
+    *,
+    resume: bool = False,
+    progress: Callable[[int, dict], None] | None = None,
+    note: str = "",
+) -> TuneResult:
     """Run the search (module docstring). ``progress(n, best_entry)`` after each batch of n."""
     header = run_header(space, fitness_config, optimizer, runner)
     journal = Journal.resume(history, header) if resume else Journal(history, header)
@@ -63,7 +78,10 @@ def tune(space: SearchSpace, fitness_config: FitnessConfig, optimizer: Optimizer
             trials = runner.run([space.motion(v) for v in values])
             for k, v, results in zip(new, values, trials, strict=True):
                 entries[k] = {
-                    "i": first + k, "role": role, "unit": [float(x) for x in units[k]], "values": space.named(v),
+                    "i": first + k,
+                    "role": role,
+                    "unit": [float(x) for x in units[k]],
+                    "values": space.named(v),
                     "fitness": fitness(results, fitness_config).to_dict(),
                     "distance_m": [round(r.distance_m, 4) for r in results],
                 }
@@ -96,14 +114,21 @@ def tune(space: SearchSpace, fitness_config: FitnessConfig, optimizer: Optimizer
     journal.save(done=True)
     best = journal.best()
     space.save(np.array(list(best["values"].values())), out, _note(note, best, header))
-    return TuneResult(best=best, base=base, evaluations=state["count"],
-                      replayed=min(recorded, 1 + state["count"]), wall_s=journal.wall_s)
+    return TuneResult(
+        best=best,
+        base=base,
+        evaluations=state["count"],
+        replayed=min(recorded, 1 + state["count"]),
+        wall_s=journal.wall_s,
+    )
 
 
 def _note(note: str, best: dict, header: dict) -> str:
     opt, fit = header["optimizer"], header["fitness"]
     figures = best["fitness"]
-    return (f"{note}tuned by k2p tune ({opt['name']}, budget {opt['budget']}, seed {opt['seed']}, {fit['trials']} "
-            f"trials per candidate, trial seed {fit['trial_seed']}, sim {header['sim']}): evaluation {best['i']}, "
-            f"fitness {figures['value']:.3f}, mean distance {figures['distance_mean_m']:.2f} m, "
-            f"{figures['failures']} failures; docs/search.md")
+    return (
+        f"{note}tuned by k2p tune ({opt['name']}, budget {opt['budget']}, seed {opt['seed']}, {fit['trials']} "
+        f"trials per candidate, trial seed {fit['trial_seed']}, sim {header['sim']}): evaluation {best['i']}, "
+        f"fitness {figures['value']:.3f}, mean distance {figures['distance_mean_m']:.2f} m, "
+        f"{figures['failures']} failures; docs/search.md"
+    )

@@ -41,24 +41,41 @@ def default_of_evaluate(name: str):
     return inspect.signature(evaluate).parameters[name].default
 
 
-def add_source_options(parser: argparse.ArgumentParser, *, robot_type_help: str = "body type 0-4 (default: the file's)") -> None:
+def add_source_options(
+    parser: argparse.ArgumentParser, *, robot_type_help: str = "body type 0-4 (default: the file's)"
+) -> None:
     """--from, --params, --skill, --robot-type, --strict: how a keyframe file is read."""
     from k2p.motion.formats import FORMATS
 
-    parser.add_argument("--from", dest="fmt", metavar="F", default=None,
-                        help=f"keyframe format ({', '.join(FORMATS)}); default: detected from extension and content")
-    parser.add_argument("--params", nargs="+", action="extend", type=Path, default=[], metavar="P",
-                        help="UT parameter files, applied in order (defaultParams.txt then _tN.txt); "
-                        "repeated --params add to the list")
-    parser.add_argument("--skill", metavar="S", help="UT skill (default: the first in the file; the command says which)")
+    parser.add_argument(
+        "--from",
+        dest="fmt",
+        metavar="F",
+        default=None,
+        help=f"keyframe format ({', '.join(FORMATS)}); default: detected from extension and content",
+    )
+    parser.add_argument(
+        "--params",
+        nargs="+",
+        action="extend",
+        type=Path,
+        default=[],
+        metavar="P",
+        help="UT parameter files, applied in order (defaultParams.txt then _tN.txt); repeated --params add to the list",
+    )
+    parser.add_argument(
+        "--skill", metavar="S", help="UT skill (default: the first in the file; the command says which)"
+    )
     parser.add_argument("--robot-type", type=int, choices=range(5), metavar="T", help=robot_type_help)
-    parser.add_argument("--strict", action="store_true",
-                        help="targets outside a joint range are an error, not clipped with a warning")
+    parser.add_argument(
+        "--strict", action="store_true", help="targets outside a joint range are an error, not clipped with a warning"
+    )
 
 
 def source_options(args: argparse.Namespace) -> SourceOptions:
-    return SourceOptions(fmt=args.fmt, robot_type=args.robot_type, params=tuple(args.params), skill=args.skill,
-                         strict=args.strict)
+    return SourceOptions(
+        fmt=args.fmt, robot_type=args.robot_type, params=tuple(args.params), skill=args.skill, strict=args.strict
+    )
 
 
 def load_kick_source(args: argparse.Namespace, command: str, path: Path | None = None) -> KickSource:
@@ -75,25 +92,39 @@ def say_foot(command: str, name: str, setup: TrialSetup, protocol: Protocol) -> 
     if e is None:
         how = "as --foot says"
     elif not e.clear:
-        how = (f"no foot stands out in the motion: they differ by {100 * e.margin_m:.1f} cm in reach and lift; "
-               "--foot chooses")
+        how = (
+            f"no foot stands out in the motion: they differ by {100 * e.margin_m:.1f} cm in reach and lift; "
+            "--foot chooses"
+        )
     else:
-        how = (f"found from the motion: it gets {100 * e.reach_m[e.foot]:.0f} cm ahead of and "
-               f"{100 * e.lift_m[e.foot]:.0f} cm above the other foot; --foot overrides")
+        how = (
+            f"found from the motion: it gets {100 * e.reach_m[e.foot]:.0f} cm ahead of and "
+            f"{100 * e.lift_m[e.foot]:.0f} cm above the other foot; --foot overrides"
+        )
     note(command, f"{name}: ball in front of the {setup.foot} foot ({how})")
 
 
 def add_sim_options(parser: argparse.ArgumentParser, sims: tuple[str, ...] = SIMS) -> None:
     """--sim (and, where the league's server is a choice, --server and --monitor-port)."""
-    parser.add_argument("--sim", choices=sims, default=sims[0],
-                        help=f"simulator the kicks run in (default: {sims[0]}, k2p's kick world"
-                        + (", or simspark: the league's server rcssserver3d)" if "simspark" in sims else ")"))
+    parser.add_argument(
+        "--sim",
+        choices=sims,
+        default=sims[0],
+        help=f"simulator the kicks run in (default: {sims[0]}, k2p's kick world"
+        + (", or simspark: the league's server rcssserver3d)" if "simspark" in sims else ")"),
+    )
     if "simspark" in sims:
-        parser.add_argument("--server", metavar="HOST[:PORT]",
-                            help="--sim simspark: a running server's agent port (default: start one local server "
-                            "per worker)")
-        parser.add_argument("--monitor-port", type=int, default=None,
-                            help="--sim simspark --server: the server's monitor port (default 3200)")
+        parser.add_argument(
+            "--server",
+            metavar="HOST[:PORT]",
+            help="--sim simspark: a running server's agent port (default: start one local server per worker)",
+        )
+        parser.add_argument(
+            "--monitor-port",
+            type=int,
+            default=None,
+            help="--sim simspark --server: the server's monitor port (default 3200)",
+        )
 
 
 def world_factory_from(args: argparse.Namespace):
@@ -127,16 +158,32 @@ def add_protocol_options(parser: argparse.ArgumentParser) -> None:
 
     foot, start, after = (default_of(Protocol, n) for n in ("foot", "start", "after"))
     offset = default_of(WorldConfig, "ball_offset_range_m")
-    parser.add_argument("--foot", choices=FOOT_CHOICES, default=foot,
-                        help=f"kicking foot the ball is placed in front of (default: {foot}, found from the motion)")
-    parser.add_argument("--start", choices=STARTS, default=start,
-                        help=f"start pose: stand = k2p's standing pose, first-frame = the kick's own first pose "
-                        f"(default: {start})")
-    parser.add_argument("--after", choices=AFTERS, default=after,
-                        help=f"after the kick ends: hold its last pose, or go back to the standing pose as a team "
-                        f"agent hands over to its walk (default: {after})")
-    parser.add_argument("--ball-offset", type=float, default=offset, metavar="M",
-                        help=f"random ball offset range ± metres in x and y (default: {offset})")
+    parser.add_argument(
+        "--foot",
+        choices=FOOT_CHOICES,
+        default=foot,
+        help=f"kicking foot the ball is placed in front of (default: {foot}, found from the motion)",
+    )
+    parser.add_argument(
+        "--start",
+        choices=STARTS,
+        default=start,
+        help=f"start pose: stand = k2p's standing pose, first-frame = the kick's own first pose (default: {start})",
+    )
+    parser.add_argument(
+        "--after",
+        choices=AFTERS,
+        default=after,
+        help=f"after the kick ends: hold its last pose, or go back to the standing pose as a team "
+        f"agent hands over to its walk (default: {after})",
+    )
+    parser.add_argument(
+        "--ball-offset",
+        type=float,
+        default=offset,
+        metavar="M",
+        help=f"random ball offset range ± metres in x and y (default: {offset})",
+    )
 
 
 def protocol_from(args: argparse.Namespace) -> Protocol:

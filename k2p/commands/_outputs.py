@@ -17,8 +17,10 @@ def check_output(path: Path, suffixes: tuple[str, ...], what: str, hint: str = "
         example = f" (e.g. {path / ('out' + suffixes[0])})" if suffixes else ""
         raise K2PError(f"{path}: is a folder; expected a file name for the {what}{example}")
     if suffixes and not path.name.lower().endswith(suffixes):
-        raise K2PError(f"{path}: {what} is written as {' or '.join(suffixes)}, not {_suffix(path) or 'no extension'}"
-                       + (f"; {hint}" if hint else ""))
+        raise K2PError(
+            f"{path}: {what} is written as {' or '.join(suffixes)}, not {_suffix(path) or 'no extension'}"
+            + (f"; {hint}" if hint else "")
+        )
     parent = path.parent if str(path.parent) else Path(".")
     existing = parent
     while not existing.exists():
@@ -29,8 +31,10 @@ def check_output(path: Path, suffixes: tuple[str, ...], what: str, hint: str = "
         with tempfile.TemporaryFile(dir=existing):
             pass
     except OSError as exc:
-        raise K2PError(f"{path}: cannot be written ({exc.strerror or type(exc).__name__} in {existing}); "
-                       f"expected a writable path for the {what}") from None
+        raise K2PError(
+            f"{path}: cannot be written ({exc.strerror or type(exc).__name__} in {existing}); "
+            f"expected a writable path for the {what}"
+        ) from None
     if path.exists() and not os.access(path, os.W_OK):
         raise K2PError(f"{path}: cannot be written (the file is read-only); expected a writable path for the {what}")
 

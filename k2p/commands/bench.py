@@ -20,14 +20,19 @@ from ._options import default_of
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     robot_type, substeps = default_of(WorldConfig, "robot_type"), default_of(WorldConfig, "substeps")
     parser.add_argument("--seconds", type=_positive, default=2.0, help="measuring time per figure, > 0 (default 2)")
-    parser.add_argument("--robot-type", type=int, choices=range(5), default=robot_type,
-                        help=f"body type 0-4 (default {robot_type})")
-    parser.add_argument("--substeps", type=int, default=substeps,
-                        help=f"physics substeps per 20 ms cycle (default {substeps})")
+    parser.add_argument(
+        "--robot-type", type=int, choices=range(5), default=robot_type, help=f"body type 0-4 (default {robot_type})"
+    )
+    parser.add_argument(
+        "--substeps", type=int, default=substeps, help=f"physics substeps per 20 ms cycle (default {substeps})"
+    )
     parser.add_argument("--motion", type=Path, default=None, help="keyframe file to play (default: built-in)")
     parser.add_argument("--no-simspark", action="store_true", help="do not measure the league's server")
-    parser.add_argument("--train", action="store_true",
-                        help="also measure PPO training samples/s (process sampling on all cores, k2p.finetune)")
+    parser.add_argument(
+        "--train",
+        action="store_true",
+        help="also measure PPO training samples/s (process sampling on all cores, k2p.finetune)",
+    )
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -69,8 +74,9 @@ def run(args: argparse.Namespace) -> int:
         from k2p.motion.bench import bench_motion
 
         print(f"k2p bench: measuring PPO training on {cores} worker process(es) ...", file=sys.stderr)
-        train = training_samples_per_s(config, motion or bench_motion(config.robot_type),
-                                       seconds=max(5.0, 3 * args.seconds), workers=cores)
+        train = training_samples_per_s(
+            config, motion or bench_motion(config.robot_type), seconds=max(5.0, 3 * args.seconds), workers=cores
+        )
     if args.json:
         out = {"cores": cores, "results": [r.to_dict() for r in results]}
         if train is not None:
@@ -91,6 +97,8 @@ def run(args: argparse.Namespace) -> int:
                 f"world / SimSpark {r.world_over_simspark:.1f}"
             )
     if train is not None:
-        print(f"PPO training ({cores} worker processes): {train:,.0f} samples/s = "
-              f"{train / results[0].world_cycles_per_s:.2f}x the 1-thread world rate")
+        print(
+            f"PPO training ({cores} worker processes): {train:,.0f} samples/s = "
+            f"{train / results[0].world_cycles_per_s:.2f}x the 1-thread world rate"
+        )
     return 0

@@ -15,36 +15,77 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from k2p.imitation.network import PUBLISHED_HIDDEN
     from k2p.imitation.train import TrainConfig
 
-    d = {n: default_of(TrainConfig, n) for n in ("epochs", "target_mae_rad", "target_max_error_rad", "fast_weight",
-                                                  "lr", "seed")}
+    d = {
+        n: default_of(TrainConfig, n)
+        for n in ("epochs", "target_mae_rad", "target_max_error_rad", "fast_weight", "lr", "seed")
+    }
     d["threads"] = 1  # torch's CPU threads are the command's to set, not a TrainConfig field
     hidden = ",".join(map(str, PUBLISHED_HIDDEN))
     parser.add_argument("dataset", type=Path, help="dataset .npz (from `k2p dataset`)")
-    parser.add_argument("-o", "--output", type=Path, required=True,
-                        help="checkpoint to write (.pt; `k2p export` turns it into .onnx or keyframes)")
-    parser.add_argument("--input", choices=("time", "phase", "state"), default="time",
-                        help="network input: time (as published), phase, or time + joint state (default: time)")
-    parser.add_argument("--targets", choices=("dataset", "world", "auto"), default="dataset",
-                        help="what to learn: dataset = the dataset's q_rad (default); world = the path that "
-                        "reproduces the source kick's commands in the kick world; auto = world when the "
-                        "source file can be replayed, else dataset (docs/cloning.md)")
-    parser.add_argument("--hidden", type=_sizes, default=PUBLISHED_HIDDEN, metavar="N,N",
-                        help=f"hidden layer sizes (default: {hidden}, the published net; wider nets follow "
-                        "fast kicks more closely, docs/cloning.md)")
+    parser.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        required=True,
+        help="checkpoint to write (.pt; `k2p export` turns it into .onnx or keyframes)",
+    )
+    parser.add_argument(
+        "--input",
+        choices=("time", "phase", "state"),
+        default="time",
+        help="network input: time (as published), phase, or time + joint state (default: time)",
+    )
+    parser.add_argument(
+        "--targets",
+        choices=("dataset", "world", "auto"),
+        default="dataset",
+        help="what to learn: dataset = the dataset's q_rad (default); world = the path that "
+        "reproduces the source kick's commands in the kick world; auto = world when the "
+        "source file can be replayed, else dataset (docs/cloning.md)",
+    )
+    parser.add_argument(
+        "--hidden",
+        type=_sizes,
+        default=PUBLISHED_HIDDEN,
+        metavar="N,N",
+        help=f"hidden layer sizes (default: {hidden}, the published net; wider nets follow "
+        "fast kicks more closely, docs/cloning.md)",
+    )
     parser.add_argument("--epochs", type=int, default=d["epochs"], help=f"most epochs (default: {d['epochs']})")
-    parser.add_argument("--target-mae", type=float, default=d["target_mae_rad"], metavar="RAD",
-                        help=f"stop at this mean absolute joint error [rad] (default: {d['target_mae_rad']}; "
-                        "0: all epochs)")
-    parser.add_argument("--target-max-error", type=float, default=d["target_max_error_rad"], metavar="RAD",
-                        help="and stop only once the largest absolute joint error over all samples and joints is "
-                        f"at most this [rad] (default: {d['target_max_error_rad']}; 0: no condition)")
-    parser.add_argument("--fast-weight", type=float, default=d["fast_weight"], metavar="W",
-                        help="loss weight 1 + W·s² per sample, s = its fastest joint step / the speed limit, so "
-                        f"the swing is fitted closely (default: {d['fast_weight']:g}; 0: all samples alike)")
+    parser.add_argument(
+        "--target-mae",
+        type=float,
+        default=d["target_mae_rad"],
+        metavar="RAD",
+        help=f"stop at this mean absolute joint error [rad] (default: {d['target_mae_rad']}; 0: all epochs)",
+    )
+    parser.add_argument(
+        "--target-max-error",
+        type=float,
+        default=d["target_max_error_rad"],
+        metavar="RAD",
+        help="and stop only once the largest absolute joint error over all samples and joints is "
+        f"at most this [rad] (default: {d['target_max_error_rad']}; 0: no condition)",
+    )
+    parser.add_argument(
+        "--fast-weight",
+        type=float,
+        default=d["fast_weight"],
+        metavar="W",
+        help="loss weight 1 + W·s² per sample, s = its fastest joint step / the speed limit, so "
+        f"the swing is fitted closely (default: {d['fast_weight']:g}; 0: all samples alike)",
+    )
     parser.add_argument("--lr", type=float, default=d["lr"], help=f"initial Adam learning rate (default: {d['lr']:g})")
-    parser.add_argument("--seed", type=int, default=d["seed"], help=f"weight initialisation seed (default: {d['seed']})")
-    parser.add_argument("--threads", type=int, default=d["threads"], choices=(1, 2),
-                        help=f"torch CPU threads (default: {d['threads']}, the fastest for this net)")
+    parser.add_argument(
+        "--seed", type=int, default=d["seed"], help=f"weight initialisation seed (default: {d['seed']})"
+    )
+    parser.add_argument(
+        "--threads",
+        type=int,
+        default=d["threads"],
+        choices=(1, 2),
+        help=f"torch CPU threads (default: {d['threads']}, the fastest for this net)",
+    )
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -64,8 +105,10 @@ def _stop_reason(figures: dict) -> str:
         missed.append("the end flag is wrong on some samples")
     if figures.get("speed_ratio") is not None and not missed:
         missed.append("some steps are faster than the speed limit")
-    return (f"ran to the {figures['epochs']}-epoch limit before the stop bounds ({'; '.join(missed)}); the clone is "
-            "written as trained: more --epochs, or looser --target-mae/--target-max-error, to stop at the bounds")
+    return (
+        f"ran to the {figures['epochs']}-epoch limit before the stop bounds ({'; '.join(missed)}); the clone is "
+        "written as trained: more --epochs, or looser --target-mae/--target-max-error, to stop at the bounds"
+    )
 
 
 def _sizes(text: str) -> tuple[int, ...]:
@@ -87,19 +130,33 @@ def run(args: argparse.Namespace) -> int:
 
     check_output(args.output, (".pt",), "clone checkpoint", "`k2p export CLONE.pt -o OUT.onnx` writes ONNX")
     dataset = load_dataset(args.dataset)
-    config = TrainConfig(epochs=args.epochs, lr=args.lr, target_mae_rad=args.target_mae,
-                         target_max_error_rad=args.target_max_error, fast_weight=args.fast_weight, seed=args.seed)
+    config = TrainConfig(
+        epochs=args.epochs,
+        lr=args.lr,
+        target_mae_rad=args.target_mae,
+        target_max_error_rad=args.target_max_error,
+        fast_weight=args.fast_weight,
+        seed=args.seed,
+    )
     torch.set_num_threads(args.threads)  # the command owns its process; the library never sets it
-    with tqdm(total=config.epochs, desc="clone", unit="epoch", file=sys.stderr, leave=False,
-              disable=None, mininterval=0.5) as bar:
+    with tqdm(
+        total=config.epochs, desc="clone", unit="epoch", file=sys.stderr, leave=False, disable=None, mininterval=0.5
+    ) as bar:
 
         def progress(epoch: int, loss: float, mae: float) -> None:
             bar.update(epoch - bar.n)
             bar.set_postfix(mae_rad=f"{mae:.4f}")
 
-        figures = clone_dataset(dataset, args.output, input=args.input, config=config, targets=args.targets,
-                                dataset_path=str(args.dataset), progress=progress,
-                                hidden=args.hidden)
+        figures = clone_dataset(
+            dataset,
+            args.output,
+            input=args.input,
+            config=config,
+            targets=args.targets,
+            dataset_path=str(args.dataset),
+            progress=progress,
+            hidden=args.hidden,
+        )
     if args.json:
         print(json.dumps(figures, indent=2))
     else:
@@ -109,7 +166,11 @@ def run(args: argparse.Namespace) -> int:
             f"{figures['epochs']} epochs in {figures['wall_s']:.1f} s on {figures['threads']} threads, "
             f"mean |joint error| {figures['mae_rad']:.4f} rad (max {figures['max_error_rad']:.4f}), "
             f"flag right on {100 * figures['flag_accuracy']:.0f} % of samples"
-            + (f", peak speed {100 * figures['speed_ratio']:.0f} % of the limit" if figures["speed_ratio"] is not None else "")
+            + (
+                f", peak speed {100 * figures['speed_ratio']:.0f} % of the limit"
+                if figures["speed_ratio"] is not None
+                else ""
+            )
             + f", seed {figures['seed']}; {_stop_reason(figures)}"
         )
     return 0

@@ -17,20 +17,49 @@ from ._warnings import call_collecting, print_warnings
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("input", type=Path, help="keyframe file (any format `k2p convert` reads)")
     parser.add_argument("-o", "--output", type=Path, required=True, help="dataset to write (.npz)")
-    parser.add_argument("--interp", choices=("executed", "pchip", "linear"), default="executed",
-                        help="executed: the format's own runtime, kinematically (default); pchip; linear")
+    parser.add_argument(
+        "--interp",
+        choices=("executed", "pchip", "linear"),
+        default="executed",
+        help="executed: the format's own runtime, kinematically (default); pchip; linear",
+    )
     add_source_options(parser, robot_type_help="body type of the input (default: what the file says)")
-    parser.add_argument("--retarget-to", type=int, choices=ROBOT_TYPES, default=None, metavar="T2",
-                        help="retarget the motion to body type T2 with Pinocchio IK")
+    parser.add_argument(
+        "--retarget-to",
+        type=int,
+        choices=ROBOT_TYPES,
+        default=None,
+        metavar="T2",
+        help="retarget the motion to body type T2 with Pinocchio IK",
+    )
     parser.add_argument("--dt", type=float, default=0.02, metavar="S", help="sample spacing [s] (default: 0.02)")
-    parser.add_argument("--hold", type=float, default=0.1, metavar="S",
-                        help="hold the final pose this long after the end (default: 0.1)")
-    parser.add_argument("--support-foot", choices=("auto", "left", "right"), default="auto",
-                        help="support foot for retargeting (default: auto)")
-    parser.add_argument("--path-scale", type=float, default=None, metavar="S",
-                        help="scale of the kicking foot's path when retargeting (default: the leg-length ratio)")
-    parser.add_argument("--keyframes-out", type=Path, default=None, metavar="PATH",
-                        help="also write the (retargeted) trajectory as a keyframe file, one reach frame per sample")
+    parser.add_argument(
+        "--hold",
+        type=float,
+        default=0.1,
+        metavar="S",
+        help="hold the final pose this long after the end (default: 0.1)",
+    )
+    parser.add_argument(
+        "--support-foot",
+        choices=("auto", "left", "right"),
+        default="auto",
+        help="support foot for retargeting (default: auto)",
+    )
+    parser.add_argument(
+        "--path-scale",
+        type=float,
+        default=None,
+        metavar="S",
+        help="scale of the kicking foot's path when retargeting (default: the leg-length ratio)",
+    )
+    parser.add_argument(
+        "--keyframes-out",
+        type=Path,
+        default=None,
+        metavar="PATH",
+        help="also write the (retargeted) trajectory as a keyframe file, one reach frame per sample",
+    )
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -48,8 +77,14 @@ def run(args: argparse.Namespace) -> int:
         check_output(args.keyframes_out, (), "keyframe file")
         format_for_output(args.keyframes_out)
     motion, caught = call_collecting(
-        lambda: load_motion(args.input, fmt=args.fmt, robot_type=args.robot_type, params=args.params,
-                            skill=args.skill, strict=args.strict)
+        lambda: load_motion(
+            args.input,
+            fmt=args.fmt,
+            robot_type=args.robot_type,
+            params=args.params,
+            skill=args.skill,
+            strict=args.strict,
+        )
     )
     print_warnings("dataset", caught)
     notes = [str(w.message) for w in caught]
@@ -58,10 +93,22 @@ def run(args: argparse.Namespace) -> int:
     if args.retarget_to is not None:  # the same type too: the ground and speed checks still apply
         from k2p.motion.retarget import RetargetConfig, nao_adapter, retarget
 
-        with tqdm(total=len(trajectory.time_s), desc=f"retarget to type {args.retarget_to}", unit="sample",
-                  file=sys.stderr, disable=None, leave=False, mininterval=0.5) as bar:
-            result = retarget(trajectory, nao_adapter(motion.robot_type), nao_adapter(args.retarget_to),
-                              RetargetConfig(support_foot=args.support_foot, path_scale=args.path_scale), progress=bar.update)
+        with tqdm(
+            total=len(trajectory.time_s),
+            desc=f"retarget to type {args.retarget_to}",
+            unit="sample",
+            file=sys.stderr,
+            disable=None,
+            leave=False,
+            mininterval=0.5,
+        ) as bar:
+            result = retarget(
+                trajectory,
+                nao_adapter(motion.robot_type),
+                nao_adapter(args.retarget_to),
+                RetargetConfig(support_foot=args.support_foot, path_scale=args.path_scale),
+                progress=bar.update,
+            )
         trajectory = result.trajectory
         extra["retarget"] = result.report.as_dict()
     dataset = build_dataset(trajectory, hold_s=args.hold, source_path=args.input, extra=extra)
@@ -70,8 +117,11 @@ def run(args: argparse.Namespace) -> int:
         from k2p.motion.interpolate import default_start_pose
         from k2p.motion.sampled import keyframes_from_trajectory
 
-        kf = keyframes_from_trajectory(trajectory, start_q_rad=default_start_pose(trajectory.robot_type),
-                                       name=f"{motion.name or args.input.stem} (type {trajectory.robot_type})")
+        kf = keyframes_from_trajectory(
+            trajectory,
+            start_q_rad=default_start_pose(trajectory.robot_type),
+            name=f"{motion.name or args.input.stem} (type {trajectory.robot_type})",
+        )
         save_motion(kf, args.keyframes_out)
     info = describe_dataset(dataset)
     if args.json:

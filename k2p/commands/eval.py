@@ -31,8 +31,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("source", type=Path, help=f"kick source: {SOURCE_HELP}")
     trials = default_of_evaluate("trials")
     parser.add_argument("--trials", type=int, default=trials, help=f"number of kicks (default {trials})")
-    parser.add_argument("--seed", type=int, default=default_of_evaluate("seed"),
-                        help="seed of the ball offsets (default %(default)s)")
+    parser.add_argument(
+        "--seed", type=int, default=default_of_evaluate("seed"), help="seed of the ball offsets (default %(default)s)"
+    )
     add_source_options(parser)
     add_sim_options(parser)
     add_protocol_options(parser)
@@ -50,8 +51,18 @@ def run(args: argparse.Namespace) -> int:
     make_world = world_factory_from(args)
     workers = args.workers or (1 if args.server is not None else os.cpu_count() or 1)
     with tqdm(total=args.trials, desc=f"eval {source.name}", unit="kick", file=sys.stderr, disable=None) as bar:
-        report = evaluate(source.make_policy, config, trials=args.trials, seed=args.seed, progress=bar.update,
-                          workers=workers, source=source.name, protocol=protocol, setup=setup, make_world=make_world)
+        report = evaluate(
+            source.make_policy,
+            config,
+            trials=args.trials,
+            seed=args.seed,
+            progress=bar.update,
+            workers=workers,
+            source=source.name,
+            protocol=protocol,
+            setup=setup,
+            make_world=make_world,
+        )
     if args.json:
         print(json.dumps(report.to_dict(with_trials=args.trials_out), indent=2))
     else:

@@ -15,16 +15,33 @@ _BY_EXTENSION = {"skl": "ut", "xml": "fcp", "toml": "k2p", "kf.toml": "k2p", "na
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("checkpoint", type=Path,
-                        help="clone checkpoint (.pt, from `k2p clone`); with --to simspark-log a rollout (.npz)")
-    parser.add_argument("-o", "--output", type=Path, required=True,
-                        help="output file: .onnx for ONNX, else a keyframe file (format from --to or the extension)")
-    parser.add_argument("--to", metavar="FORMAT", default=None,
-                        help="format to write: k2p (kf.toml), ut (skl), fcp (xml) or onnx; default: from the "
-                        "extension; "
-                        "simspark-log: a rollout (.npz) as a SimSpark monitor log (docs/logs.md)")
-    parser.add_argument("--log-step", type=float, default=0.02, metavar="S",
-                        help="--to simspark-log: seconds between log lines (default 0.02, every cycle)")
+    parser.add_argument(
+        "checkpoint",
+        type=Path,
+        help="clone checkpoint (.pt, from `k2p clone`); with --to simspark-log a rollout (.npz)",
+    )
+    parser.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        required=True,
+        help="output file: .onnx for ONNX, else a keyframe file (format from --to or the extension)",
+    )
+    parser.add_argument(
+        "--to",
+        metavar="FORMAT",
+        default=None,
+        help="format to write: k2p (kf.toml), ut (skl), fcp (xml) or onnx; default: from the "
+        "extension; "
+        "simspark-log: a rollout (.npz) as a SimSpark monitor log (docs/logs.md)",
+    )
+    parser.add_argument(
+        "--log-step",
+        type=float,
+        default=0.02,
+        metavar="S",
+        help="--to simspark-log: seconds between log lines (default 0.02, every cycle)",
+    )
     parser.add_argument("--name", default=None, help="motion name in the keyframe file (default: the output's stem)")
     parser.add_argument("--json", action="store_true", help="print what was written as JSON")
 
@@ -65,8 +82,10 @@ def _to_onnx(output: Path, to: str | None) -> bool:
             raise K2PError(f"{output}: --to onnx writes an .onnx file; name the output OUT.onnx")
         return True
     if onnx_name:
-        raise K2PError(f"{output}: --to {to} writes a keyframe file, not .onnx; drop --to for ONNX or name the "
-                       "output for the keyframe format (.kf.toml, .skl, .xml)")
+        raise K2PError(
+            f"{output}: --to {to} writes a keyframe file, not .onnx; drop --to for ONNX or name the "
+            "output for the keyframe format (.kf.toml, .skl, .xml)"
+        )
     return False
 
 
@@ -95,12 +114,18 @@ def _export_finetuned(args) -> dict:
     if _to_onnx(args.output, args.to):
         export.export_onnx(ckpt, args.output)
         spec = ckpt.model.spec
-        return {"output": str(args.output), "kind": "onnx", "bytes": args.output.stat().st_size,
-                "inputs": spec.obs_size, "outputs": spec.action_size,
-                "summary": f"{args.output}: ONNX of the fine-tuned actor, input (batch, {spec.obs_size}) -> output "
-                f"(batch, {spec.action_size}), normalisation in the graph, one file"}
-    return _write_motion(export.to_motion(ckpt, name=args.name or args.output.name.split(".")[0],
-                                          source=str(args.checkpoint)), args)
+        return {
+            "output": str(args.output),
+            "kind": "onnx",
+            "bytes": args.output.stat().st_size,
+            "inputs": spec.obs_size,
+            "outputs": spec.action_size,
+            "summary": f"{args.output}: ONNX of the fine-tuned actor, input (batch, {spec.obs_size}) -> output "
+            f"(batch, {spec.action_size}), normalisation in the graph, one file",
+        }
+    return _write_motion(
+        export.to_motion(ckpt, name=args.name or args.output.name.split(".")[0], source=str(args.checkpoint)), args
+    )
 
 
 def _export_keyframes(clone, args) -> dict:
@@ -135,7 +160,10 @@ def _export_simspark_log(args) -> int:
     from k2p.motion.rollout import Rollout
 
     info = write_log(Rollout.load(args.checkpoint), args.output, LogWriteConfig(step_s=args.log_step))
-    print(json.dumps(info, indent=2) if args.json else
-          f"{args.output}: SimSpark monitor log, {info['lines']} lines every {info['step_s']:g} s "
-          f"({info['full_messages']} full), type-{info['robot_type']} robot {info['side']} #{info['unum']}")
+    print(
+        json.dumps(info, indent=2)
+        if args.json
+        else f"{args.output}: SimSpark monitor log, {info['lines']} lines every {info['step_s']:g} s "
+        f"({info['full_messages']} full), type-{info['robot_type']} robot {info['side']} #{info['unum']}"
+    )
     return 0

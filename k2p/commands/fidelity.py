@@ -25,11 +25,21 @@ SIM_CHOICES = ("both", "mujoco", "simspark")
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trials", type=int, default=2, help="kicks per shared kick and simulator (default 2)")
     parser.add_argument("--kicks", default="all", help=f"comma-separated kicks, all or none ({', '.join(KICK_LABELS)})")
-    parser.add_argument("--keyframes", type=Path, default=DEFAULT_EXTERNAL,
-                        help=f"the external keyframe folder (default {DEFAULT_EXTERNAL})")
+    parser.add_argument(
+        "--keyframes",
+        type=Path,
+        default=DEFAULT_EXTERNAL,
+        help=f"the external keyframe folder (default {DEFAULT_EXTERNAL})",
+    )
     parser.add_argument("--sim", choices=SIM_CHOICES, default="both", help="which simulators to run (default both)")
-    parser.add_argument("--set", dest="settings", action="append", default=[], metavar="FIELD=VALUE",
-                        help="a WorldConfig field for both simulators' worlds, e.g. --set substeps=8 (repeatable)")
+    parser.add_argument(
+        "--set",
+        dest="settings",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="a WorldConfig field for both simulators' worlds, e.g. --set substeps=8 (repeatable)",
+    )
     parser.add_argument("--json", action="store_true", help="print the table as JSON")
     parser.add_argument("-o", "--output", type=Path, default=None, help="write fidelity.json, .md and .png here")
 
@@ -41,7 +51,9 @@ def world_config(settings: list[str]) -> WorldConfig:
     for item in settings:
         name, sep, text = item.partition("=")
         if not sep or name.strip() not in fields:
-            raise ConfigError(f"--set {item!r}: expected FIELD=VALUE with a WorldConfig field ({', '.join(sorted(fields))})")
+            raise ConfigError(
+                f"--set {item!r}: expected FIELD=VALUE with a WorldConfig field ({', '.join(sorted(fields))})"
+            )
         try:
             value = ast.literal_eval(text.strip())
         except (ValueError, SyntaxError):
@@ -77,8 +89,13 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     try:
         with collected() as record:  # the team files' clipped targets: printed once, briefly
-            figures = run_experiments(sims, kicks, args.trials, external=args.keyframes,
-                                      progress=lambda m: print(f"k2p fidelity: {m}", file=sys.stderr))
+            figures = run_experiments(
+                sims,
+                kicks,
+                args.trials,
+                external=args.keyframes,
+                progress=lambda m: print(f"k2p fidelity: {m}", file=sys.stderr),
+            )
         print_warnings("fidelity", record)
     finally:
         for sim in sims:
@@ -86,8 +103,12 @@ def run(args: argparse.Namespace) -> int:
             if close is not None:
                 close()
     wall_s = time.perf_counter() - t0
-    extra = {"simulators": [s.name for s in sims], "trials": args.trials, "settings": args.settings,
-             "wall_time_s": round(wall_s, 1)}
+    extra = {
+        "simulators": [s.name for s in sims],
+        "trials": args.trials,
+        "settings": args.settings,
+        "wall_time_s": round(wall_s, 1),
+    }
     if args.output is not None:
         args.output.mkdir(parents=True, exist_ok=True)
         write_atomic(args.output / "fidelity.json", T.to_json(figures, extra))

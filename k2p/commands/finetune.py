@@ -10,17 +10,34 @@ from pathlib import Path
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("clone", type=Path, help="clone checkpoint (.pt, from `k2p clone`): the start and the reference kick")
-    parser.add_argument("-o", "--output", type=Path, required=True, help="run folder (checkpoint.pt, tb/, learning_curve.png)")
-    parser.add_argument("--reward", default="rnr+lateral+fall+ret",
-                        help="reward terms and modifiers joined by +, a term may carry :weight (terms: rnr rrr lateral "
-                        "height fall backswing; modifiers: risd ret; default rnr+lateral+fall+ret)")
+    parser.add_argument(
+        "clone", type=Path, help="clone checkpoint (.pt, from `k2p clone`): the start and the reference kick"
+    )
+    parser.add_argument(
+        "-o", "--output", type=Path, required=True, help="run folder (checkpoint.pt, tb/, learning_curve.png)"
+    )
+    parser.add_argument(
+        "--reward",
+        default="rnr+lateral+fall+ret",
+        help="reward terms and modifiers joined by +, a term may carry :weight (terms: rnr rrr lateral "
+        "height fall backswing; modifiers: risd ret; default rnr+lateral+fall+ret)",
+    )
     parser.add_argument("--obs", choices=("phase", "state"), default="phase", help="observation (default phase)")
-    parser.add_argument("--action", choices=("reach", "pcontrol", "angle_speed"), default="reach",
-                        help="how targets become commands (default reach, the clone's law)")
+    parser.add_argument(
+        "--action",
+        choices=("reach", "pcontrol", "angle_speed"),
+        default="reach",
+        help="how targets become commands (default reach, the clone's law)",
+    )
     parser.add_argument("--residual", action="store_true", help="keep the clone frozen and learn a correction")
-    parser.add_argument("--scratch", choices=("mlp", "curriculum"), nargs="?", const="mlp", default=None,
-                        help="baseline from scratch: a 64-64 tanh net (mlp) or the three-phase curriculum kick")
+    parser.add_argument(
+        "--scratch",
+        choices=("mlp", "curriculum"),
+        nargs="?",
+        const="mlp",
+        default=None,
+        help="baseline from scratch: a 64-64 tanh net (mlp) or the three-phase curriculum kick",
+    )
     parser.add_argument("--samples", type=int, default=200_000, help="agent samples to train on (default 200000)")
     parser.add_argument("--workers", type=int, default=2, help="sampling processes (default 2)")
     parser.add_argument("--envs-per-worker", type=int, default=4, help="kick worlds per worker (default 4)")
@@ -28,8 +45,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--ball-offset", type=float, default=None, help="training ball offset ± m (default 0.02)")
     parser.add_argument("--lr", type=float, default=3e-4, help="Adam learning rate (default 3e-4)")
     parser.add_argument("--init-std", type=float, default=None, help="initial action std (default 0.03; scratch 0.3)")
-    parser.add_argument("--target-kl", type=float, default=0.02,
-                        help="stop an update's epochs once the approximate KL exceeds this (default 0.02; 0: never)")
+    parser.add_argument(
+        "--target-kl",
+        type=float,
+        default=0.02,
+        help="stop an update's epochs once the approximate KL exceeds this (default 0.02; 0: never)",
+    )
     parser.add_argument("--epochs", type=int, default=8, help="PPO epochs per update (default 8)")
     parser.add_argument("--checkpoint-every", type=int, default=10, help="updates between checkpoints (default 10)")
     parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
@@ -49,20 +70,28 @@ def build_config(args: argparse.Namespace, robot_type: int):
         actor = "scratch" if args.scratch == "mlp" else "curriculum"
     init_std = args.init_std if args.init_std is not None else (0.3 if args.scratch else 0.03)
     return FinetuneConfig(
-        obs=args.obs, action=args.action, actor=actor, reward=RewardSpec.parse(args.reward),
-        world=WorldConfig(**world), ppo=PPOConfig(learning_rate=args.lr, update_epochs=args.epochs, target_kl=args.target_kl),
-        samples=args.samples, workers=args.workers, envs_per_worker=args.envs_per_worker,
-        steps_per_env=args.steps_per_env, seed=args.seed, init_std=init_std, checkpoint_every=args.checkpoint_every,
+        obs=args.obs,
+        action=args.action,
+        actor=actor,
+        reward=RewardSpec.parse(args.reward),
+        world=WorldConfig(**world),
+        ppo=PPOConfig(learning_rate=args.lr, update_epochs=args.epochs, target_kl=args.target_kl),
+        samples=args.samples,
+        workers=args.workers,
+        envs_per_worker=args.envs_per_worker,
+        steps_per_env=args.steps_per_env,
+        seed=args.seed,
+        init_std=init_std,
+        checkpoint_every=args.checkpoint_every,
     )
 
 
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
+    from k2p.finetune.distributed import Distributed
     from k2p.finetune.runner import Runner
     from k2p.imitation.checkpoint import load_checkpoint
-
-    from k2p.finetune.distributed import Distributed
 
     clone = load_checkpoint(args.clone)
     config = build_config(args, clone.config.robot_type)
@@ -76,13 +105,21 @@ def run(args: argparse.Namespace) -> int:
     runner = Runner(config, clone.net, args.output, resume=args.resume, distributed=dist)
     done = runner.ckpt.samples
     ranks = 1 if dist is None else dist.world_size
-    with tqdm(total=config.updates * config.samples_per_update * ranks, initial=done, desc="finetune", unit="sample",
-              file=sys.stderr, disable=None if runner.is_main else True, unit_scale=True) as bar:
+    with tqdm(
+        total=config.updates * config.samples_per_update * ranks,
+        initial=done,
+        desc="finetune",
+        unit="sample",
+        file=sys.stderr,
+        disable=None if runner.is_main else True,
+        unit_scale=True,
+    ) as bar:
 
         def progress(figures: dict) -> None:
             bar.update(figures["samples"])
-            bar.set_postfix(sps=f"{figures['perf/samples_per_s']:.0f}",
-                            dist_m=f"{figures.get('kick/distance_m', float('nan')):.2f}")
+            bar.set_postfix(
+                sps=f"{figures['perf/samples_per_s']:.0f}", dist_m=f"{figures.get('kick/distance_m', float('nan')):.2f}"
+            )
 
         try:
             ckpt = runner.train(progress)
@@ -92,15 +129,26 @@ def run(args: argparse.Namespace) -> int:
     if not runner.is_main:
         return 0
     last = ckpt.history[-1] if ckpt.history else {}
-    summary = {"run": str(args.output), "checkpoint": str(args.output / "checkpoint.pt"), "updates": ckpt.update,
-               "samples": ckpt.samples, "reward": config.reward.label(), "actor": config.actor, "obs": config.obs,
-               "seed": config.seed, "wall_s": sum(h["samples"] / h["perf/samples_per_s"] for h in ckpt.history),
-               **{k: last[k] for k in ("kick/distance_m", "kick/fall_rate", "perf/samples_per_s") if k in last}}
+    summary = {
+        "run": str(args.output),
+        "checkpoint": str(args.output / "checkpoint.pt"),
+        "updates": ckpt.update,
+        "samples": ckpt.samples,
+        "reward": config.reward.label(),
+        "actor": config.actor,
+        "obs": config.obs,
+        "seed": config.seed,
+        "wall_s": sum(h["samples"] / h["perf/samples_per_s"] for h in ckpt.history),
+        **{k: last[k] for k in ("kick/distance_m", "kick/fall_rate", "perf/samples_per_s") if k in last},
+    }
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
-        print(f"{summary['checkpoint']}: {summary['samples']:,} samples in {summary['updates']} updates "
-              f"({summary['wall_s']:.0f} s), last update: predicted distance {last.get('kick/distance_m', float('nan')):.2f} m, "
-              f"falls {100 * last.get('kick/fall_rate', 0):.0f} %, {last.get('perf/samples_per_s', 0):.0f} samples/s; "
-              f"actor {config.actor}, obs {config.obs}, reward {config.reward.label()}, seed {config.seed}")
+        print(
+            f"{summary['checkpoint']}: {summary['samples']:,} samples in {summary['updates']} updates "
+            f"({summary['wall_s']:.0f} s), last update: predicted distance "
+            f"{last.get('kick/distance_m', float('nan')):.2f} m, "
+            f"falls {100 * last.get('kick/fall_rate', 0):.0f} %, {last.get('perf/samples_per_s', 0):.0f} samples/s; "
+            f"actor {config.actor}, obs {config.obs}, reward {config.reward.label()}, seed {config.seed}"
+        )
     return 0

@@ -24,8 +24,9 @@ from .dataset import describe_file as describe_dataset
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("file", type=Path,
-                        help="keyframe file (any format), .npz rollout/dataset, .pt checkpoint, .onnx export")
+    parser.add_argument(
+        "file", type=Path, help="keyframe file (any format), .npz rollout/dataset, .pt checkpoint, .onnx export"
+    )
     parser.add_argument("--json", action="store_true", help="print the description as JSON")
     add_source_options(parser)
 
@@ -50,11 +51,21 @@ def describe_keyframes(path: Path, args: argparse.Namespace) -> dict:
     """Format, robot type, joints, frames, duration, per-joint range used, targets beyond the
     speed limit (from the world's standing start for the first frame) and beyond the joint range."""
     data = read_bytes(path)
-    spec = format_of(path, data, args.fmt, ReadOptions(robot_type=args.robot_type, params=tuple(args.params),
-                                                       skill=args.skill, strict=args.strict))
+    spec = format_of(
+        path,
+        data,
+        args.fmt,
+        ReadOptions(robot_type=args.robot_type, params=tuple(args.params), skill=args.skill, strict=args.strict),
+    )
     motion, record = call_collecting(
-        lambda: load_motion(path, fmt=spec.name, robot_type=args.robot_type, params=tuple(args.params),
-                            skill=args.skill, strict=args.strict)
+        lambda: load_motion(
+            path,
+            fmt=spec.name,
+            robot_type=args.robot_type,
+            params=tuple(args.params),
+            skill=args.skill,
+            strict=args.strict,
+        )
     )
     from k2p.motion.world.stand import standing_pose_rad
 
@@ -76,16 +87,34 @@ def describe_keyframes(path: Path, args: argparse.Namespace) -> dict:
             change = abs(table[i, k] - previous[k])
             needed = change / frame.duration_s
             if needed > speed[k] * (1 + 1e-9):
-                too_fast.append({"frame": i + 1, "line": frame.source_line, "joint": j,
-                                 "change_deg": round(math.degrees(change), 4), "duration_s": frame.duration_s,
-                                 "needed_rad_s": round(needed, 4), "limit_rad_s": round(float(speed[k]), 5)})
+                too_fast.append(
+                    {
+                        "frame": i + 1,
+                        "line": frame.source_line,
+                        "joint": j,
+                        "change_deg": round(math.degrees(change), 4),
+                        "duration_s": frame.duration_s,
+                        "needed_rad_s": round(needed, 4),
+                        "limit_rad_s": round(float(speed[k]), 5),
+                    }
+                )
         previous = table[i]
-    clipped = [{"line": w.message.line, "joint": w.message.joint, "value_deg": round(w.message.value_deg, 6),
-                "clipped_to_deg": round(w.message.limit_deg, 6)}
-               for w in record if isinstance(w.message, ClipWarning)]
+    clipped = [
+        {
+            "line": w.message.line,
+            "joint": w.message.joint,
+            "value_deg": round(w.message.value_deg, 6),
+            "clipped_to_deg": round(w.message.limit_deg, 6),
+        }
+        for w in record
+        if isinstance(w.message, ClipWarning)
+    ]
     notes = [w.message.message for w in record if isinstance(w.message, ChoiceNote)]
-    other = [w.message.message if isinstance(w.message, FormatWarning) else str(w.message)
-             for w in record if not isinstance(w.message, (ClipWarning, ChoiceNote))]
+    other = [
+        w.message.message if isinstance(w.message, FormatWarning) else str(w.message)
+        for w in record
+        if not isinstance(w.message, (ClipWarning, ChoiceNote))
+    ]
     summary = []  # every problem listed below counts: "warnings: none" means none at all
     if too_fast:
         summary.append(f"{len(too_fast)} target(s) need more than the joint speed limit (beyond_speed_limit)")
@@ -123,17 +152,27 @@ def _kicking_foot(motion, start) -> str:
     from k2p.motion.player import execute_kinematic
 
     estimate = kicking_foot(motion.robot_type, execute_kinematic(motion, start).q_rad)
-    return (f"{estimate.foot} (found from the motion: {100 * estimate.reach_m[estimate.foot]:.0f} cm ahead of and "
-            f"{100 * estimate.lift_m[estimate.foot]:.0f} cm above the other foot)")
+    return (
+        f"{estimate.foot} (found from the motion: {100 * estimate.reach_m[estimate.foot]:.0f} cm ahead of and "
+        f"{100 * estimate.lift_m[estimate.foot]:.0f} cm above the other foot)"
+    )
 
 
 def describe_rollout(path: Path, args: argparse.Namespace) -> dict:
     from k2p.motion.rollout import Rollout
 
     r = Rollout.load(path)
-    return {"file": str(path), "kind": "rollout", "robot_type": r.robot_type, "steps": r.steps, "dt_s": r.dt_s,
-            "duration_s": round(r.steps * r.dt_s, 9), "joints": list(r.joint_names), "source": r.source,
-            "seed": r.seed}
+    return {
+        "file": str(path),
+        "kind": "rollout",
+        "robot_type": r.robot_type,
+        "steps": r.steps,
+        "dt_s": r.dt_s,
+        "duration_s": round(r.steps * r.dt_s, 9),
+        "joints": list(r.joint_names),
+        "source": r.source,
+        "seed": r.seed,
+    }
 
 
 DESCRIBERS: dict[str, Callable[[Path, argparse.Namespace], dict]] = {
@@ -151,8 +190,9 @@ def describe(path: Path, args: argparse.Namespace) -> dict:
     if source_kind is not None and source_kind.name == kind and source_kind.describe is not None:
         return source_kind.describe(path)
     if kind not in DESCRIBERS:
-        raise FormatError(path, None, f"k2p info cannot describe a {kind!r} file yet",
-                          f"one of the kinds {', '.join(DESCRIBERS)}")
+        raise FormatError(
+            path, None, f"k2p info cannot describe a {kind!r} file yet", f"one of the kinds {', '.join(DESCRIBERS)}"
+        )
     return DESCRIBERS[kind](path, args)
 
 

@@ -10,19 +10,27 @@ from pathlib import Path
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("log", type=Path,
-                        help="SimSpark monitor log (sparkmonitor.log, RoboViz recording; plain, .gz or .bz2)")
+    parser.add_argument(
+        "log", type=Path, help="SimSpark monitor log (sparkmonitor.log, RoboViz recording; plain, .gz or .bz2)"
+    )
     parser.add_argument("-o", "--output", type=Path, help="directory for the kicks' keyframe files and datasets")
-    parser.add_argument("--list", action="store_true",
-                        help="list the robots (side, team, number, body type, frames) and stop")
+    parser.add_argument(
+        "--list", action="store_true", help="list the robots (side, team, number, body type, frames) and stop"
+    )
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     parser.add_argument("--team", help="only robots of this team (name, or left / right)")
     parser.add_argument("--unum", type=int, help="only the robot(s) with this uniform number")
     parser.add_argument("--kicks-only", action="store_true", help="write only the kicks, not every robot's whole track")
-    parser.add_argument("--step", type=float, default=None, metavar="S",
-                        help="log step [s] (default: from the log's game time or full-scene period)")
-    parser.add_argument("--before", type=float, default=4.0, metavar="S",
-                        help="longest cut before a kick [s] (default 4)")
+    parser.add_argument(
+        "--step",
+        type=float,
+        default=None,
+        metavar="S",
+        help="log step [s] (default: from the log's game time or full-scene period)",
+    )
+    parser.add_argument(
+        "--before", type=float, default=4.0, metavar="S", help="longest cut before a kick [s] (default 4)"
+    )
     parser.add_argument("--after", type=float, default=1.5, metavar="S", help="cut after a kick [s] (default 1.5)")
 
 
@@ -45,20 +53,27 @@ def run(args: argparse.Namespace) -> int:
             print(json.dumps(rows, indent=2))
         else:
             for r in rows:
-                print(f"{r['side']:5s} {r['team'] or '-':12s} #{r['unum']:<2d} type {r['robot_type']} "
-                      f"({r['type_source']}) {r['frames']} frames")
+                print(
+                    f"{r['side']:5s} {r['team'] or '-':12s} #{r['unum']:<2d} type {r['robot_type']} "
+                    f"({r['type_source']}) {r['frames']} frames"
+                )
             if not rows:
                 print(f"{args.log}: no robots")
         return 0
-    summary = export_log(content, args.output, kicks_only=args.kicks_only,
-                         config=KickConfig(before_s=args.before, after_s=args.after))
+    summary = export_log(
+        content, args.output, kicks_only=args.kicks_only, config=KickConfig(before_s=args.before, after_s=args.after)
+    )
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
-        print(f"{args.log}: {summary['frames']} frames every {summary['step_s']:g} s ({summary['step_source']}), "
-              f"{len(summary['robots'])} robot(s), {len(summary['kicks'])} kick(s); "
-              f"{len(summary['files'])} files in {args.output}")
+        print(
+            f"{args.log}: {summary['frames']} frames every {summary['step_s']:g} s ({summary['step_source']}), "
+            f"{len(summary['robots'])} robot(s), {len(summary['kicks'])} kick(s); "
+            f"{len(summary['files'])} files in {args.output}"
+        )
         for k in summary["kicks"]:
-            print(f"  kick: {k['side']} #{k['unum']} {k['foot']} foot at {k['time_s']:.2f} s (frame {k['frame']}), "
-                  f"ball {k['ball_speed_m_s']:.2f} m/s -> {k['files'][0]}")
+            print(
+                f"  kick: {k['side']} #{k['unum']} {k['foot']} foot at {k['time_s']:.2f} s (frame {k['frame']}), "
+                f"ball {k['ball_speed_m_s']:.2f} m/s -> {k['files'][0]}"
+            )
     return 0

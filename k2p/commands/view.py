@@ -35,13 +35,21 @@ LOCAL_HOSTS = ("127.0.0.1", "localhost", "::1")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("sources", type=Path, nargs="+", metavar="SOURCE",
-                        help=f"{SOURCE_HELP}, a recorded rollout .npz, or a SimSpark monitor log (.log, .log.gz, "
-                        ".log.bz2: its robots replayed)")
+    parser.add_argument(
+        "sources",
+        type=Path,
+        nargs="+",
+        metavar="SOURCE",
+        help=f"{SOURCE_HELP}, a recorded rollout .npz, or a SimSpark monitor log (.log, .log.gz, "
+        ".log.bz2: its robots replayed)",
+    )
     parser.add_argument("--team", help="SimSpark log sources: only this team's robots (name, left or right)")
     parser.add_argument("--unum", type=int, help="SimSpark log sources: only this uniform number")
-    parser.add_argument("--host", default="127.0.0.1",
-                        help="address to bind (default 127.0.0.1: this machine only; others get a warning)")
+    parser.add_argument(
+        "--host",
+        default="127.0.0.1",
+        help="address to bind (default 127.0.0.1: this machine only; others get a warning)",
+    )
     parser.add_argument("--port", type=int, default=8080, help="port (default 8080; 0: any free port)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the start and of evaluations (default 0)")
     add_source_options(parser, robot_type_help="body type 0-4 (default: each file's)")
@@ -51,11 +59,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--camera", choices=CAMERA_PRESETS, default="side", help="camera preset (default side)")
     parser.add_argument("--joint", default="rlj3", help="joint shown in the plots (default rlj3)")
     parser.add_argument("--step", type=int, default=0, help="timeline step shown first (default 0)")
-    parser.add_argument("--screenshot", type=Path, metavar="PNG",
-                        help="render the viewer once in headless Chromium, write the PNG and exit")
+    parser.add_argument(
+        "--screenshot",
+        type=Path,
+        metavar="PNG",
+        help="render the viewer once in headless Chromium, write the PNG and exit",
+    )
     parser.add_argument("--size", default="1600x900", help="screenshot size WxH (default 1600x900)")
-    parser.add_argument("--record", type=Path, metavar="DIR",
-                        help="also write each simulated source's rollout to DIR/<name>.npz (viewable later)")
+    parser.add_argument(
+        "--record",
+        type=Path,
+        metavar="DIR",
+        help="also write each simulated source's rollout to DIR/<name>.npz (viewable later)",
+    )
     parser.add_argument("--bench", action="store_true", help="measure playback updates/s and exit")
     parser.add_argument("--json", action="store_true", help="with --bench: print the figures as JSON")
 
@@ -83,14 +99,23 @@ def load_sources(args: argparse.Namespace) -> list:
             loaded.append((source.name, source, path))
     names = distinct_names([name for name, _, _ in loaded], [path for _, _, path in loaded])
     out = []
-    with tqdm(total=len(loaded), desc="view: simulating", unit="source", file=sys.stderr,
-              disable=None, leave=False) as bar:
+    with tqdm(
+        total=len(loaded), desc="view: simulating", unit="source", file=sys.stderr, disable=None, leave=False
+    ) as bar:
         for name, (_, what, _) in zip(names, loaded, strict=True):
             if isinstance(what, KickSource):
                 setup = prepare(what.make_policy, protocol)
                 say_foot("view", name, setup, protocol)
-                out.append(simulate_source(name, what.make_policy, world_config_from(args, what.robot_type),
-                                           seed=args.seed, protocol=protocol, setup=setup))
+                out.append(
+                    simulate_source(
+                        name,
+                        what.make_policy,
+                        world_config_from(args, what.robot_type),
+                        seed=args.seed,
+                        protocol=protocol,
+                        setup=setup,
+                    )
+                )
             else:
                 out.append(replace(what, name=name))
             bar.update(1)
@@ -117,10 +142,14 @@ def run(args: argparse.Namespace) -> int:
     offline = args.screenshot is not None or args.bench
     host = "127.0.0.1" if offline else args.host
     if host not in LOCAL_HOSTS:
-        print(f"k2p view: warning: binding {host}: anyone who can reach this machine can open the viewer "
-              "(and start evaluations); there is no login", file=sys.stderr)
-    viewer = KickViewer(sources, host=host, port=0 if offline else args.port, layout=args.layout,
-                        camera=args.camera, joint=args.joint)
+        print(
+            f"k2p view: warning: binding {host}: anyone who can reach this machine can open the viewer "
+            "(and start evaluations); there is no login",
+            file=sys.stderr,
+        )
+    viewer = KickViewer(
+        sources, host=host, port=0 if offline else args.port, layout=args.layout, camera=args.camera, joint=args.joint
+    )
     try:
         viewer.show_step(args.step)
         if args.screenshot is not None:
@@ -133,10 +162,16 @@ def run(args: argparse.Namespace) -> int:
                 print(json.dumps(figures, indent=2))
             else:
                 client = figures["updates_per_s_with_browser"]
-                print(f"{figures['sources']} sources, {figures['updates']} updates: "
-                      f"{figures['updates_per_s']:.0f} updates/s without a client"
-                      + (f", {client:.0f} with headless Chromium connected; playback at 1x sends "
-                         f"{figures['playback_updates_per_s_with_browser']:.0f}/s" if client else ""))
+                print(
+                    f"{figures['sources']} sources, {figures['updates']} updates: "
+                    f"{figures['updates_per_s']:.0f} updates/s without a client"
+                    + (
+                        f", {client:.0f} with headless Chromium connected; playback at 1x sends "
+                        f"{figures['playback_updates_per_s_with_browser']:.0f}/s"
+                        if client
+                        else ""
+                    )
+                )
             return 0
         print(f"k2p view: {len(sources)} sources at {viewer.url} (Ctrl-C to stop)", flush=True)
         try:
@@ -175,8 +210,13 @@ def _bench(viewer, updates: int = 500) -> dict:
     from k2p.motion.viewer import update_rate
     from k2p.motion.viewer.browser import HeadlessChromium, find_chromium, scene_drawn
 
-    figures = {"sources": len(viewer.lanes), "updates": updates, "updates_per_s": update_rate(viewer, updates),
-               "updates_per_s_with_browser": None, "playback_updates_per_s_with_browser": None}
+    figures = {
+        "sources": len(viewer.lanes),
+        "updates": updates,
+        "updates_per_s": update_rate(viewer, updates),
+        "updates_per_s_with_browser": None,
+        "playback_updates_per_s_with_browser": None,
+    }
     if find_chromium():
         with HeadlessChromium() as browser:
             browser.open(viewer.url)

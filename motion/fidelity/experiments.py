@@ -79,18 +79,25 @@ class Figure:
 
     def to_dict(self) -> dict:
         """JSON-ready: a figure a simulator could not give (NaN, e.g. no launch) is null."""
+
         def finite(x: float | None) -> float | None:
             return x if x is not None and math.isfinite(x) else None
 
         return {
-            "experiment": self.experiment, "figure": self.name, "unit": self.unit, "rule": self.rule,
-            "bound": self.bound, "values": {k: finite(v) for k, v in self.values.items()},
-            "difference": finite(self.difference()), "agrees": self.agrees(),
+            "experiment": self.experiment,
+            "figure": self.name,
+            "unit": self.unit,
+            "rule": self.rule,
+            "bound": self.bound,
+            "values": {k: finite(v) for k, v in self.values.items()},
+            "difference": finite(self.difference()),
+            "agrees": self.agrees(),
             **({"traces": {k: [round(float(x), 6) for x in v] for k, v in self.traces.items()}} if self.traces else {}),
         }
 
 
 # ---- the ball --------------------------------------------------------------------------------
+
 
 def _rest_distance(track: np.ndarray, from_index: int = 0) -> float:
     """Distance in the plane from the track's point ``from_index`` to where the ball stopped."""
@@ -129,6 +136,7 @@ def drop_apexes(sim: Simulator) -> list[tuple[str, float]]:
 
 
 # ---- joints ----------------------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class JointProbe:
@@ -175,6 +183,7 @@ def standing(sim: Simulator) -> list[tuple[str, float]]:
 
 # ---- all of them -----------------------------------------------------------------------------
 
+
 def run_experiments(
     sims: Sequence[Simulator],
     kicks: Sequence[SharedKick],
@@ -186,8 +195,16 @@ def run_experiments(
     say = progress or (lambda _msg: None)
     figures: dict[tuple[str, str], Figure] = {}
 
-    def put(experiment: str, name: str, unit: str, rule: str, bound: float, sim: str, value: float,
-            trace: np.ndarray | None = None) -> None:
+    def put(
+        experiment: str,
+        name: str,
+        unit: str,
+        rule: str,
+        bound: float,
+        sim: str,
+        value: float,
+        trace: np.ndarray | None = None,
+    ) -> None:
         f = figures.setdefault((experiment, name), Figure(experiment, name, unit, rule, bound))
         f.values[sim] = float(value)
         if trace is not None:
@@ -204,10 +221,21 @@ def run_experiments(
         for name, trace in joint_responses(sim):
             put("joint response", name, "rad", "rms", 0.02, sim.name, trace[-1], trace)
         say(f"{sim.name}: standing {STAND_S:g} s")
-        for name, value, bound in zip(("max torso tilt", "drift", "height change"),
-                                      [v for _n, v in standing(sim)], (0.5, 0.01, 0.005), strict=True):
-            put(f"standing {STAND_S:g} s", name, "deg" if name == "max torso tilt" else "m", "absolute", bound,
-                sim.name, value)
+        for name, value, bound in zip(
+            ("max torso tilt", "drift", "height change"),
+            [v for _n, v in standing(sim)],
+            (0.5, 0.01, 0.005),
+            strict=True,
+        ):
+            put(
+                f"standing {STAND_S:g} s",
+                name,
+                "deg" if name == "max torso tilt" else "m",
+                "absolute",
+                bound,
+                sim.name,
+                value,
+            )
         for kick in kicks:
             say(f"{sim.name}: kick {kick.label} ({trials} trials)")
             for name, unit, rule, bound, value in kick_figures(sim, kick, trials, external):

@@ -41,15 +41,18 @@ class SharedKick:
     def make_policy(self, external: Path):
         path = self.resolve(external)
         if not path.is_file():
-            raise ConfigError(f"shared kick {self.label}: {path} not found (set --keyframes to the external keyframe folder)")
+            raise ConfigError(
+                f"shared kick {self.label}: {path} not found (set --keyframes to the external keyframe folder)"
+            )
         params = tuple(external / p for p in self.params)
         motion = load_motion(path, robot_type=self.robot_type, params=params, skill=self.skill)
         return lambda: KeyframePlayer(motion)
 
 
 def _ut(t: int) -> SharedKick:
-    return SharedKick(f"UT t{t}", "utaustinvilla/skills/kick.skl", t, tuple(p.format(t=t) for p in UT_PARAMS),
-                      "SKILL_KICK_RIGHT_LEG")
+    return SharedKick(
+        f"UT t{t}", "utaustinvilla/skills/kick.skl", t, tuple(p.format(t=t) for p in UT_PARAMS), "SKILL_KICK_RIGHT_LEG"
+    )
 
 
 SHARED_KICKS: tuple[SharedKick, ...] = (

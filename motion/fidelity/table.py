@@ -37,8 +37,12 @@ def _difference(f: Figure) -> str:
 
 def _bound(f: Figure) -> str:
     return {
-        "relative": f"±{100 * f.bound:g} %", "absolute": f"±{f.bound:g}", "rms": f"RMS ≤ {f.bound:g}",
-        "sign": "same side", "outcome": "same outcome", "report": "",
+        "relative": f"±{100 * f.bound:g} %",
+        "absolute": f"±{f.bound:g}",
+        "rms": f"RMS ≤ {f.bound:g}",
+        "sign": "same side",
+        "outcome": "same outcome",
+        "report": "",
     }[f.rule]
 
 
@@ -48,8 +52,19 @@ def _agrees(f: Figure) -> str:
 
 
 def rows(figures: Sequence[Figure]) -> list[list[str]]:
-    return [[f.experiment, f.name, f.unit, _fmt(f.values.get(SIMS[0]), f.unit), _fmt(f.values.get(SIMS[1]), f.unit),
-             _difference(f), _bound(f), _agrees(f)] for f in figures]
+    return [
+        [
+            f.experiment,
+            f.name,
+            f.unit,
+            _fmt(f.values.get(SIMS[0]), f.unit),
+            _fmt(f.values.get(SIMS[1]), f.unit),
+            _difference(f),
+            _bound(f),
+            _agrees(f),
+        ]
+        for f in figures
+    ]
 
 
 HEADER = ["experiment", "figure", "unit", "MuJoCo", "SimSpark", "difference", "bound", "agrees"]
@@ -95,8 +110,15 @@ def png(figures: Sequence[Figure]) -> bytes:
         agree = np.array([bool(f.agrees()) for f in pts])
         ax.scatter(x[agree], y[agree], marker=markers[kind], s=36, label=f"{kind} (agrees)", alpha=0.85)
         if (~agree).any():
-            ax.scatter(x[~agree], y[~agree], marker=markers[kind], s=36, facecolors="none", edgecolors="red",
-                       label=f"{kind} (differs)")
+            ax.scatter(
+                x[~agree],
+                y[~agree],
+                marker=markers[kind],
+                s=36,
+                facecolors="none",
+                edgecolors="red",
+                label=f"{kind} (differs)",
+            )
     values = [abs(v) for f in paired for v in f.values.values()] or [1.0]
     lim = 1.2 * max(values)
     ax.plot([-lim, lim], [-lim, lim], color="grey", lw=1, label="y = x")

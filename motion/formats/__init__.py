@@ -71,8 +71,12 @@ def load_motion(
     opts = ReadOptions(robot_type=robot_type, params=tuple(Path(p) for p in params), skill=skill, strict=strict)
     spec = format_of(path, data, fmt, opts)
     if not spec.uses_params and (opts.params or opts.skill):
-        raise FormatError(path, None, f"parameter files and skills apply to UT .skl files, not to {spec.name}",
-                          "no --params/--skill for this format")
+        raise FormatError(
+            path,
+            None,
+            f"parameter files and skills apply to UT .skl files, not to {spec.name}",
+            "no --params/--skill for this format",
+        )
     return spec.read(data, path, opts)
 
 

@@ -51,9 +51,12 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
         if tokens[0] in _SKIPPED:
             continue
         if len(tokens) != len(COLUMNS) + 2:
-            raise FormatError(path, n, f"{len(tokens)} fields on the line",
-                              f"{len(COLUMNS)} angles (or - or *), Int and Dur, or a motion_id/label/transition/"
-                              "stiffness line")
+            raise FormatError(
+                path,
+                n,
+                f"{len(tokens)} fields on the line",
+                f"{len(COLUMNS)} angles (or - or *), Int and Dur, or a motion_id/label/transition/stiffness line",
+            )
         values = {}
         for short, token in zip(COLUMNS, tokens, strict=False):
             if token in ("-", "*"):
@@ -73,8 +76,12 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
         raise FormatError(path, None, "no motion rows", "rows of 26 angles, Int and Dur")
     drop_warning(path, {k: v for k, v in dropped.items()}, "the simulated Nao has no wrists or hands")
     if jumps:
-        warnings.warn(FormatWarning(path, jumps[0], f"{len(jumps)} row(s) with Int 0 (jump) are approximated by "
-                                    "linear moves over their Dur"), stacklevel=2)
+        warnings.warn(
+            FormatWarning(
+                path, jumps[0], f"{len(jumps)} row(s) with Int 0 (jump) are approximated by linear moves over their Dur"
+            ),
+            stacklevel=2,
+        )
     return KeyframeMotion(tuple(frames), robot_type, Execution.LINEAR, name, source=f"{path} (bhuman-mof)")
 
 

@@ -60,8 +60,12 @@ def read_columns(data: bytes, path: Path, opts: ReadOptions, layout: Layout) -> 
     dropped: dict[str, list[int]] = {}
     for n, tokens in rows:
         if len(tokens) != width:
-            raise FormatError(path, n, f"{len(tokens)} numbers on the line",
-                              f"{width}: a time and {len(layout.columns)} angles ({layout.format_name})")
+            raise FormatError(
+                path,
+                n,
+                f"{len(tokens)} numbers on the line",
+                f"{width}: a time and {len(layout.columns)} angles ({layout.format_name})",
+            )
         time = parse_number(tokens[0], path, n, "time")
         duration = time * layout.time_unit_s
         if duration <= 0:
@@ -80,8 +84,9 @@ def read_columns(data: bytes, path: Path, opts: ReadOptions, layout: Layout) -> 
             targets[joint] = target_rad(joint, value, robot_type, path, n, opts.strict)
         frames.append(Keyframe(duration, targets, source_line=n))
     drop_warning(path, dropped, f"toe joints exist only on type 4 (this is type {robot_type})")
-    return KeyframeMotion(tuple(frames), robot_type, layout.execution, path.name.split(".")[0],
-                          source=f"{path} ({layout.format_name})")
+    return KeyframeMotion(
+        tuple(frames), robot_type, layout.execution, path.name.split(".")[0], source=f"{path} ({layout.format_name})"
+    )
 
 
 _NUM = re.compile(r"^[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?$")
@@ -103,4 +108,3 @@ def sniff_rows(data: bytes, width: int, comment_prefix: str | None = None) -> li
             return None
         times.append(tokens[0])
     return times or None
-

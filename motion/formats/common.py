@@ -40,7 +40,9 @@ class ClipWarning(FormatWarning):
         self.joint = joint
         self.value_deg = value_deg
         self.limit_deg = limit_deg
-        super().__init__(path, line, f"joint {joint}: target {value_deg:g} deg is outside its range; clipped to {limit_deg:g}")
+        super().__init__(
+            path, line, f"joint {joint}: target {value_deg:g} deg is outside its range; clipped to {limit_deg:g}"
+        )
 
 
 @dataclass(frozen=True)
@@ -121,9 +123,7 @@ def parse_number(token: str, path: Path, line: int | None, what: str) -> float:
 _NUMBER = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?")
 
 
-def target_rad(
-    joint: str, value_deg: float, robot_type: int, path: Path, line: int | None, strict: bool
-) -> float:
+def target_rad(joint: str, value_deg: float, robot_type: int, path: Path, line: int | None, strict: bool) -> float:
     """A joint target from degrees: finite, and inside the joint range (clipped with a
     ``ClipWarning``, or an error when ``strict``). Every reader converts with this function so
     that a value written as ``repr(degrees)`` reads back bit for bit."""

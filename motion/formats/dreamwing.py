@@ -25,5 +25,6 @@ def sniff(data: bytes) -> bool:
     return times is not None and all(0 < float(t) <= 60 for t in times) and any("." in t for t in times)
 
 
-SPEC = FormatSpec("dreamwing", "DreamWing3D/Apollo3D motion (s + 22 angles, FCP order and signs)", (".txt",), read,
-                  sniff=sniff)
+SPEC = FormatSpec(
+    "dreamwing", "DreamWing3D/Apollo3D motion (s + 22 angles, FCP order and signs)", (".txt",), read, sniff=sniff
+)

@@ -124,7 +124,9 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
     except SAXParseException as exc:
         raise FormatError(path, exc.getLineNumber(), f"bad XML: {exc.getMessage()}", "a well-formed XML file") from None
     except DefusedXmlException as exc:
-        raise FormatError(path, None, f"refused XML ({exception_reason(exc)})", "plain XML without DTD or entities") from None
+        raise FormatError(
+            path, None, f"refused XML ({exception_reason(exc)})", "plain XML without DTD or entities"
+        ) from None
     except (LookupError, UnicodeError) as exc:  # e.g. encoding="utf-nan" in the declaration
         raise FormatError(path, 1, f"bad XML encoding ({exc})", 'encoding="utf-8"') from None
     if not handler.root_seen:
@@ -133,15 +135,22 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
         raise FormatError(path, None, "the behaviour has no slots", "at least one <slot>")
     drop_warning(path, handler.dropped, f"toe ids 22/23 exist only on type 4 (this is type {robot_type})")
     name = handler.description.removesuffix(WRITTEN_BY) if handler.description.endswith(WRITTEN_BY) else ""
-    return KeyframeMotion(tuple(handler.frames), robot_type, Execution.REACH, name or path.name.split(".")[0],
-                          source=f"{path} (fcp)")
+    return KeyframeMotion(
+        tuple(handler.frames), robot_type, Execution.REACH, name or path.name.split(".")[0], source=f"{path} (fcp)"
+    )
 
 
 def write(motion: KeyframeMotion, path: Path, opts: WriteOptions) -> Mapping[Path, str]:
     if motion.execution is not Execution.REACH:
-        warnings.warn(FormatWarning(path, None, f"the motion's execution is {motion.execution.value}; FCP slots "
-                                    "reach each target linearly at the slot's end, so it will move differently"),
-                      stacklevel=3)
+        warnings.warn(
+            FormatWarning(
+                path,
+                None,
+                f"the motion's execution is {motion.execution.value}; FCP slots "
+                "reach each target linearly at the slot's end, so it will move differently",
+            ),
+            stacklevel=3,
+        )
     if any(f.scales for f in motion.frames):
         warnings.warn(FormatWarning(path, None, "FCP slots have no gain scales; the scales are dropped"), stacklevel=3)
     head = any(j.startswith("h") for f in motion.frames for j in f.targets_rad)

@@ -94,8 +94,9 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
         leftover = _POINT.sub("", rest).replace(",", "").strip()
         if leftover:
             raise FormatError(path, n, f"unexpected text {leftover[:20]!r} among the points", "(x y) points")
-        points = [(parse_number(x, path, n, "point x"), parse_number(y, path, n, "point y"))
-                  for x, y in _POINT.findall(rest)]
+        points = [
+            (parse_number(x, path, n, "point x"), parse_number(y, path, n, "point y")) for x, y in _POINT.findall(rest)
+        ]
         if kind == "linear":
             if not points:
                 raise FormatError(path, n, "linear function without points", "one or more (x y) points")
@@ -116,7 +117,9 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
         raise FormatError(path, None, "no joint functions", "one or more Joint,function,... lines")
     frames = []
     for step in range(int(period)):
-        targets = {j: target_rad(j, f(float(step)), robot_type, path, n, opts.strict) for j, (f, n) in functions.items()}
+        targets = {
+            j: target_rad(j, f(float(step)), robot_type, path, n, opts.strict) for j, (f, n) in functions.items()
+        }
         frames.append(Keyframe(CYCLE_S, targets, source_line=None))
     drop_warning(path, dropped, f"toe joints exist only on type 4 (this is type {robot_type})")
     return KeyframeMotion(tuple(frames), robot_type, Execution.REACH, path.name.split(".")[0], source=f"{path} (magma)")

@@ -56,9 +56,7 @@ class _Lines:
         self.lines = text.splitlines()
         self.frame_starts = [i + 1 for i, s in enumerate(self.lines) if self._HEADER.match(s)]
         first = self.frame_starts[0] if self.frame_starts else len(self.lines) + 1
-        self.first_table = next(
-            (i + 1 for i, s in enumerate(self.lines) if s.lstrip().startswith("[")), first
-        )
+        self.first_table = next((i + 1 for i, s in enumerate(self.lines) if s.lstrip().startswith("[")), first)
 
     def _find(self, key: str, start: int, stop: int) -> int | None:
         pattern = re.compile(r'(^|[\s{,.])["\']?' + re.escape(key) + r'["\']?\s*=')
@@ -82,9 +80,7 @@ class _Lines:
             header = re.compile(r"^\s*\[\s*frame\s*\.\s*" + re.escape(table) + r"\s*\]")
             sub = next((n for n in range(start, stop) if header.match(self.lines[n - 1])), None)
             if sub is not None:
-                end = next(
-                    (n for n in range(sub + 1, stop) if self.lines[n - 1].lstrip().startswith("[")), stop
-                )
+                end = next((n for n in range(sub + 1, stop) if self.lines[n - 1].lstrip().startswith("[")), stop)
                 found = self._find(key, sub + 1, end)
                 return found if found is not None else sub
             inline = self._find(table, start, stop)
@@ -124,22 +120,27 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
     if type(robot_type) is not int or robot_type not in range(5):
         fail(lines.top("robot_type"), f"robot_type {robot_type!r} does not exist", "0, 1, 2, 3 or 4")
     if opts.robot_type is not None and opts.robot_type != robot_type:
-        fail(lines.top("robot_type"), f"robot_type is {robot_type} but type {opts.robot_type} was asked for",
-             f"robot_type = {opts.robot_type} (or no --robot-type)")
+        fail(
+            lines.top("robot_type"),
+            f"robot_type is {robot_type} but type {opts.robot_type} was asked for",
+            f"robot_type = {opts.robot_type} (or no --robot-type)",
+        )
     unit = doc["angle_unit"]
     if unit not in ("deg", "rad"):
         fail(lines.top("angle_unit"), f"angle_unit {unit!r} is not known", '"deg" or "rad"')
     execution = doc["execution"]
     if execution not in {e.value for e in Execution}:
-        fail(lines.top("execution"), f"execution {execution!r} is not known",
-             ", ".join(e.value for e in Execution))
+        fail(lines.top("execution"), f"execution {execution!r} is not known", ", ".join(e.value for e in Execution))
     name = doc.get("name", "")
     if not isinstance(name, str):
         fail(lines.top("name"), f"name must be a string, got {name!r}", "a quoted string")
     frames_raw = doc["frame"]
     if not isinstance(frames_raw, list) or not frames_raw:
-        fail(lines.top("frame") or lines.frame(0), "'frame' must be a non-empty array of tables",
-             "one or more [[frame]] tables")
+        fail(
+            lines.top("frame") or lines.frame(0),
+            "'frame' must be a non-empty array of tables",
+            "one or more [[frame]] tables",
+        )
 
     valid = joint_names(robot_type)
     frames = []
@@ -154,19 +155,29 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
             fail(where, f"frame {i + 1}: missing key 'duration_s'", "duration_s = <seconds>")
         duration = _number(raw["duration_s"], path, lines.in_frame(i, "duration_s"), f"frame {i + 1} duration_s")
         if duration <= 0:
-            fail(lines.in_frame(i, "duration_s"), f"frame {i + 1}: duration_s {duration!r} is not positive",
-                 "a duration > 0 seconds")
+            fail(
+                lines.in_frame(i, "duration_s"),
+                f"frame {i + 1}: duration_s {duration!r} is not positive",
+                "a duration > 0 seconds",
+            )
         tables = {}
         for table in ("targets", "scales"):
             values = raw.get(table, {})
             if not isinstance(values, dict):
-                fail(lines.in_frame(i, table), f"frame {i + 1}: {table} must be a table", f"[frame.{table}] joint = value")
+                fail(
+                    lines.in_frame(i, table),
+                    f"frame {i + 1}: {table} must be a table",
+                    f"[frame.{table}] joint = value",
+                )
             out = {}
             for joint, value in values.items():
                 line = lines.in_frame(i, joint, table)
                 if joint not in valid:
-                    fail(line, f"frame {i + 1}: unknown joint {joint!r} in {table} (robot type {robot_type})",
-                         f"one of {' '.join(valid)}")
+                    fail(
+                        line,
+                        f"frame {i + 1}: unknown joint {joint!r} in {table} (robot type {robot_type})",
+                        f"one of {' '.join(valid)}",
+                    )
                 v = _number(value, path, line, f"frame {i + 1} {table}.{joint}")
                 if table == "scales":
                     out[joint] = v
@@ -244,7 +255,9 @@ def write(motion: KeyframeMotion, path: Path, opts: WriteOptions) -> Mapping[Pat
 
 def sniff(data: bytes) -> bool:
     head = data[:4096].decode("utf-8", "replace")
-    return re.search(r"^\s*format_version\s*=", head, re.M) is not None and "[[frame]]" in data.decode("utf-8", "replace")
+    return re.search(r"^\s*format_version\s*=", head, re.M) is not None and "[[frame]]" in data.decode(
+        "utf-8", "replace"
+    )
 
 
 SPEC = FormatSpec(

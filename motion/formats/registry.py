@@ -87,8 +87,12 @@ def resolve_format(path: Path, data: bytes, read: Callable[[FormatSpec], object]
         tied = [(s, e) for s, e in tied if s.sniff is not None and s.sniff(rest)] or tied
     spec, culprit = tied[0]
     others = " or ".join(s.name for s in candidates if s is not spec)
-    raise FormatError(culprit.path, culprit.line, f"{culprit.message} (read as {spec.description}; not a {others} "
-                      "file either; --from names the format)", culprit.expected) from None
+    raise FormatError(
+        culprit.path,
+        culprit.line,
+        f"{culprit.message} (read as {spec.description}; not a {others} file either; --from names the format)",
+        culprit.expected,
+    ) from None
 
 
 def get_format(name: str) -> FormatSpec:
@@ -134,12 +138,20 @@ def detect_format(path: str | Path, data: bytes | None = None) -> FormatSpec:
         if sniffed:
             pool = sniffed
     if data is not None and _looks_like_ut_params(data):
-        raise FormatError(path, None, "this is a UT parameter file (name<TAB>value lines), not a motion",
-                          "a skill file (.skl) with this file in --params")
+        raise FormatError(
+            path,
+            None,
+            "this is a UT parameter file (name<TAB>value lines), not a motion",
+            "a skill file (.skl) with this file in --params",
+        )
     if candidates or data is not None and len(pool) < len(FORMATS):
         raise AmbiguousFormat(path, tuple(pool))
-    raise FormatError(path, None, "the format is not recognised from the file name or content",
-                      f"--from FORMAT, one of {', '.join(FORMATS)}")
+    raise FormatError(
+        path,
+        None,
+        "the format is not recognised from the file name or content",
+        f"--from FORMAT, one of {', '.join(FORMATS)}",
+    )
 
 
 def format_for_output(path: str | Path, to: str | None = None) -> FormatSpec:
@@ -154,5 +166,7 @@ def format_for_output(path: str | Path, to: str | None = None) -> FormatSpec:
             raise ConfigError(f"output format of {path} is {what} from its extension; use --to, one of {valid}")
         spec = candidates[0]
     if spec.write is None:
-        raise ConfigError(f"format {spec.name!r} can be read but not written; writable: {', '.join(writable_formats())}")
+        raise ConfigError(
+            f"format {spec.name!r} can be read but not written; writable: {', '.join(writable_formats())}"
+        )
     return spec

@@ -40,8 +40,9 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
     if not frames:
         raise FormatError(path, None, "no '!' pose lines", "lines '! <25 angles> <DUR ms>'")
     drop_warning(path, dropped, "the simulated Nao has no wrists or hands")
-    return KeyframeMotion(tuple(frames), robot_type, Execution.LINEAR, path.name.split(".")[0],
-                          source=f"{path} (runswift-pos)")
+    return KeyframeMotion(
+        tuple(frames), robot_type, Execution.LINEAR, path.name.split(".")[0], source=f"{path} (runswift-pos)"
+    )
 
 
 def sniff(data: bytes) -> bool:

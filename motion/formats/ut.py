@@ -64,6 +64,7 @@ _BODY_PARTS = tuple(UT_RESET_DEG) + _NOOP_PARTS
 _PART_MIRROR = {"ARM_LEFT": "ARM_RIGHT", "LEG_LEFT": "LEG_RIGHT", "FOOT_LEFT": "FOOT_RIGHT", "TOE_LEFT": "TOE_RIGHT"}
 _PART_MIRROR.update({v: k for k, v in list(_PART_MIRROR.items())})
 
+
 def inctar_base_deg(robot_type: int) -> dict[str, float]:
     """The targets assumed before a skill starts, for ``inctar`` on joints the skill has not set
     yet: the kick world's standing start pose (``motion.world.stand.standing_pose_rad``), the
@@ -183,8 +184,11 @@ def _state(sc: Scanner) -> list[Macro]:
                 raise sc.error("a curve without control points", "controlpoint x y z roll pitch yaw end", pos=pos)
             macros.append(Macro("STARTCURVE", line, (leg, tuple(points))))
         else:
-            raise sc.error(f"unknown macro {kw!r}", "settar, inctar, setscale, reset, wait, setfoot, STARTCURVE, "
-                           "stabilize or ENDSTATE", pos=pos)
+            raise sc.error(
+                f"unknown macro {kw!r}",
+                "settar, inctar, setscale, reset, wait, setfoot, STARTCURVE, stabilize or ENDSTATE",
+                pos=pos,
+            )
 
 
 def _reflect(states: list[list[Macro]]) -> list[list[Macro]]:
@@ -266,9 +270,13 @@ def resolve_skill(skill: Skill, robot_type: int, path: Path, strict: bool, name:
         wait = None
         for m in macros:
             if m.kind in _IK:
-                raise FormatError(path, m.line, f"IK macro {m.kind} (skill {skill.name}) needs the ball position "
-                                  "and the Nao's inverse kinematics, which this converter does not solve",
-                                  "a skill of settar/inctar/setscale/reset/wait only")
+                raise FormatError(
+                    path,
+                    m.line,
+                    f"IK macro {m.kind} (skill {skill.name}) needs the ball position "
+                    "and the Nao's inverse kinematics, which this converter does not solve",
+                    "a skill of settar/inctar/setscale/reset/wait only",
+                )
             if m.kind in ("settar", "inctar", "setscale"):
                 for joint, value, line in m.items:
                     if joint not in valid:
@@ -288,14 +296,23 @@ def resolve_skill(skill: Skill, robot_type: int, path: Path, strict: bool, name:
             elif m.kind == "wait":
                 wait = m.items[0]
                 if wait < 0:
-                    warnings.warn(FormatWarning(path, m.line, f"wait {wait:g} s is negative (skill {skill.name}); "
-                                                "the UT runtime leaves the state after one cycle, 0.02 s"),
-                                  stacklevel=2)
+                    warnings.warn(
+                        FormatWarning(
+                            path,
+                            m.line,
+                            f"wait {wait:g} s is negative (skill {skill.name}); "
+                            "the UT runtime leaves the state after one cycle, 0.02 s",
+                        ),
+                        stacklevel=2,
+                    )
         duration = ut_duration_s(wait) if wait is not None else ut_duration_s(0.0)
         targets = {j: math.radians(v) for j, v in touched.items()}
         frames.append(Keyframe(duration, targets, scales, source_line=state_line))
-    drop_warning(path, dropped, f"toe joints exist only on type 4 (this is type {robot_type}); "
-                 "UT sends them to type-4 robots only")
+    drop_warning(
+        path,
+        dropped,
+        f"toe joints exist only on type 4 (this is type {robot_type}); UT sends them to type-4 robots only",
+    )
     return KeyframeMotion(tuple(frames), robot_type, Execution.PCONTROL, name or skill.name, source=f"{path} (ut)")
 
 
@@ -306,8 +323,14 @@ def choose_skill(skills: Mapping[str, Skill], wanted: str | None, path: Path) ->
         first = next(iter(skills.values()))
         if len(skills) > 1:
             others = ", ".join(n for n in skills if n != first.name)
-            warnings.warn(ChoiceNote(path, first.line, f"skill {first.name}, the first of {len(skills)} in the file "
-                                     f"(--skill picks another: {others})"), stacklevel=3)
+            warnings.warn(
+                ChoiceNote(
+                    path,
+                    first.line,
+                    f"skill {first.name}, the first of {len(skills)} in the file (--skill picks another: {others})",
+                ),
+                stacklevel=3,
+            )
         return first
     for name in (wanted, f"SKILL_{wanted}"):
         for key, skill in skills.items():
@@ -331,8 +354,11 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
     raw = decode_text(data, path)
     skills = _skills(raw, path, opts.params)
     skill = choose_skill(skills, opts.skill, path)
-    guesses = ([robot_type_from_header(raw)] + [robot_type_from_name(p) for p in reversed(opts.params)]
-               + [robot_type_from_name(path)])
+    guesses = (
+        [robot_type_from_header(raw)]
+        + [robot_type_from_name(p) for p in reversed(opts.params)]
+        + [robot_type_from_name(path)]
+    )
     robot_type = pick_robot_type(opts, *guesses)
     return resolve_skill(skill, robot_type, path, opts.strict)
 
@@ -347,11 +373,22 @@ def skill_name_for(motion: KeyframeMotion) -> str:
 
 def write(motion: KeyframeMotion, path: Path, opts: WriteOptions) -> Mapping[Path, str]:
     if motion.execution is not Execution.PCONTROL:
-        warnings.warn(FormatWarning(path, None, f"the motion's execution is {motion.execution.value}; a UT skill "
-                                    "runs with UT P-control, so it will move differently"), stacklevel=3)
+        warnings.warn(
+            FormatWarning(
+                path,
+                None,
+                f"the motion's execution is {motion.execution.value}; a UT skill "
+                "runs with UT P-control, so it will move differently",
+            ),
+            stacklevel=3,
+        )
     if any(ut_duration_s(f.duration_s) != f.duration_s for f in motion.frames):
-        warnings.warn(FormatWarning(path, None, "some frame durations are no whole number of 20 ms cycles; the UT "
-                                    "runtime rounds them up"), stacklevel=3)
+        warnings.warn(
+            FormatWarning(
+                path, None, "some frame durations are no whole number of 20 ms cycles; the UT runtime rounds them up"
+            ),
+            stacklevel=3,
+        )
     name = skill_name_for(motion)
     prefix = re.sub(r"^SKILL_", "", name).lower() or "k2p"
     params: list[tuple[str, str]] = []
@@ -392,8 +429,14 @@ def write(motion: KeyframeMotion, path: Path, opts: WriteOptions) -> Mapping[Pat
         files[opts.params_path] = "\n".join(header + [f"{k}\t{v}" for k, v in params]) + "\n"
     files[path] = "\n".join(out)
     if len(files[path].encode("utf-8")) > 65536:
-        warnings.warn(FormatWarning(path, None, "the skill file is larger than 64 KiB, which UT agents fail to "
-                                    "read whole (skills/skill.cc buffer)"), stacklevel=3)
+        warnings.warn(
+            FormatWarning(
+                path,
+                None,
+                "the skill file is larger than 64 KiB, which UT agents fail to read whole (skills/skill.cc buffer)",
+            ),
+            stacklevel=3,
+        )
     return files
 
 

@@ -38,9 +38,13 @@ class Scanner:
         at = self.pos if pos is None else pos
         for sub in self.substitutions:
             if sub.start <= at < max(sub.end, sub.start + 1) and sub.param.line:
-                return FormatError(sub.param.path, sub.param.line,
-                                   f"parameter {sub.name} = {sub.param.value.strip()[:40]!r}: {message} "
-                                   f"(used at {self.path}:{self.line(sub.start)})", expected)
+                return FormatError(
+                    sub.param.path,
+                    sub.param.line,
+                    f"parameter {sub.name} = {sub.param.value.strip()[:40]!r}: {message} "
+                    f"(used at {self.path}:{self.line(sub.start)})",
+                    expected,
+                )
         return FormatError(self.path, self.line(pos), message, expected)
 
     def skip(self) -> None:

@@ -54,8 +54,12 @@ def _parse(text: str, path: Path) -> dict[str, ParamValue]:
         key, value = line.split("\t", 1)
         values[key] = ParamValue(value.rstrip("\r"), path, n)
     if content is not None and not values:
-        raise FormatError(path, content, "no parameter line in the file (it is not a UT parameter file, or not plain "
-                          "text)", "lines of name<TAB>value")
+        raise FormatError(
+            path,
+            content,
+            "no parameter line in the file (it is not a UT parameter file, or not plain text)",
+            "lines of name<TAB>value",
+        )
     return values
 
 
@@ -93,16 +97,24 @@ def substitute_tracked(
         line = text.count("\n", 0, m.start()) + 1
         if name not in params:
             files = ", ".join(p.name for p in param_files) or "none given"
-            raise FormatError(path, line, f"missing parameter {name} (parameter files: {files})",
-                              "a value for it in a --params file")
+            raise FormatError(
+                path, line, f"missing parameter {name} (parameter files: {files})", "a value for it in a --params file"
+            )
         param = params[name]
         value = param.value.replace("\n", " ")  # never from the files; keeps line numbers right
         before = text[pos : m.start()]
         if text[: m.start()].rstrip().endswith("-") and value.lstrip().startswith("-"):
             where = f" ({param.path}:{param.line})" if param.line else ""
-            warnings.warn(FormatWarning(path, line, f"-${name} with {name} = {value.strip()}{where} reads as "
-                                        f"--{value.strip().lstrip('-')} = +{value.strip().lstrip('-')}, as UT's "
-                                        "parser reads it"), stacklevel=3)
+            warnings.warn(
+                FormatWarning(
+                    path,
+                    line,
+                    f"-${name} with {name} = {value.strip()}{where} reads as "
+                    f"--{value.strip().lstrip('-')} = +{value.strip().lstrip('-')}, as UT's "
+                    "parser reads it",
+                ),
+                stacklevel=3,
+            )
         out.append(before)
         length += len(before)
         spans.append(Substitution(length, length + len(value), name, param))

@@ -38,8 +38,7 @@ def _within_limits(trajectory: Trajectory) -> tuple[Trajectory, int]:
 def _write_pair(trajectory: Trajectory, stem: Path, log_path: str, extra: dict) -> list[str]:
     trajectory, clipped = _within_limits(trajectory)
     extra = {**extra, "clipped_to_range": clipped}
-    motion = keyframes_from_trajectory(trajectory, start_q_rad=standing_pose_rad(trajectory.robot_type),
-                                       name=stem.name)
+    motion = keyframes_from_trajectory(trajectory, start_q_rad=standing_pose_rad(trajectory.robot_type), name=stem.name)
     files = [str(f) for f in save_motion(motion, stem.with_name(stem.name + ".kf.toml"), fmt="k2p")]
     dataset = build_dataset(trajectory, source_path=log_path, extra=extra)
     save_dataset(dataset, stem.with_name(stem.name + ".npz"))
@@ -49,13 +48,14 @@ def _write_pair(trajectory: Trajectory, stem: Path, log_path: str, extra: dict) 
 def run_trajectory(robot: RobotTrack, rows: np.ndarray, step_s: float, source: str) -> Trajectory:
     """One run of a robot's frames resampled to 50 Hz, from t = 0."""
     grid, q = resample(robot.time_s[rows], robot.q_rad[rows])
-    return Trajectory(grid - grid[0], q, robot.joint_names, robot.robot_type,
-                      interpolation=interpolation_label(step_s),
-                      source=source)
+    return Trajectory(
+        grid - grid[0], q, robot.joint_names, robot.robot_type, interpolation=interpolation_label(step_s), source=source
+    )
 
 
-def export_log(content: LogContent, out_dir: str | Path, *, kicks_only: bool = False,
-               config: KickConfig | None = None) -> dict:
+def export_log(
+    content: LogContent, out_dir: str | Path, *, kicks_only: bool = False, config: KickConfig | None = None
+) -> dict:
     """Write the kicks (and, unless ``kicks_only``, every run) of ``content``'s robots to ``out_dir``."""
     config = KickConfig() if config is None else config
     out = Path(out_dir)
@@ -77,9 +77,12 @@ def export_log(content: LogContent, out_dir: str | Path, *, kicks_only: bool = F
         if not kicks_only:
             for i, rows in enumerate(r for r in robot.runs() if len(r) >= 2):
                 trajectory = run_trajectory(robot, rows, content.step_s, content.path)
-                written += _write_pair(trajectory, out / f"{label}_run{i}", content.path,
-                                       {"log": content.path,
-                                        "frames": [int(robot.frame[rows[0]]), int(robot.frame[rows[-1]])]})
+                written += _write_pair(
+                    trajectory,
+                    out / f"{label}_run{i}",
+                    content.path,
+                    {"log": content.path, "frames": [int(robot.frame[rows[0]]), int(robot.frame[rows[-1]])]},
+                )
     summary = {**content.describe(), "kicks": kick_rows, "files": written}
     write_atomic(out / "log.json", json.dumps(summary, indent=2) + "\n")
     return summary

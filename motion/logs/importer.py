@@ -123,12 +123,21 @@ class _Accumulator:
         frame = np.array(r["frame"], dtype=float)
         jm = joint_map(self.robot_type)
         return RobotTrack(
-            side=self.side, team=team, unum=self.unum, robot_type=self.robot_type, type_source=self.type_source,
-            frame=frame, time_s=frame * step_s, root_pos_world=np.array(r["pos"]).reshape(-1, 3),
-            root_quat_wxyz=np.array(r["quat"]).reshape(-1, 4), q_rad=np.array(r["q"]).reshape(len(frame), -1),
-            feet_pos_world=np.array(r["feet"]).reshape(len(frame), -1, 3), feet_side=jm.foot_side,
+            side=self.side,
+            team=team,
+            unum=self.unum,
+            robot_type=self.robot_type,
+            type_source=self.type_source,
+            frame=frame,
+            time_s=frame * step_s,
+            root_pos_world=np.array(r["pos"]).reshape(-1, 3),
+            root_quat_wxyz=np.array(r["quat"]).reshape(-1, 4),
+            q_rad=np.array(r["q"]).reshape(len(frame), -1),
+            feet_pos_world=np.array(r["feet"]).reshape(len(frame), -1, 3),
+            feet_side=jm.foot_side,
             exact=np.array(r["exact"], dtype=bool).reshape(len(frame), -1),
-            residual_max_rad=self.residual, anchor_gap_max_m=self.gap,
+            residual_max_rad=self.residual,
+            anchor_gap_max_m=self.gap,
         )
 
 
@@ -243,15 +252,18 @@ class _Import:
                     self.scene = build_scene(msg.nodes)
                     self.index = index_scene(self.scene)
                     for kind in unknown_kinds(self.scene):
-                        self.notes.add(f"line {number}: unknown node kind {kind!r} (known: {', '.join(NODE_KINDS)}): "
-                                       "kept as a plain node, not drawn or used")
+                        self.notes.add(
+                            f"line {number}: unknown node kind {kind!r} (known: {', '.join(NODE_KINDS)}): "
+                            "kept as a plain node, not drawn or used"
+                        )
                     for p in self.index.problems:
                         self.notes.add(f"line {number}: {p}")
             elif self.scene is not None:
                 apply_delta(self.scene, msg.nodes)
         except SceneShapeError as exc:
-            self.notes.add(f"line {number}: the delta does not fit the scene ({exc}): "
-                           "frames skipped until the next full scene")
+            self.notes.add(
+                f"line {number}: the delta does not fit the scene ({exc}): frames skipped until the next full scene"
+            )
             self.scene, self.index = None, None
         except SceneError as exc:
             self.notes.add(f"line {number}: {exc}: frames skipped until the next full scene")
@@ -265,8 +277,10 @@ class _Import:
             a = self.acc.get(robot.key)
             if a is None or a.robot_type != robot.robot_type:
                 if a is not None:
-                    self.notes.add(f"line {number}: {robot.side} #{robot.unum} came back as type {robot.robot_type}; "
-                                   "the earlier frames are dropped")
+                    self.notes.add(
+                        f"line {number}: {robot.side} #{robot.unum} came back as type {robot.robot_type}; "
+                        "the earlier frames are dropped"
+                    )
                 a = self.acc[robot.key] = _Accumulator(robot, self.options.delta_threshold)
             a.add(self.frame, robot, full)
         if self.index.ball_path:
@@ -281,26 +295,45 @@ class _Import:
         if self.lines == 0:
             raise FormatError(self.path, None, "empty file", "a SimSpark monitor log")
         if self.first_orphan is not None:
-            notes.add(f"{self.orphans} line(s) skipped: a scene delta with no full scene to apply it to "
-                      f"(first: line {self.first_orphan})")
+            notes.add(
+                f"{self.orphans} line(s) skipped: a scene delta with no full scene to apply it to "
+                f"(first: line {self.first_orphan})"
+            )
         step, source = _log_step(self.game_time, self.full_frames, self.options.step_s)
         if source == "default":
-            notes.add(f"the log does not say its step (game time stands still, too few full scenes): "
-                      f"assumed {DEFAULT_STEP_S} s, the server's default; set it with --step")
+            notes.add(
+                f"the log does not say its step (game time stands still, too few full scenes): "
+                f"assumed {DEFAULT_STEP_S} s, the server's default; set it with --step"
+            )
         if step > CYCLE_S + 1e-9:
-            notes.add(f"log step {step:g} s is coarser than the 20 ms cycle: motions cut from it are resampled to "
-                      f"50 Hz (linear between the log's samples; what happened in between is not in the log)")
+            notes.add(
+                f"log step {step:g} s is coarser than the 20 ms cycle: motions cut from it are resampled to "
+                f"50 Hz (linear between the log's samples; what happened in between is not in the log)"
+            )
         for a in self.acc.values():
             if a.gap > GEOMETRY_TOLERANCE_M:
-                notes.add(f"{a.side} #{a.unum}: its joints sit up to {1000 * a.gap:.0f} mm from where the "
-                          f"type-{a.robot_type} Nao has them (another robot model, e.g. the SPL Nao): angles are "
-                          "read about the model's axes, positions of our model will differ")
+                notes.add(
+                    f"{a.side} #{a.unum}: its joints sit up to {1000 * a.gap:.0f} mm from where the "
+                    f"type-{a.robot_type} Nao has them (another robot model, e.g. the SPL Nao): angles are "
+                    "read about the model's axes, positions of our model will differ"
+                )
         ordered = sorted(self.acc.items(), key=lambda kv: _order(kv[0]))
         robots = tuple(a.track(step, self.teams.get(a.side, "")) for _, a in ordered)
         bf = np.array(self.ball_frames, dtype=float)
         ball = BallTrack(bf, bf * step, np.array(self.ball_pos).reshape(-1, 3))
-        return LogContent(str(self.path), step, source, self.lines, self.frame + 1, len(self.full_frames),
-                          self.skipped, robots, ball, dict(self.teams), notes.result())
+        return LogContent(
+            str(self.path),
+            step,
+            source,
+            self.lines,
+            self.frame + 1,
+            len(self.full_frames),
+            self.skipped,
+            robots,
+            ball,
+            dict(self.teams),
+            notes.result(),
+        )
 
 
 def _atom(value) -> str:
@@ -314,8 +347,9 @@ def _order(key: tuple[str, int]) -> tuple[int, int]:
 def _log_step(game_time: dict[int, float], full_frames: list[int], option: float | None) -> tuple[float, str]:
     if option is not None:
         return float(option), "option"
-    diffs = Counter(round(game_time[f + 1] - t, 4) for f, t in game_time.items()
-                    if f + 1 in game_time and game_time[f + 1] > t)
+    diffs = Counter(
+        round(game_time[f + 1] - t, 4) for f, t in game_time.items() if f + 1 in game_time and game_time[f + 1] > t
+    )
     if diffs:
         step = max(diffs.items(), key=lambda kv: (kv[1], -kv[0]))[0]
         return float(step), "game time"

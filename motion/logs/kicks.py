@@ -66,9 +66,15 @@ class Kick:
     foot_distance_m: float
 
     def describe(self) -> dict:
-        return {"side": self.side, "unum": self.unum, "foot": self.foot, "frame": self.frame,
-                "time_s": round(self.time_s, 4), "ball_speed_m_s": round(self.ball_speed_m_s, 3),
-                "foot_distance_m": round(self.foot_distance_m, 4)}
+        return {
+            "side": self.side,
+            "unum": self.unum,
+            "foot": self.foot,
+            "frame": self.frame,
+            "time_s": round(self.time_s, 4),
+            "ball_speed_m_s": round(self.ball_speed_m_s, 3),
+            "foot_distance_m": round(self.foot_distance_m, 4),
+        }
 
 
 def ball_speed(ball: BallTrack, step_s: float) -> tuple[np.ndarray, np.ndarray]:
@@ -79,15 +85,20 @@ def ball_speed(ball: BallTrack, step_s: float) -> tuple[np.ndarray, np.ndarray]:
     return f[ok], v
 
 
-def find_kicks(robots: tuple[RobotTrack, ...] | list[RobotTrack], ball: BallTrack, step_s: float,
-               config: KickConfig = KickConfig()) -> list[Kick]:
+def find_kicks(
+    robots: tuple[RobotTrack, ...] | list[RobotTrack], ball: BallTrack, step_s: float, config: KickConfig = KickConfig()
+) -> list[Kick]:
     """Every kick by one of ``robots`` (see the module docstring), in time order."""
     frames, speed = ball_speed(ball, step_s)
     before = np.concatenate([[0.0], speed[:-1]])
     contiguous = np.concatenate([[False], np.diff(frames) == 1])
     before = np.where(contiguous, before, 0.0)
-    candidates = np.flatnonzero((speed >= config.min_speed_m_s) & (speed <= config.max_speed_m_s)
-                                & (speed - before >= config.min_jump_m_s) & (before <= config.max_speed_m_s))
+    candidates = np.flatnonzero(
+        (speed >= config.min_speed_m_s)
+        & (speed <= config.max_speed_m_s)
+        & (speed - before >= config.min_jump_m_s)
+        & (before <= config.max_speed_m_s)
+    )
     ball_at = {int(f): p for f, p in zip(ball.frame.astype(int), ball.pos_world, strict=True)}
     kicks: list[Kick] = []
     for i in candidates:
@@ -118,8 +129,9 @@ def _onset(i: int, speed: np.ndarray, contiguous: np.ndarray) -> int:
     return j
 
 
-def cut_kick(robot: RobotTrack, kick: Kick, step_s: float, config: KickConfig = KickConfig(),
-             source: str = "") -> Trajectory:
+def cut_kick(
+    robot: RobotTrack, kick: Kick, step_s: float, config: KickConfig = KickConfig(), source: str = ""
+) -> Trajectory:
     """The robot's joint angles around ``kick`` at 50 Hz, time from 0 (within one run of frames)."""
     f = robot.frame.astype(int)
     run = next((r for r in robot.runs() if f[r[0]] <= kick.frame <= f[r[-1]]), None)
@@ -134,7 +146,10 @@ def cut_kick(robot: RobotTrack, kick: Kick, step_s: float, config: KickConfig = 
     start = _motion_start(q, int(round((kick.time_s - t0) / CYCLE_S)), config)
     grid, q = grid[start:], q[start:]
     return Trajectory(
-        time_s=grid - t0, q_rad=q, joint_names=robot.joint_names, robot_type=robot.robot_type,
+        time_s=grid - t0,
+        q_rad=q,
+        joint_names=robot.joint_names,
+        robot_type=robot.robot_type,
         interpolation=interpolation_label(step_s),
         source=source,
     )

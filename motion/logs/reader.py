@@ -102,8 +102,12 @@ def parse_line(text: str, path: str | Path = "<input>", line: int = 1) -> LogMes
         return LogMessage(line, state, None, [])
     head = exprs[1]
     if len(exprs) != 3 or not isinstance(head, list) or len(head) < 1 or head[0] not in ("RSG", "RDS"):
-        raise FormatError(path, line, f"scene header {_short(head) if isinstance(head, list) else head!r} "
-                          f"(with {len(exprs)} top-level lists)", EXPECTED)
+        raise FormatError(
+            path,
+            line,
+            f"scene header {_short(head) if isinstance(head, list) else head!r} (with {len(exprs)} top-level lists)",
+            EXPECTED,
+        )
     if not isinstance(exprs[2], list):
         raise FormatError(path, line, f"scene {exprs[2]!r} is not a list of nodes", EXPECTED)
     return LogMessage(line, state, str(head[0]), cast(list[Expr], exprs[2]))  # the scene's node list

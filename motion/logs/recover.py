@@ -60,8 +60,18 @@ def joint_map(robot_type: int) -> JointMap:
         a_c.append(j.anchor_in_child_m)
         a_p.append(np.add(c.pos_in_parent_m, j.anchor_in_child_m))
     feet = tuple(index[b] for b in order if b[1:] in ("foot", "toe"))
-    return JointMap(robot_type, names, np.array(parent), np.array(child), np.array(axis), np.array(a_p),
-                    np.array(a_c), index["torso"], feet, tuple("left" if order[i][0] == "l" else "right" for i in feet))
+    return JointMap(
+        robot_type,
+        names,
+        np.array(parent),
+        np.array(child),
+        np.array(axis),
+        np.array(a_p),
+        np.array(a_c),
+        index["torso"],
+        feet,
+        tuple("left" if order[i][0] == "l" else "right" for i in feet),
+    )
 
 
 @dataclass(frozen=True)

@@ -38,10 +38,19 @@ def log_rollout(content: LogContent, robot: RobotTrack) -> Rollout:
     qpos = np.hstack([pos, quat, q, ball, np.tile([1.0, 0.0, 0.0, 0.0], (len(grid), 1))])
     qd = np.gradient(q, grid, axis=0) if len(grid) > 1 else np.zeros_like(q)
     return Rollout(
-        time_s=grid - grid[0], qpos=qpos, q_rad=q, q_target_rad=q, joint_velocity_cmd_rad_s=qd,
-        torso_pos_world=pos, torso_quat_wxyz=quat, ball_pos_world=ball,
-        ball_vel_world=np.gradient(ball, grid, axis=0), foot_contacts=np.zeros((len(grid), 2), dtype=bool),
-        robot_type=robot.robot_type, joint_names=robot.joint_names, dt_s=CYCLE_S,
+        time_s=grid - grid[0],
+        qpos=qpos,
+        q_rad=q,
+        q_target_rad=q,
+        joint_velocity_cmd_rad_s=qd,
+        torso_pos_world=pos,
+        torso_quat_wxyz=quat,
+        ball_pos_world=ball,
+        ball_vel_world=np.gradient(ball, grid, axis=0),
+        foot_contacts=np.zeros((len(grid), 2), dtype=bool),
+        robot_type=robot.robot_type,
+        joint_names=robot.joint_names,
+        dt_s=CYCLE_S,
         source=f"{content.path} {robot.label}",
         extra={"log_frames": [int(robot.frame[rows[0]]), int(robot.frame[rows[-1]])]},
     )

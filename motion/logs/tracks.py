@@ -9,8 +9,9 @@ import numpy as np
 from ..joints import CYCLE_S, joint_names
 
 
-def resample(time_s: np.ndarray, values: np.ndarray, t0: float | None = None, t1: float | None = None
-             ) -> tuple[np.ndarray, np.ndarray]:
+def resample(
+    time_s: np.ndarray, values: np.ndarray, t0: float | None = None, t1: float | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """(grid, values on it): ``values`` (T, K) linearly interpolated every 20 ms from ``t0`` to
     ``t1`` (default: the first and last time)."""
     t0 = float(time_s[0]) if t0 is None else t0
@@ -80,11 +81,17 @@ class RobotTrack:
         return f"{self.side} #{self.unum}" + (f" ({self.team})" if self.team else "")
 
     def describe(self) -> dict:
-        return {"side": self.side, "team": self.team, "unum": self.unum, "robot_type": self.robot_type,
-                "type_source": self.type_source, "frames": self.frames,
-                "time_s": [float(self.time_s[0]), float(self.time_s[-1])] if self.frames else None,
-                "residual_max_deg": round(float(np.degrees(self.residual_max_rad)), 4),
-                "anchor_gap_max_mm": round(1000 * self.anchor_gap_max_m, 3)}
+        return {
+            "side": self.side,
+            "team": self.team,
+            "unum": self.unum,
+            "robot_type": self.robot_type,
+            "type_source": self.type_source,
+            "frames": self.frames,
+            "time_s": [float(self.time_s[0]), float(self.time_s[-1])] if self.frames else None,
+            "residual_max_deg": round(float(np.degrees(self.residual_max_rad)), 4),
+            "anchor_gap_max_mm": round(1000 * self.anchor_gap_max_m, 3),
+        }
 
 
 @dataclass(frozen=True)
@@ -116,7 +123,16 @@ class LogContent:
     warnings: tuple[str, ...] = ()
 
     def describe(self) -> dict:
-        return {"path": self.path, "step_s": self.step_s, "step_source": self.step_source, "lines": self.lines,
-                "frames": self.frames, "full_frames": self.full_frames, "skipped_frames": self.skipped_frames,
-                "teams": self.teams, "ball_frames": len(self.ball.frame),
-                "robots": [r.describe() for r in self.robots], "warnings": list(self.warnings)}
+        return {
+            "path": self.path,
+            "step_s": self.step_s,
+            "step_source": self.step_source,
+            "lines": self.lines,
+            "frames": self.frames,
+            "full_frames": self.full_frames,
+            "skipped_frames": self.skipped_frames,
+            "teams": self.teams,
+            "ball_frames": len(self.ball.frame),
+            "robots": [r.describe() for r in self.robots],
+            "warnings": list(self.warnings),
+        }

@@ -33,14 +33,33 @@ from .bodies import SIDES, ss_part_order
 from .recover import SS_TO_OURS
 
 PLAY_MODES_073: tuple[str, ...] = (
-    "BeforeKickOff", "KickOff_Left", "KickOff_Right", "PlayOn", "KickIn_Left", "KickIn_Right",
-    "corner_kick_left", "corner_kick_right", "goal_kick_left", "goal_kick_right", "offside_left",
-    "offside_right", "GameOver", "Goal_Left", "Goal_Right", "free_kick_left", "free_kick_right",
-    "direct_free_kick_left", "direct_free_kick_right", "pass_left", "pass_right",
+    "BeforeKickOff",
+    "KickOff_Left",
+    "KickOff_Right",
+    "PlayOn",
+    "KickIn_Left",
+    "KickIn_Right",
+    "corner_kick_left",
+    "corner_kick_right",
+    "goal_kick_left",
+    "goal_kick_right",
+    "offside_left",
+    "offside_right",
+    "GameOver",
+    "Goal_Left",
+    "Goal_Right",
+    "free_kick_left",
+    "free_kick_right",
+    "direct_free_kick_left",
+    "direct_free_kick_right",
+    "pass_left",
+    "pass_right",
 )
-_FIELD_073 = ("(FieldLength 30)(FieldWidth 20)(FieldHeight 40)(GoalWidth 2.1)(GoalDepth 0.6)(GoalHeight 0.8)"
-              "(BorderSize 0)(FreeKickDistance 2)(WaitBeforeKickOff 30)(AgentRadius 0.4)(BallRadius 0.042)"
-              "(BallMass 0.026)(RuleGoalPauseTime 3)(RuleKickInPauseTime 1)(RuleHalfTime 300)")
+_FIELD_073 = (
+    "(FieldLength 30)(FieldWidth 20)(FieldHeight 40)(GoalWidth 2.1)(GoalDepth 0.6)(GoalHeight 0.8)"
+    "(BorderSize 0)(FreeKickDistance 2)(WaitBeforeKickOff 30)(AgentRadius 0.4)(BallRadius 0.042)"
+    "(BallMass 0.026)(RuleGoalPauseTime 3)(RuleKickInPauseTime 1)(RuleHalfTime 300)"
+)
 _FIXED_ROT = "-1 0 0 0 0 0 1 0 0 1 0 0 0 0 0 1"  # setLocalRotation -90 0 180, the body and head mesh frame
 
 
@@ -95,12 +114,16 @@ class _Tree:
 
         sphere = lambda mat: smn("StdUnitSphere", "0.01 0.01 0.01", mat)
         visuals: dict[str, list[str]] = {
-            "torso": [f"(nd TRF (SLT {_FIXED_ROT}){mesh(f'naobody{t}.obj', '0.1 0.1 0.1', body_mats)})",
-                      "(nd TRF (SLT 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1)(nd SMN (setVisible 0) (setTransparent) "
-                      "(load StdUnitCylinder 1 1) (sSc 0.2 0.2 0.02) (sMat matSelect)))"],
+            "torso": [
+                f"(nd TRF (SLT {_FIXED_ROT}){mesh(f'naobody{t}.obj', '0.1 0.1 0.1', body_mats)})",
+                "(nd TRF (SLT 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1)(nd SMN (setVisible 0) (setTransparent) "
+                "(load StdUnitCylinder 1 1) (sSc 0.2 0.2 0.02) (sMat matSelect)))",
+            ],
             "neck": [smn("StdCapsule 0.015 0.08", "1 1 1", "matDarkGrey")],
-            "head": [f"(nd TRF (SLT {_FIXED_ROT})"
-                     f"{mesh('naohead.obj', '0.1 0.1 0.1', f'{side_mat} naoblack naogrey naowhite')})"],
+            "head": [
+                f"(nd TRF (SLT {_FIXED_ROT})"
+                f"{mesh('naohead.obj', '0.1 0.1 0.1', f'{side_mat} naoblack naogrey naowhite')})"
+            ],
         }
         for s in "lr":
             visuals[f"{s}shoulder"] = [sphere("matYellow")]
@@ -143,8 +166,10 @@ _STATIC_TOP_RSG = (
 )
 _STATIC_TOP_RDS = delta_text(_STATIC_TOP_RSG)
 _AGENT_ROOT = "(nd TRF (SLT 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1)"  # AgentAspect<id>: identity in every sample
-_BALL_MESH_RSG = "(nd StaticMesh (setVisible 1) (load models/soccerball.obj) (sSc 0.042 0.042 0.042)" \
-                 "(resetMaterials soccerball_rcs-soccerball.png))"
+_BALL_MESH_RSG = (
+    "(nd StaticMesh (setVisible 1) (load models/soccerball.obj) (sSc 0.042 0.042 0.042)"
+    "(resetMaterials soccerball_rcs-soccerball.png))"
+)
 
 
 def part_transforms_ss(robot_type: int, qpos_robot: np.ndarray) -> np.ndarray:
@@ -203,12 +228,16 @@ def log_lines(
         if time_s - last_full > config.full_every_s:
             last_full = time_s
             sent = [m.copy() for m in moving]
-            state = (f"({_FIELD_073}(play_modes {' '.join(PLAY_MODES_073)})(time {_g(time_s)}){header_teams}"
-                     f"(half 1)(score_left 0)(score_right 0)(play_mode 3))")
+            state = (
+                f"({_FIELD_073}(play_modes {' '.join(PLAY_MODES_073)})(time {_g(time_s)}){header_teams}"
+                f"(half 1)(score_left 0)(score_right 0)(play_mode 3))"
+            )
             nodes = [_STATIC_TOP_RSG, f"(nd TRF {slt_text(ball[k])}{_BALL_MESH_RSG})"]
             for parts, tree in robots:
                 nodes.append(_AGENT_ROOT)
-                nodes += [f"(nd TRF {slt_text(m)}{''.join(vis)})" for m, vis in zip(parts[k], tree.visuals, strict=False)]
+                nodes += [
+                    f"(nd TRF {slt_text(m)}{''.join(vis)})" for m, vis in zip(parts[k], tree.visuals, strict=False)
+                ]
                 nodes.append(")")
             yield f"{state}(RSG 0 1)({''.join(nodes)})"
             continue
@@ -248,6 +277,14 @@ def write_log(
                 f.write(line + "\n")
                 lines += 1
                 full += "(RSG 0 1)" in line
-    return {"output": str(path), "lines": lines, "full_messages": full, "step_s": config.step_s,
-            "robot_type": rollout.robot_type, "side": config.side, "team": config.team, "unum": config.unum,
-            "threshold": config.threshold}
+    return {
+        "output": str(path),
+        "lines": lines,
+        "full_messages": full,
+        "step_s": config.step_s,
+        "robot_type": rollout.robot_type,
+        "side": config.side,
+        "team": config.team,
+        "unum": config.unum,
+        "threshold": config.threshold,
+    }

@@ -45,11 +45,14 @@ class JointCorrespondence:
     def check(self, source: RobotModelAdapter, target: RobotModelAdapter) -> None:
         for name, link in self.links.items():
             if name not in target.joint_names:
-                raise ConfigError(f"correspondence names target joint {name!r}; {target.name} has: "
-                                  f"{' '.join(target.joint_names)}")
+                raise ConfigError(
+                    f"correspondence names target joint {name!r}; {target.name} has: {' '.join(target.joint_names)}"
+                )
             if link.source not in source.joint_names:
-                raise ConfigError(f"correspondence names source joint {link.source!r}; {source.name} has: "
-                                  f"{' '.join(source.joint_names)}")
+                raise ConfigError(
+                    f"correspondence names source joint {link.source!r}; {source.name} has: "
+                    f"{' '.join(source.joint_names)}"
+                )
 
     def map(self, q_source_rad: np.ndarray, source: RobotModelAdapter, target: RobotModelAdapter) -> np.ndarray:
         """(T, Js) source angles -> (T, Jt) target angles (neutral where unlinked)."""

@@ -128,8 +128,11 @@ class RobotModelAdapter:
             oMp = data.oMf[parent]
             placement = pin.SE3(oMp.rotation.T @ R_torso, np.asarray(point.offset_m, float))
             frame = pin.Frame(
-                f"k2p_{side}_sole", model.frames[parent].parentJoint, parent,
-                model.frames[parent].placement * placement, pin.FrameType.OP_FRAME,
+                f"k2p_{side}_sole",
+                model.frames[parent].parentJoint,
+                parent,
+                model.frames[parent].placement * placement,
+                pin.FrameType.OP_FRAME,
             )
             sole_ids[side] = model.addFrame(frame)
         data = model.createData()
@@ -157,10 +160,20 @@ class RobotModelAdapter:
         for arr in (lo, hi, vmax, neutral):
             arr.setflags(write=False)
         return cls(
-            name=name, model=model, joint_names=tuple(joint_names), q_index=q_idx, v_index=v_idx,
-            sole_frame_id=sole_ids, torso_frame_id=torso_id, contact_points=contacts,
-            leg_length_m=float(np.mean(legs)), lower_rad=lo, upper_rad=hi, max_speed_rad_s=vmax,
-            robot_type=robot_type, neutral_q_rad=neutral,
+            name=name,
+            model=model,
+            joint_names=tuple(joint_names),
+            q_index=q_idx,
+            v_index=v_idx,
+            sole_frame_id=sole_ids,
+            torso_frame_id=torso_id,
+            contact_points=contacts,
+            leg_length_m=float(np.mean(legs)),
+            lower_rad=lo,
+            upper_rad=hi,
+            max_speed_rad_s=vmax,
+            robot_type=robot_type,
+            neutral_q_rad=neutral,
         )
 
     @classmethod
@@ -202,8 +215,7 @@ class RobotModelAdapter:
         pin.framesForwardKinematics(self.model, data, q)
         com = pin.centerOfMass(self.model, data, q, False)
         points = {
-            s: np.array([data.oMf[f].act(off) for f, off in self.contact_points[s]]).reshape(-1, 3)
-            for s in SIDES
+            s: np.array([data.oMf[f].act(off) for f, off in self.contact_points[s]]).reshape(-1, 3) for s in SIDES
         }
         return Features(
             sole_pose={s: pin.SE3(data.oMf[self.sole_frame_id[s]]) for s in SIDES},

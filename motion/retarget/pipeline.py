@@ -64,14 +64,25 @@ class RetargetConfig:
     def __post_init__(self) -> None:
         if self.support_foot not in SUPPORT_CHOICES:
             raise ConfigError(f"support foot {self.support_foot!r}; valid: {', '.join(SUPPORT_CHOICES)}")
-        for name in ("support_position_cost", "support_orientation_cost", "kick_position_cost",
-                     "kick_orientation_cost", "torso_orientation_cost", "com_cost", "ground_cost",
-                     "posture_cost", "damping", "reach_tolerance_m"):
+        for name in (
+            "support_position_cost",
+            "support_orientation_cost",
+            "kick_position_cost",
+            "kick_orientation_cost",
+            "torso_orientation_cost",
+            "com_cost",
+            "ground_cost",
+            "posture_cost",
+            "damping",
+            "reach_tolerance_m",
+        ):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ConfigError(f"{name} must be a finite number >= 0, got {value!r}")
         if self.path_scale is not None and not (math.isfinite(self.path_scale) and self.path_scale > 0):
-            raise ConfigError(f"path_scale must be a positive number or None (leg-length ratio), got {self.path_scale!r}")
+            raise ConfigError(
+                f"path_scale must be a positive number or None (leg-length ratio), got {self.path_scale!r}"
+            )
         if not self.max_iterations >= 1:
             raise ConfigError(f"max_iterations must be >= 1, got {self.max_iterations!r}")
 
@@ -102,7 +113,9 @@ def support_world(robot: RobotModelAdapter, q_rad: np.ndarray, support: str = "a
             kick_rel=tuple(w * f.sole_pose[other] for w, f in zip(inv, feats, strict=True)),
             com_m=np.array([w.act(f.com_m) for w, f in zip(inv, feats, strict=True)]),
             contact_points_m={
-                s: np.array([(w.rotation @ f.contact_points_m[s].T).T + w.translation for w, f in zip(inv, feats, strict=True)])
+                s: np.array(
+                    [(w.rotation @ f.contact_points_m[s].T).T + w.translation for w, f in zip(inv, feats, strict=True)]
+                )
                 for s in SIDES
             },
         )
@@ -172,8 +185,14 @@ def retarget(
         box = joint_box(target, previous, dt_s)
         warm = np.clip(posture[k], box.lower_rad, box.upper_rad)
         base = target.features_in_torso(warm).sole_pose[side].inverse()
-        sol = solve_pose(target, target.configuration(warm, base), tasks, box,
-                         damping=config.damping, max_iterations=config.max_iterations)
+        sol = solve_pose(
+            target,
+            target.configuration(warm, base),
+            tasks,
+            box,
+            damping=config.damping,
+            max_iterations=config.max_iterations,
+        )
         iterations.append(sol.iterations)
         speed_limited = False
         if previous is not None and np.any(chain & _at_speed_bound(target, box, sol.q)):
@@ -201,8 +220,15 @@ def retarget(
     return RetargetResult(out, report)
 
 
-def _tasks(robot: RobotModelAdapter, config: RetargetConfig, support: str, kick_rel: pin.SE3,
-           torso_rotation: np.ndarray, com_m: np.ndarray, posture_rad: np.ndarray) -> tuple:
+def _tasks(
+    robot: RobotModelAdapter,
+    config: RetargetConfig,
+    support: str,
+    kick_rel: pin.SE3,
+    torso_rotation: np.ndarray,
+    com_m: np.ndarray,
+    posture_rad: np.ndarray,
+) -> tuple:
     """The IK tasks of one sample (see the module docstring)."""
     kick = SIDES[1 - SIDES.index(support)]
     s_id, k_id = robot.sole_frame_id[support], robot.sole_frame_id[kick]
@@ -216,13 +242,15 @@ def _tasks(robot: RobotModelAdapter, config: RetargetConfig, support: str, kick_
     )
 
 
-def _unless_speed_binds(robot: RobotModelAdapter, config: RetargetConfig, tasks: tuple, box: Box,
-                        sol: PoseSolution) -> tuple[PoseSolution, bool]:
+def _unless_speed_binds(
+    robot: RobotModelAdapter, config: RetargetConfig, tasks: tuple, box: Box, sol: PoseSolution
+) -> tuple[PoseSolution, bool]:
     """The speed box held a joint back: solve with the joint ranges alone. If that pose is
     inside the speed box too, the sample was reachable (keep the better of the two poses);
     otherwise the speed limit really bound (keep ``sol``)."""
-    free = solve_pose(robot, sol.q, tasks, joint_box(robot, None, None),
-                      damping=config.damping, max_iterations=config.max_iterations)
+    free = solve_pose(
+        robot, sol.q, tasks, joint_box(robot, None, None), damping=config.damping, max_iterations=config.max_iterations
+    )
     fq = robot.joints_of(free.q)
     if np.all((fq >= box.lower_rad - 1e-9) & (fq <= box.upper_rad + 1e-9)):
         return (free if free.cost <= sol.cost else sol), False
@@ -262,9 +290,19 @@ def _zero_stance(robot: RobotModelAdapter, support: str) -> np.ndarray:
     return f.sole_pose[support].actInv(f.sole_pose[other]).translation
 
 
-def _report(source: RobotModelAdapter, target: RobotModelAdapter, src_world: SupportWorld, q_full: list,
-            q_out: np.ndarray, limited: np.ndarray, scale: float, p0_src: np.ndarray, p0_tgt: np.ndarray,
-            dt_s: float | None, iterations: list[int]) -> RetargetReport:
+def _report(
+    source: RobotModelAdapter,
+    target: RobotModelAdapter,
+    src_world: SupportWorld,
+    q_full: list,
+    q_out: np.ndarray,
+    limited: np.ndarray,
+    scale: float,
+    p0_src: np.ndarray,
+    p0_tgt: np.ndarray,
+    dt_s: float | None,
+    iterations: list[int],
+) -> RetargetReport:
     """The report's figures, from the solved configurations (``q_full``, model q per sample)."""
     side = src_world.support
     kick = SIDES[1 - SIDES.index(side)]

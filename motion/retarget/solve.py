@@ -55,9 +55,15 @@ def joint_box(robot: RobotModelAdapter, previous_q_rad: np.ndarray | None, dt_s:
     return Box(lo, hi)
 
 
-def ik_step(robot: RobotModelAdapter, q: np.ndarray, tasks: Sequence, box: Box, damping: float,
-            data: pin.Data | None = None, held: dict[int, np.ndarray] | None = None
-            ) -> tuple[np.ndarray, float, dict[int, np.ndarray]]:
+def ik_step(
+    robot: RobotModelAdapter,
+    q: np.ndarray,
+    tasks: Sequence,
+    box: Box,
+    damping: float,
+    data: pin.Data | None = None,
+    held: dict[int, np.ndarray] | None = None,
+) -> tuple[np.ndarray, float, dict[int, np.ndarray]]:
     """The box-constrained damped least-squares step dv at q, the cost before the step, and the
     ground points to hold in the next step (``held``: task position -> (P,) bool)."""
     ctx = Kinematics(robot, q, data)
@@ -91,8 +97,16 @@ def ik_step(robot: RobotModelAdapter, q: np.ndarray, tasks: Sequence, box: Box, 
     return dv, cost, next_held
 
 
-def solve_pose(robot: RobotModelAdapter, q_start: np.ndarray, tasks: Sequence, box: Box, *,
-               damping: float = 1e-6, max_iterations: int = 30, step_tolerance: float = 1e-9) -> PoseSolution:
+def solve_pose(
+    robot: RobotModelAdapter,
+    q_start: np.ndarray,
+    tasks: Sequence,
+    box: Box,
+    *,
+    damping: float = 1e-6,
+    max_iterations: int = 30,
+    step_tolerance: float = 1e-9,
+) -> PoseSolution:
     """Gauss-Newton iterations of `ik_step` from ``q_start`` (whose joints must lie in the box)."""
     q = np.array(q_start, dtype=float)
     data = robot.model.createData()

@@ -74,9 +74,7 @@ def _body(spec: RobotSpec, b: BodySpec, depth: int, out: list[str]) -> None:
     for j in spec.joints:
         if j.child == b.name:
             out.append(f"{pad}  {_joint(j)}")
-    out.append(
-        f'{pad}  <inertial pos="0 0 0" mass="{_f(b.mass_kg)}" diaginertia="{_v(b.inertia_diag_kg_m2)}"/>'
-    )
+    out.append(f'{pad}  <inertial pos="0 0 0" mass="{_f(b.mass_kg)}" diaginertia="{_v(b.inertia_diag_kg_m2)}"/>')
     out.append(f"{pad}  {_geom(b)}")
     for c in spec.bodies:
         if c.parent == b.name:

@@ -125,9 +125,7 @@ HETERO: dict[int, HeteroParams] = {
     0: HeteroParams(0.055, -0.115, -0.04, -0.055, 0.07, 6.1395, 6.1395, False, None),
     1: HeteroParams(0.055, -0.115, -0.05832, -0.07332, 0.10664, 6.1395, 6.1395, False, None),
     2: HeteroParams(0.055, -0.115, -0.04, -0.055, 0.07, 8.80667, 3.47234, False, None),
-    3: HeteroParams(
-        0.072954143, -0.115, -0.067868424, -0.082868424, 0.125736848, 6.1395, 6.1395, False, None
-    ),
+    3: HeteroParams(0.072954143, -0.115, -0.067868424, -0.082868424, 0.125736848, 6.1395, 6.1395, False, None),
     4: HeteroParams(0.055, -0.115, -0.04, -0.055, 0.07, 6.1395, 6.1395, True, 0.035517656),
 }
 
@@ -164,8 +162,14 @@ def _toe_rows(p: HeteroParams, foot: BodyRow) -> tuple[BodyRow, BodyRow, JointRo
         mass_kg=(1.0 - ratio) * foot.mass_kg,
     )
     toe = BodyRow(
-        "toe", "foot", True, (0.0, foot_len / 2 + toe_len / 2, -0.005), "box",
-        (0.08, toe_len, TOE_HEIGHT), ratio * foot.mass_kg, True,
+        "toe",
+        "foot",
+        True,
+        (0.0, foot_len / 2 + toe_len / 2, -0.005),
+        "box",
+        (0.08, toe_len, TOE_HEIGHT),
+        ratio * foot.mass_kg,
+        True,
     )
     lj7 = JointRow("lj7", "foot", "toe", True, (1.0, 0.0, 0.0), (0.0, -toe_len / 2, -0.005))
     return new_foot, toe, lj7

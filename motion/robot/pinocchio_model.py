@@ -169,11 +169,7 @@ def body_positions_pin(model: pin.Model, q: np.ndarray) -> dict[str, np.ndarray]
     """World position of every BODY frame (framesForwardKinematics), by body name."""
     data = model.createData()
     pin.framesForwardKinematics(model, data, np.asarray(q, dtype=float))
-    return {
-        f.name: data.oMf[i].translation.copy()
-        for i, f in enumerate(model.frames)
-        if f.type == pin.FrameType.BODY
-    }
+    return {f.name: data.oMf[i].translation.copy() for i, f in enumerate(model.frames) if f.type == pin.FrameType.BODY}
 
 
 def body_rotations_mujoco(model: mujoco.MjModel, qpos: np.ndarray) -> dict[str, np.ndarray]:
@@ -188,11 +184,7 @@ def body_rotations_pin(model: pin.Model, q: np.ndarray) -> dict[str, np.ndarray]
     """World rotation matrix of every BODY frame (framesForwardKinematics), by body name."""
     data = model.createData()
     pin.framesForwardKinematics(model, data, np.asarray(q, dtype=float))
-    return {
-        f.name: data.oMf[i].rotation.copy()
-        for i, f in enumerate(model.frames)
-        if f.type == pin.FrameType.BODY
-    }
+    return {f.name: data.oMf[i].rotation.copy() for i, f in enumerate(model.frames) if f.type == pin.FrameType.BODY}
 
 
 def com_mujoco(model: mujoco.MjModel, qpos: np.ndarray, root_body: str = "torso") -> np.ndarray:

@@ -160,8 +160,10 @@ def _expand(rows_b: tuple[BodyRow, ...], rows_j: tuple[JointRow, ...]):
     for row in rows_b:
         for side in SIDES if row.sided else ("",):
             name = side + row.base
-            parent = None if row.parent is None else (
-                side + row.parent if any(r.base == row.parent and r.sided for r in rows_b) else row.parent
+            parent = (
+                None
+                if row.parent is None
+                else (side + row.parent if any(r.base == row.parent and r.sided for r in rows_b) else row.parent)
             )
             pos = _mirror_ss(row.pos_ss) if side == "l" else row.pos_ss
             bodies.append((name, parent, pos, row))
@@ -217,8 +219,15 @@ def robot_spec(robot_type: int) -> RobotSpec:
         size = _size_ours(row)
         bodies.append(
             BodySpec(
-                name, parent, p, pos_torso[name], row.shape, size, row.mass_kg,
-                uniform_inertia(row.shape, size, row.mass_kg), row.collider,
+                name,
+                parent,
+                p,
+                pos_torso[name],
+                row.shape,
+                size,
+                row.mass_kg,
+                uniform_inertia(row.shape, size, row.mass_kg),
+                row.collider,
             )
         )
     expected = joint_names(table.robot_type)
@@ -233,9 +242,15 @@ def robot_spec(robot_type: int) -> RobotSpec:
         info = joint_info(table.robot_type, name)
         joints.append(
             JointSpec(
-                name, parent, child, _unit(ss_to_ours(axis_ss)), anchor,
+                name,
+                parent,
+                child,
+                _unit(ss_to_ours(axis_ss)),
+                anchor,
                 (c[0] + anchor[0], c[1] + anchor[1], c[2] + anchor[2]),
-                info.min_rad, info.max_rad, info.max_speed_rad_s,
+                info.min_rad,
+                info.max_rad,
+                info.max_speed_rad_s,
             )
         )
     ordered = _body_order(bodies)

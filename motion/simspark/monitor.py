@@ -38,7 +38,9 @@ class MonitorConnection:
         self.last: Snapshot | None = None
 
     @classmethod
-    def connect(cls, host: str = "127.0.0.1", port: int = DEFAULT_MONITOR_PORT, *, timeout_s: float = 10.0) -> MonitorConnection:
+    def connect(
+        cls, host: str = "127.0.0.1", port: int = DEFAULT_MONITOR_PORT, *, timeout_s: float = 10.0
+    ) -> MonitorConnection:
         return cls(MessageSocket(host, port, timeout_s=timeout_s, what="monitor connection"))
 
     # ---- trainer commands (sent now, acted on in the server's next monitor cycle) ------------
@@ -59,7 +61,9 @@ class MonitorConnection:
             raise ConfigError(f"team {team!r}; valid: Left, Right")
         # The server's rotation is about z, applied to the robot's own frame, whose forward
         # axis is +Y: facing field +x needs -90°.
-        self.sock.send(f"(agent (unum {int(unum)})(team {team})(move {_vec(pos_world_ss, 'agent position')} {yaw_deg - 90.0:.6g}))")
+        self.sock.send(
+            f"(agent (unum {int(unum)})(team {team})(move {_vec(pos_world_ss, 'agent position')} {yaw_deg - 90.0:.6g}))"
+        )
 
     def request_full_state(self) -> None:
         self.sock.send("(reqfullstate)")

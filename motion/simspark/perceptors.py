@@ -89,8 +89,13 @@ def parse_percept(text: str, joint_names: tuple[str, ...]) -> Percept:
             feet[name] = FootForce(ss_to_ours(_vector(params, "c", "FRP")), ss_to_ours(_vector(params, "f", "FRP")))
     missing = [n for n in joint_names if n not in angles]
     if time_s is None or missing or gyro is None or acc is None:
-        lacks = (["time"] if time_s is None else []) + (["GYR"] if gyro is None else []) + (
-            ["ACC"] if acc is None else []) + [f"HJ {n}" for n in missing[:3]] + (["..."] if len(missing) > 3 else [])
+        lacks = (
+            (["time"] if time_s is None else [])
+            + (["GYR"] if gyro is None else [])
+            + (["ACC"] if acc is None else [])
+            + [f"HJ {n}" for n in missing[:3]]
+            + (["..."] if len(missing) > 3 else [])
+        )
         raise ServerError(
             f"malformed perceptor message from the server: no {', '.join(lacks)}; "
             "is the robot's scene rsg/agent/nao/nao_hetero.rsg of rcssserver3d 0.7.x?"

@@ -24,16 +24,32 @@ from ..errors import ServerError
 from .wire import Sexp, number, parse_sexp
 
 PART_NAMES_22: tuple[str, ...] = (
-    "torso", "neck", "head",
-    "rshoulder", "rupperarm", "relbow", "rlowerarm",
-    "lshoulder", "lupperarm", "lelbow", "llowerarm",
-    "rhip1", "rhip2", "rthigh", "rshank", "rankle", "rfoot",
-    "lhip1", "lhip2", "lthigh", "lshank", "lankle", "lfoot",
+    "torso",
+    "neck",
+    "head",
+    "rshoulder",
+    "rupperarm",
+    "relbow",
+    "rlowerarm",
+    "lshoulder",
+    "lupperarm",
+    "lelbow",
+    "llowerarm",
+    "rhip1",
+    "rhip2",
+    "rthigh",
+    "rshank",
+    "rankle",
+    "rfoot",
+    "lhip1",
+    "lhip2",
+    "lthigh",
+    "lshank",
+    "lankle",
+    "lfoot",
 )
 """The robot's bodies in the order of its child transforms (types 0-3)."""
-PART_NAMES_24: tuple[str, ...] = (
-    PART_NAMES_22[:17] + ("rtoe",) + PART_NAMES_22[17:] + ("ltoe",)
-)
+PART_NAMES_24: tuple[str, ...] = PART_NAMES_22[:17] + ("rtoe",) + PART_NAMES_22[17:] + ("ltoe",)
 """Type 4: each foot is followed by its toe."""
 
 
@@ -160,9 +176,7 @@ class SceneGraph:
             elif self._robot_index is None and _holds_mesh(node, "naobody"):
                 children = [c for c in _child_nodes(node)]
                 if len(children) not in (len(PART_NAMES_22), len(PART_NAMES_24)):
-                    raise ServerError(
-                        f"the server's robot has {len(children)} bodies, expected 23 or 25 (a 0.7.x Nao)"
-                    )
+                    raise ServerError(f"the server's robot has {len(children)} bodies, expected 23 or 25 (a 0.7.x Nao)")
                 self._robot_index = i
                 self._robot_parts = len(children)
                 self._local[(i,)] = slt
@@ -220,7 +234,9 @@ def _slt(node: list[Sexp]) -> np.ndarray | None:
     for item in node[1:]:
         if isinstance(item, list) and item and item[0] == "SLT":
             if len(item) != 17:
-                raise ServerError(f"malformed monitor message from the server: (SLT …) with {len(item) - 1} numbers, expected 16")
+                raise ServerError(
+                    f"malformed monitor message from the server: (SLT …) with {len(item) - 1} numbers, expected 16"
+                )
             m = np.array([number(x, "SLT entry") for x in item[1:]]).reshape(4, 4).T  # column-major
             return m
     return None

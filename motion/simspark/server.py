@@ -115,7 +115,9 @@ def write_scripts(install: ServerInstall, folder: Path) -> Path:
         main = _set_var(main, name, value, "top")
     run_line = re.compile(r"""^(\s*)run\s+["']naosoccersim\.rb["']""", re.MULTILINE)
     if not run_line.search(main):
-        raise ServerError(f"{install.share_dir / 'rcssserver3d.rb'} does not run naosoccersim.rb; is it rcssserver3d 0.7.x?")
+        raise ServerError(
+            f"{install.share_dir / 'rcssserver3d.rb'} does not run naosoccersim.rb; is it rcssserver3d 0.7.x?"
+        )
     main = run_line.sub(lambda m: f'{m.group(1)}run "{folder / "naosoccersim.rb"}"', main)
     path = folder / "rcssserver3d.rb"
     path.write_text(main)
@@ -234,9 +236,20 @@ class LocalServer:
         log = open(self._folder / "server.log", "ab")
         try:
             self.process = subprocess.Popen(
-                [str(self.install.executable), "--script-path", str(script),
-                 "--agent-port", str(self.agent_port), "--server-port", str(self.monitor_port)],
-                cwd=self._folder, env=env, stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT,
+                [
+                    str(self.install.executable),
+                    "--script-path",
+                    str(script),
+                    "--agent-port",
+                    str(self.agent_port),
+                    "--server-port",
+                    str(self.monitor_port),
+                ],
+                cwd=self._folder,
+                env=env,
+                stdin=subprocess.DEVNULL,
+                stdout=log,
+                stderr=subprocess.STDOUT,
                 start_new_session=True,  # a Ctrl-C in the terminal reaches us, and we stop the server
                 preexec_fn=_die_with_parent,
             )

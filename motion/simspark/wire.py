@@ -83,7 +83,9 @@ class MessageSocket:
         try:
             self.sock = socket.create_connection((host, port), timeout=timeout_s)
         except OSError as exc:
-            raise ServerError(f"cannot open the {self.what} ({exc.strerror or exc}); is rcssserver3d running there?") from None
+            raise ServerError(
+                f"cannot open the {self.what} ({exc.strerror or exc}); is rcssserver3d running there?"
+            ) from None
         self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self._quickack = getattr(socket, "TCP_QUICKACK", None)
         self._buffer = bytearray()

@@ -309,16 +309,23 @@ class SimSparkWorld:
         mirror = -1.0 if foot == "left" else 1.0
         toe_x = max(box_corners_world(parts[n], s)[:, 0].max() for n, s in self._sole_sizes.items() if n[0] == side)
         foot_y = float(parts[f"{side}foot"][1, 3])
-        return np.array([
-            toe_x + self.config.ball_gap_m + BALL_RADIUS_M + offset_m[0],
-            foot_y + mirror * (self.config.ball_lateral_m + offset_m[1]),
-            BALL_RADIUS_M,
-        ])
+        return np.array(
+            [
+                toe_x + self.config.ball_gap_m + BALL_RADIUS_M + offset_m[0],
+                foot_y + mirror * (self.config.ball_lateral_m + offset_m[1]),
+                BALL_RADIUS_M,
+            ]
+        )
 
     # ---- one cycle -------------------------------------------------------------------------
 
-    def _cycle(self, command_rad_s: np.ndarray | None, trainer: tuple[str, ...] | list[str] = (), *,
-               restart_clock: bool = False) -> None:
+    def _cycle(
+        self,
+        command_rad_s: np.ndarray | None,
+        trainer: tuple[str, ...] | list[str] = (),
+        *,
+        restart_clock: bool = False,
+    ) -> None:
         """Trainer commands and a full-scene request, then the joint command and ``(syn)``;
         the next percept and the monitor message of the same cycle. ``restart_clock``: set the
         game clock to 0 in this cycle (the percept of this cycle still shows the old clock)."""
@@ -327,7 +334,9 @@ class SimSparkWorld:
         self.monitor.sock.send(clock + "".join(trainer) + "(reqfullstate)")
         self.percept = self.agent.step(command_rad_s)
         if restart_clock:
-            self._monitor_until(lambda s: s.game_time_s is not None and s.game_time_s < 0.5, "the game clock to restart")
+            self._monitor_until(
+                lambda s: s.game_time_s is not None and s.game_time_s < 0.5, "the game clock to restart"
+            )
             return
         self._pair()
 

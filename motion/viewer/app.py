@@ -92,13 +92,19 @@ class _Lane:
         segs = np.stack([ball[:-1], ball[1:]], axis=1) if len(ball) > 1 else np.stack([ball, ball], axis=1)
         self._segments = segs.astype(np.float32)
         self.trail = scene.add_line_segments(
-            f"/sources/{index}/trail", points=self._trail_points(0), colors=self.color, thickness=3.0,
+            f"/sources/{index}/trail",
+            points=self._trail_points(0),
+            colors=self.color,
+            thickness=3.0,
             thickness_units="screen",
         )
         start = self.track.pos_world[0]
         self._label_base = np.array([start[:, 0].mean(), start[:, 1].mean(), start[:, 2].max() + LABEL_LIFT_M])
         self.label = scene.add_label(
-            f"/sources/{index}/label", source.name, position=self._label_base, anchor="bottom-center",
+            f"/sources/{index}/label",
+            source.name,
+            position=self._label_base,
+            anchor="bottom-center",
             font_screen_scale=1.3,
         )
 
@@ -110,28 +116,50 @@ class _Lane:
         sph_v, sph_f = unit_sphere_mesh()
         dark = tuple(int(c * 0.45) for c in self.color)
         self.box_mesh = scene.add_batched_meshes_simple(
-            f"/sources/{index}/boxes", box_v, box_f,
-            batched_wxyzs=wxyz[self.boxes], batched_positions=pos[self.boxes],
-            batched_scales=box_scales_m(shapes), batched_colors=self.color, lod="off", flat_shading=True,
+            f"/sources/{index}/boxes",
+            box_v,
+            box_f,
+            batched_wxyzs=wxyz[self.boxes],
+            batched_positions=pos[self.boxes],
+            batched_scales=box_scales_m(shapes),
+            batched_colors=self.color,
+            lod="off",
+            flat_shading=True,
             opacity=opacity,
         )
         sphere_colors = np.array([dark if shapes.visual[i] else self.color for i in self.spheres], dtype=np.uint8)
         self.sphere_mesh = scene.add_batched_meshes_simple(
-            f"/sources/{index}/spheres", sph_v, sph_f,
-            batched_wxyzs=wxyz[self.spheres], batched_positions=pos[self.spheres],
-            batched_scales=sphere_scales_m(shapes), batched_colors=sphere_colors.reshape(-1, 3), lod="off",
+            f"/sources/{index}/spheres",
+            sph_v,
+            sph_f,
+            batched_wxyzs=wxyz[self.spheres],
+            batched_positions=pos[self.spheres],
+            batched_scales=sphere_scales_m(shapes),
+            batched_colors=sphere_colors.reshape(-1, 3),
+            lod="off",
             opacity=opacity,
         )
         self.capsule_meshes = []
         for k, i in enumerate(self.capsules):
             v, f = capsule_mesh(shapes.sizes_m[i, 0], shapes.sizes_m[i, 1])
-            self.capsule_meshes.append(scene.add_mesh_simple(
-                f"/sources/{index}/capsule_{k}", v, f, color=self.color, wxyz=wxyz[i], position=pos[i],
-                opacity=opacity,
-            ))
+            self.capsule_meshes.append(
+                scene.add_mesh_simple(
+                    f"/sources/{index}/capsule_{k}",
+                    v,
+                    f,
+                    color=self.color,
+                    wxyz=wxyz[i],
+                    position=pos[i],
+                    opacity=opacity,
+                )
+            )
         self.ball = scene.add_icosphere(
-            f"/sources/{index}/ball", radius=shapes.ball_radius_m, color=(250, 250, 250), subdivisions=2,
-            position=self.track.ball_pos_world[t], opacity=opacity,
+            f"/sources/{index}/ball",
+            radius=shapes.ball_radius_m,
+            color=(250, 250, 250),
+            subdivisions=2,
+            position=self.track.ball_pos_world[t],
+            opacity=opacity,
         )
 
     @property
@@ -343,8 +371,13 @@ class KickViewer:
         for i, (pos, wxyz, size, rgba) in enumerate(field_boxes(model)):
             color = (int(255 * rgba[0]), int(255 * rgba[1]), int(255 * rgba[2]))
             self.server.scene.add_box(
-                f"/field/geom_{i}", color=color, dimensions=size, position=pos, wxyz=wxyz,
-                cast_shadow=False, receive_shadow=0.4 if i == 0 else False,
+                f"/field/geom_{i}",
+                color=color,
+                dimensions=size,
+                position=pos,
+                wxyz=wxyz,
+                cast_shadow=False,
+                receive_shadow=0.4 if i == 0 else False,
             )
 
     def _playback(self) -> None:
@@ -430,8 +463,14 @@ class KickViewer:
 class _SourcePanel:
     """One source's folder: the evaluate button, its report and the joint plot over the kick."""
 
-    def __init__(self, viewer: KickViewer, source: ViewerSource, color: tuple[int, int, int], joint: str,
-                 window_s: tuple[float, float]) -> None:
+    def __init__(
+        self,
+        viewer: KickViewer,
+        source: ViewerSource,
+        color: tuple[int, int, int],
+        joint: str,
+        window_s: tuple[float, float],
+    ) -> None:
         self.viewer, self.source, self.color = viewer, source, color
         rollout = source.rollout
         t = np.asarray(rollout.time_s, dtype=float)
@@ -443,14 +482,22 @@ class _SourcePanel:
             self.report = gui.add_markdown("")
             self.trials = gui.add_number("trials", initial_value=100, min=1, max=10000, step=1)
             self.button = gui.add_button(
-                "evaluate N trials", icon=viser.Icon.PLAYER_TRACK_NEXT, disabled=source.evaluate is None,
+                "evaluate N trials",
+                icon=viser.Icon.PLAYER_TRACK_NEXT,
+                disabled=source.evaluate is None,
                 hint=None if source.evaluate else "a recorded rollout cannot be re-run",
             )
             self.progress = gui.add_progress_bar(0.0, visible=False)
             data = self._plot_data(joint)
             self.plot = gui.add_uplot(
-                data=data, series=self._series(), height=180, aspect=2.0, scales=self._scales(data),
-                axes=({"label": "t [s]"}, {"label": "deg"}), title=f"{joint} [deg]", padding=(16, 16, 0, 0),
+                data=data,
+                series=self._series(),
+                height=180,
+                aspect=2.0,
+                scales=self._scales(data),
+                axes=({"label": "t [s]"}, {"label": "deg"}),
+                title=f"{joint} [deg]",
+                padding=(16, 16, 0, 0),
             )
         self.button.on_click(lambda _e: self._start_evaluation())
 
@@ -530,16 +577,21 @@ def _stats_table(sources: Sequence[ViewerSource], colors: Sequence[tuple[int, in
     rows = []
     for i, (source, (r, g, b)) in enumerate(zip(sources, colors, strict=True)):
         s = _source_stats(source)
-        values = (f"{s.distance_m:.2f}", f"{s.lateral_m:+.2f}", f"{s.height_max_m:.2f}",
-                  f"{s.launch_speed_m_s:.2f}", "counted" if s.counted else "not counted")
+        values = (
+            f"{s.distance_m:.2f}",
+            f"{s.lateral_m:+.2f}",
+            f"{s.height_max_m:.2f}",
+            f"{s.launch_speed_m_s:.2f}",
+            "counted" if s.counted else "not counted",
+        )
         rows.append(
             f'<tr id="k2p-row-{i}"><td style="padding:1px 4px"><span id="k2p-swatch-{i}" style="display:inline-block;'
             f'width:14px;height:14px;border-radius:3px;vertical-align:middle;background:rgb({r},{g},{b})"></span></td>'
             f'<td style="padding:1px 4px;overflow-wrap:anywhere">{html.escape(source.name)}</td>'
-            + "".join(f'<td style="{cell}">{v}</td>' for v in values) + "</tr>"
+            + "".join(f'<td style="{cell}">{v}</td>' for v in values)
+            + "</tr>"
         )
-    note = ("protocol trial 0 of each kick (a recording: measured on it); "
-            "the folders below evaluate N trials")
+    note = "protocol trial 0 of each kick (a recording: measured on it); the folders below evaluate N trials"
     return (
         f'<div style="padding:2px 8px;font-size:0.8em"><table id="k2p-stats" style="border-collapse:collapse;'
         f'width:100%"><tr><th></th><th style="padding:1px 4px;text-align:left">source</th>{head}</tr>'

@@ -76,12 +76,25 @@ class HeadlessChromium:
         port = free_port()
         self._proc = subprocess.Popen(
             [
-                self.executable, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                "--disable-default-apps", "--disable-extensions", "--mute-audio", "--disable-dev-shm-usage",
-                "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-                f"--user-data-dir={self._profile}", f"--window-size={self.width},{self.height}",
-                f"--remote-debugging-port={port}", "about:blank",
+                self.executable,
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-quic",
+                "--no-first-run",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
+                "--disable-default-apps",
+                "--disable-extensions",
+                "--mute-audio",
+                "--disable-dev-shm-usage",
+                "--use-angle=swiftshader",
+                "--enable-unsafe-swiftshader",
+                f"--user-data-dir={self._profile}",
+                f"--window-size={self.width},{self.height}",
+                f"--remote-debugging-port={port}",
+                "about:blank",
             ],
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
@@ -90,8 +103,13 @@ class HeadlessChromium:
             ws_url = self._page_websocket(port)
             self._ws = self._run(websockets.connect(ws_url, max_size=None, open_timeout=10))
             self.call("Page.enable")
-            self.call("Emulation.setDeviceMetricsOverride", width=self.width, height=self.height,
-                      deviceScaleFactor=1, mobile=False)
+            self.call(
+                "Emulation.setDeviceMetricsOverride",
+                width=self.width,
+                height=self.height,
+                deviceScaleFactor=1,
+                mobile=False,
+            )
         except BaseException:
             self.__exit__(None, None, None)
             raise
@@ -182,7 +200,6 @@ class HeadlessChromium:
             if time.monotonic() > deadline:
                 raise K2PError(f"the page did not show what was expected within {timeout_s:.0f} s")
             time.sleep(poll_s)
-
 
     def settled(self, timeout_s: float = 60.0, changed_max: float = 0.001) -> np.ndarray:
         """A screenshot that differs from the one taken just before it in under ``changed_max`` of

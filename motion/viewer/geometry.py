@@ -118,8 +118,10 @@ def mat_to_wxyz(mat: np.ndarray) -> np.ndarray:
         r = m[i]
         if k == 0:
             s = 2.0 * np.sqrt(1.0 + tr[i])
-            q[i] = np.stack([0.25 * s, (r[:, 2, 1] - r[:, 1, 2]) / s, (r[:, 0, 2] - r[:, 2, 0]) / s,
-                             (r[:, 1, 0] - r[:, 0, 1]) / s], axis=1)
+            q[i] = np.stack(
+                [0.25 * s, (r[:, 2, 1] - r[:, 1, 2]) / s, (r[:, 0, 2] - r[:, 2, 0]) / s, (r[:, 1, 0] - r[:, 0, 1]) / s],
+                axis=1,
+            )
         else:
             a, b, c = [(0, 1, 2), (1, 2, 0), (2, 0, 1)][k - 1]
             s = 2.0 * np.sqrt(1.0 + r[:, a, a] - r[:, b, b] - r[:, c, c])

@@ -99,14 +99,23 @@ def simulate_source(
     policy = trial_policy(make_policy(), setup)
     offset = trial_ball_offset(seed, 0, config.ball_offset_range_m)
     recorder = Recorder()
-    trial = run_trial(world, policy, offset, protocol, setup,
-                      on_cycle=lambda obs, action: recorder.add(world, obs, action))
+    trial = run_trial(
+        world, policy, offset, protocol, setup, on_cycle=lambda obs, action: recorder.add(world, obs, action)
+    )
     _follow_ball_to_rest(world, policy, recorder, protocol)
     rollout = recorder.rollout(world, name, seed, {"ball_offset_m": list(world.ball_offset_m)})
 
     def run_protocol(trials: int, progress: Callable[[int], None]) -> KickReport:
-        return evaluate(make_policy, config, trials=trials, seed=seed, progress=progress, source=name,
-                        protocol=protocol, setup=setup)
+        return evaluate(
+            make_policy,
+            config,
+            trials=trials,
+            seed=seed,
+            progress=progress,
+            source=name,
+            protocol=protocol,
+            setup=setup,
+        )
 
     return ViewerSource(name=name, rollout=rollout, evaluate=run_protocol, trial=trial)
 
@@ -144,5 +153,7 @@ def log_sources(path: str | Path, team: str | None = None, unum: int | None = No
     content = import_log(path, ImportOptions(side=side, team=None if side else team, unum=unum))
     if not content.robots:
         raise ConfigError(f"{path}: no robot in the log matches (team {team!r}, unum {unum!r})")
-    return [ViewerSource(name=f"{Path(path).name} {r.side} #{r.unum}", rollout=log_rollout(content, r))
-            for r in content.robots]
+    return [
+        ViewerSource(name=f"{Path(path).name} {r.side} #{r.unum}", rollout=log_rollout(content, r))
+        for r in content.robots
+    ]

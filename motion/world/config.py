@@ -115,9 +115,12 @@ class WorldConfig:
         for name, value in non_negative.items():
             if not (math.isfinite(value) and value >= 0):
                 raise ConfigError(f"{name} must be a number >= 0, got {value!r}")
-        refs = (("robot_solref", self.robot_solref), ("ball_solref", self.ball_solref),
-                ("ball_robot_solref", self.ball_robot_solref),
-                ("ball_rest_solref", self.ball_rest_solref))
+        refs = (
+            ("robot_solref", self.robot_solref),
+            ("ball_solref", self.ball_solref),
+            ("ball_robot_solref", self.ball_robot_solref),
+            ("ball_rest_solref", self.ball_rest_solref),
+        )
         for name, ref in refs:
             if len(ref) != 2 or not all(math.isfinite(x) and x > 0 for x in ref):
                 raise ConfigError(f"{name} must be (time constant > 0, damping ratio > 0), got {ref!r}")

@@ -150,11 +150,13 @@ class KickWorld:
         foot_y = d.geom_xpos[self._sole_body_geoms[side]][1]
         # The front of the foot: on type 4 the toe box continues the shorter foot box.
         toe_x = max(_front_x(m, d, g) for g in self._foot_geoms[side])
-        pos = np.array([
-            toe_x + self.config.ball_gap_m + BALL_RADIUS_M + offset_m[0],
-            foot_y + mirror * (self.config.ball_lateral_m + offset_m[1]),
-            self._ball_rest_z,
-        ])
+        pos = np.array(
+            [
+                toe_x + self.config.ball_gap_m + BALL_RADIUS_M + offset_m[0],
+                foot_y + mirror * (self.config.ball_lateral_m + offset_m[1]),
+                self._ball_rest_z,
+            ]
+        )
         d.qpos[self._bq : self._bq + 7] = [*pos, 1.0, 0.0, 0.0, 0.0]
         d.qvel[self._bv : self._bv + 6] = 0.0
         m.pair_solref[self._floor_pair] = self._rest_solref
