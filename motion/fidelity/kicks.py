@@ -1,6 +1,6 @@
 """The shared kicks of the paired experiments: other teams' keyframe files (read from
 ``/work/shared/external-keyframes`` or wherever ``--keyframes`` points) and k2p's default kick,
-each run like ``k2p eval`` does (docs/team_kicks.md gives the same commands)."""
+each run like ``k2p eval`` does (docs/fidelity.md gives the commands)."""
 
 from __future__ import annotations
 
