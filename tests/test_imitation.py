@@ -492,12 +492,11 @@ def test_world_command_path_reproduces_the_keyframe_players_commands():
 
 @pytest.mark.slow
 def test_the_clone_of_the_default_kick_kicks_like_it():
-    """docs/cloning.md, "The default recipe": over the 100-kick protocol (same seeds), the clones
-    of the default kick (default recipe, weight seeds 0-2, one thread) kick at 100 % like the
-    keyframes, without a fall, 96-99 % as far (measured: 97.3-97.7 %). Each run stops at the
-    default targets (mean <= 0.0001, largest <= 0.005 rad) or trains all 20,000 epochs: seed 1
-    stops at 5,875 epochs (largest 0.0048 rad); seeds 0 and 2 end at a largest error of 0.0069 and
-    0.0055 rad."""
+    """docs/cloning.md, "Results": over the 100-kick protocol (same seeds), the clones of the
+    default kick (default recipe, weight seeds 0-2, one thread) kick at 100 % like the keyframes,
+    without a fall, 100-103 % as far (measured: 101.0-101.7 %). Each run stops at the default
+    targets (mean <= 0.0001, largest <= 0.005 rad) or trains all 20,000 epochs: seeds 0 and 2 stop
+    (largest 0.0050 rad); seed 1 ends at a largest error of 0.0099 rad."""
     from k2p.imitation.data import samples_from_training_arrays
     from k2p.imitation.policy import ClonePolicy
     from k2p.imitation.targets import training_arrays
@@ -512,11 +511,11 @@ def test_the_clone_of_the_default_kick_kicks_like_it():
     samples = samples_from_training_arrays(training_arrays(build_dataset(interpolate(motion), source_path=path)))
     assert samples.n > 100
     keyframe = run_protocol(lambda: KeyframePlayer(motion), trials=100, seed=0, workers=2)
-    largest = {0: 0.0069, 1: 0.0048, 2: 0.0055}
+    largest = {0: 0.00497, 1: 0.00989, 2: 0.00497}
     for seed in (0, 1, 2):
         config = TrainConfig(seed=seed)
         result = fit(samples, motion.robot_type, config)
-        assert result.reached_target == (seed == 1), (seed, result.epochs, result.max_error_rad)
+        assert result.reached_target == (seed != 1), (seed, result.epochs, result.max_error_rad)
         assert result.reached_target or result.epochs == config.epochs
         assert result.mae_rad <= config.target_mae_rad
         assert result.max_error_rad == pytest.approx(largest[seed], rel=0.1), (seed, result.max_error_rad)
@@ -526,4 +525,4 @@ def test_the_clone_of_the_default_kick_kicks_like_it():
         )
         assert clone.accuracy == keyframe.accuracy == 1.0 and clone.fall_rate == 0.0, (seed, clone.summary_line())
         share = clone.distance_mean_m / keyframe.distance_mean_m
-        assert 0.96 <= share <= 0.99, (seed, share)  # docs/cloning.md: 97.3-97.7 %
+        assert 1.0 <= share <= 1.03, (seed, share)  # docs/cloning.md: 101.0-101.7 %
