@@ -7,8 +7,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from k2p.motion.errors import FormatError
-from k2p.motion.sources import KickSource, SourceKind, SourceOptions, register_kind
+from k2p.motion.sources import KickSource, SourceKind, SourceOptions, refuse_keyframe_options, register_kind
 
 
 def _claims(path: Path) -> bool:
@@ -20,13 +19,9 @@ def _claims(path: Path) -> bool:
 def _load(path: Path, options: SourceOptions) -> KickSource:
     from .policy import finetune_source
 
-    if options.params or options.skill or options.fmt:
-        raise FormatError(
-            path,
-            None,
-            "--params, --skill and --from apply to keyframe files, not to a fine-tuned kick",
-            "no --params/--skill/--from with a k2p finetune checkpoint",
-        )
+    refuse_keyframe_options(
+        path, options, "a fine-tuned kick", "no --params/--skill/--from with a k2p finetune checkpoint"
+    )
     name, make_policy, robot_type = finetune_source(path, options.robot_type)
     return KickSource(name, make_policy, robot_type, kind="finetuned")
 

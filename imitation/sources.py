@@ -8,7 +8,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from k2p.motion.errors import ConfigError, FormatError
-from k2p.motion.sources import KickSource, SourceKind, SourceOptions, kind_for, register_kind
+from k2p.motion.sources import KickSource, SourceKind, SourceOptions, kind_for, refuse_keyframe_options, register_kind
 
 
 def _checkpoint_net(path: Path):
@@ -48,13 +48,7 @@ def clone_net(path: str | Path):
 def _load(path: Path, options: SourceOptions) -> KickSource:
     from .policy import ClonePolicy
 
-    if options.params or options.skill or options.fmt:
-        raise FormatError(
-            path,
-            None,
-            "--params, --skill and --from apply to keyframe files, not to a clone",
-            "no --params/--skill/--from with a .pt or .onnx source",
-        )
+    refuse_keyframe_options(path, options, "a clone", "no --params/--skill/--from with a .pt or .onnx source")
     config, evaluate = clone_net(path)
     if options.robot_type is not None and options.robot_type != config.robot_type:
         raise ConfigError(f"{path} is a clone for robot type {config.robot_type}, not type {options.robot_type}")

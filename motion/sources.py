@@ -116,6 +116,13 @@ def kinds() -> tuple[SourceKind, ...]:
     return tuple(_KINDS.values())
 
 
+def refuse_keyframe_options(path: Path, options: SourceOptions, what: str, expected: str) -> None:
+    """A kind that is not a keyframe file takes no --params, --skill or --from: say so, naming
+    ``what`` the file is and the ``expected`` use."""
+    if options.params or options.skill or options.fmt:
+        raise FormatError(path, None, f"--params, --skill and --from apply to keyframe files, not to {what}", expected)
+
+
 def keyframe_source(motion: KeyframeMotion) -> PolicyFactory:
     """Factory of players for one motion."""
     return lambda: KeyframePlayer(motion)
