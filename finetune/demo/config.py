@@ -1,0 +1,90 @@
+"""DemoConfig: every number of a ``k2p demo`` run, frozen and validated once.
+
+The fine-tuning settings live here and nowhere else: ``FINETUNE`` is the best known recipe of
+docs/finetune.md (clone actor, phase observation, reach law, ``rnr+lateral+fall+ret``, initial
+action std 0.001 rad, learning rate 3e-5, no KL stop), with two whole kicks of the default kick
+(141 cycles) per env and update, so that every update ends episodes and the learning curve has
+a kick distance. ``FULL`` and ``QUICK`` differ only in their budgets.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+
+from k2p.imitation.train import TrainConfig
+from k2p.motion.errors import ConfigError
+
+from ..config import FinetuneConfig, PPOConfig
+
+DEFAULT_KICK: Path = Path(__file__).resolve().parents[2] / "keyframes" / "k2p_kick_right.kf.toml"
+"""Our default kick, shipped in the repository's ``keyframes/``."""
+
+FINETUNE = FinetuneConfig(
+    ppo=PPOConfig(learning_rate=3e-5, target_kl=0.0),
+    init_std=0.001,
+    samples=500_000,
+    workers=2,
+    envs_per_worker=4,
+    steps_per_env=288,
+    checkpoint_every=5,
+)
+"""The fine-tuning run of the full demo (docs/finetune.md's best known settings)."""
+
+
+@dataclass(frozen=True)
+class DemoConfig:
+    """One demo: the kick, the seed (clone weights, PPO, trial ball offsets), the budgets of
+    each stage, and the evaluation (``trials`` kicks per source in the kick world, the same
+    seeds for every source; ``simspark_trials`` in the league's server when one is found)."""
+
+    kick: Path = DEFAULT_KICK
+    seed: int = 0
+    clone: TrainConfig = field(default_factory=TrainConfig)
+    finetune: FinetuneConfig = FINETUNE
+    trials: int = 100
+    simspark_trials: int = 100
+    simspark_workers: int = 2
+    """Local servers the SimSpark evaluation runs (one robot each)."""
+    eval_workers: int = 2
+    """Threads of the kick-world evaluation (the numbers do not depend on them)."""
+    dataset_hold_s: float = 0.1
+    """The final pose held after the kick in the dataset (``k2p dataset --hold``)."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "kick", Path(self.kick))
+        for name in ("trials", "simspark_trials", "simspark_workers", "eval_workers"):
+            value = getattr(self, name)
+            if not (isinstance(value, int) and value >= 1):
+                raise ConfigError(f"demo {name} must be an integer >= 1, got {value!r}")
+        if not self.dataset_hold_s >= 0:
+            raise ConfigError(f"demo dataset_hold_s must be >= 0, got {self.dataset_hold_s!r}")
+
+    def with_seed(self, seed: int) -> DemoConfig:
+        """The same demo under another seed (clone, fine-tuning and trial seeds alike)."""
+        return replace(
+            self, seed=seed, clone=replace(self.clone, seed=seed), finetune=self.finetune.with_(seed=seed)
+        )
+
+    def to_dict(self) -> dict:
+        out = asdict(self)
+        out["kick"] = str(self.kick)
+        out["finetune"] = json.loads(self.finetune.to_json())
+        return out
+
+
+FULL = DemoConfig()
+"""``k2p demo``: the budgets of the full demo (about half an hour on 2 cores, docs/demo.md)."""
+
+QUICK = replace(
+    FULL,
+    finetune=FINETUNE.with_(samples=18_432, checkpoint_every=2),
+    simspark_trials=4,
+)
+"""``k2p demo --quick``: the same stages with a small fine-tuning budget (8 updates) and 4
+SimSpark kicks per source; the kick-world evaluation keeps its 100 trials."""
+
+
+def demo_config(quick: bool = False, seed: int = 0) -> DemoConfig:
+    return (QUICK if quick else FULL).with_seed(seed)
