@@ -89,6 +89,8 @@ class Demo:
         self.simspark = simspark
         self.bar = bar or (lambda desc, total, unit: _NullBar())
         self.say = say
+        self.simspark_note = ""
+        """Why the table has no SimSpark column (empty when it has one)."""
         self.log: dict[str, dict] = {}
         """Stage -> {"reused": bool, "wall_s": float}, in the order they ran."""
 
@@ -248,6 +250,7 @@ class Demo:
 
     def use_simspark(self) -> bool:
         if self.simspark == "off":
+            self.simspark_note = "SimSpark was left out (`--simspark off`)."
             return False
         from k2p.motion.errors import ServerError
         from k2p.motion.simspark import find_server
@@ -257,7 +260,10 @@ class Demo:
         except ServerError:
             if self.simspark == "on":
                 raise
-            self.say("no SimSpark server found (K2P_SIMSPARK_PREFIX, PATH): the table has no SimSpark column")
+            self.simspark_note = (
+                "No SimSpark server was found (K2P_SIMSPARK_PREFIX, PATH), so the table has no SimSpark column."
+            )
+            self.say(self.simspark_note)
             return False
         self.say(f"SimSpark: {install.executable}")
         return True
@@ -307,7 +313,7 @@ class Demo:
             "stages_wall_s": sum(s["wall_s"] or 0.0 for s in self.log.values()),
             "config": self.config.to_dict(),
         }
-        markdown = _markdown(self.config, table, summary)
+        markdown = _markdown(self.config, table, summary, self.simspark_note)
         write_atomic(self.folder / "report.json", json.dumps(summary, indent=2) + "\n")
         write_atomic(self.folder / "report.md", markdown)
         return DemoResult(self.folder, sources, reports, markdown, summary)
@@ -333,13 +339,12 @@ def _finetune_figures(history: list[dict]) -> dict:
     }
 
 
-def _markdown(config: DemoConfig, table: str, summary: dict) -> str:
+def _markdown(config: DemoConfig, table: str, summary: dict, simspark_note: str) -> str:
     ft, c = summary["finetune"], config
-    sims = summary["simulators"]
     ss = (
         f" In SimSpark (rcssserver3d 0.7.3), the first {c.simspark_trials} of the same ball spots."
-        if "SimSpark" in sims
-        else " No SimSpark server was found, so the table has no SimSpark column."
+        if "SimSpark" in summary["simulators"]
+        else f" {simspark_note}"
     )
     return (
         f"# k2p demo: keyframes, clone and fine-tuned kick\n\n"

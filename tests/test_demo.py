@@ -1,0 +1,269 @@
+"""``k2p demo``: the comparison table's figures, the content-checked stage stamps, the pipeline on
+tiny budgets (reuse, reruns after an edit, a changed fine-tuning config), and the real
+``k2p demo --quick --no-view`` end to end (slow), killed and resumed (slow), with SimSpark."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from k2p.finetune.config import FinetuneConfig, PPOConfig
+from k2p.finetune.demo import DemoConfig, demo_config, run_demo
+from k2p.finetune.demo.config import DEFAULT_KICK, FINETUNE, FULL, QUICK
+from k2p.finetune.demo.report import comparison_rows, markdown_table, report_from_dict, rows_as_json
+from k2p.finetune.demo.stages import Stages, stage_key
+from k2p.imitation.train import TrainConfig
+from k2p.motion.errors import ConfigError
+from k2p.motion.report import KickReport, TrialResult
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _report(name: str, distances, laterals, counted, fell, heights=None, seed: int = 0) -> KickReport:
+    heights = heights or [0.1] * len(distances)
+    trials = [
+        TrialResult(d, lat, h, 3.0 if c else 0.2, c, f, (0.01 * i, -0.01 * i))
+        for i, (d, lat, c, f, h) in enumerate(zip(distances, laterals, counted, fell, heights, strict=True))
+    ]
+    return KickReport.from_results(name, 0, seed, trials)
+
+
+# ---- the table --------------------------------------------------------------------------------
+
+
+def test_rows_hold_the_protocols_figures_and_the_share_of_the_keyframe_distance():
+    kf = _report("keyframes", [2.0, 4.0], [0.1, -0.3], [True, True], [False, False], [0.2, 0.4])
+    # counted: only the 6 m kick; the 0 m one is a miss and a fall
+    ft = _report("fine-tuned", [6.0, 0.0], [0.2, 0.0], [True, False], [False, True])
+    rows = comparison_rows({"keyframes": kf, "fine-tuned": ft})
+    assert [r.source for r in rows] == ["keyframes", "fine-tuned"]
+    k, f = rows[0].kick_world, rows[1].kick_world
+    assert (k.accuracy, k.distance_mean_m, k.distance_std_m) == (1.0, 3.0, 1.0)
+    assert k.height_max_mean_m == pytest.approx(0.3)
+    assert (k.lateral_mean_m, k.lateral_abs_mean_m) == (pytest.approx(-0.1), pytest.approx(0.2))
+    assert (f.accuracy, f.distance_mean_m, f.distance_std_m, f.fall_rate) == (0.5, 3.0, 3.0, 0.5)
+    assert (f.counted_mean_m, f.counted_std_m) == (6.0, 0.0)
+    assert rows[0].share_of_baseline == 1.0 and rows[1].share_of_baseline == 1.0
+    assert rows[0].simspark is None
+
+
+def test_share_is_none_without_a_keyframe_row_or_a_positive_keyframe_distance():
+    back = _report("keyframes", [-0.5, -0.5], [0, 0], [True, True], [False, False])
+    clone = _report("clone", [3.0, 3.0], [0, 0], [True, True], [False, False])
+    assert comparison_rows({"keyframes": back, "clone": clone})[1].share_of_baseline is None
+    assert comparison_rows({"clone": clone})[0].share_of_baseline is None
+
+
+def test_markdown_table_cells_and_the_simspark_column_only_when_it_ran():
+    kf = _report("keyframes", [2.0, 4.0], [0.1, -0.3], [True, True], [False, False], [0.2, 0.4], seed=7)
+    clone = _report("clone", [3.3, 3.3, 3.3, 3.3], [0.05] * 4, [True, True, True, False], [False] * 4, seed=7)
+    plain = markdown_table(comparison_rows({"keyframes": kf, "clone": clone}))
+    lines = plain.splitlines()
+    assert len(lines) == 4 and "SimSpark" not in plain
+    assert lines[2] == "| keyframes | 100 % | 3.00 ± 1.00 | 0.30 | 3.00 ± 1.00 | -0.10 / 0.20 | 0 % | 7 | 100 % |"
+    assert lines[3] == "| clone | 75 % | 3.30 ± 0.00 | 0.10 | 3.30 ± 0.00 | +0.05 / 0.05 | 0 % | 7 | 110 % |"
+    ss = _report("keyframes", [1.0, 2.0, 3.0], [0.0] * 3, [True, True, False], [False, False, True])
+    both = markdown_table(comparison_rows({"keyframes": kf, "clone": clone}, {"keyframes": ss}))
+    lines = both.splitlines()
+    assert lines[0].endswith("| SimSpark (3 kicks) |")
+    assert lines[2].endswith("| 67 %, 2.00 ± 0.82 m, falls 33 % |")
+    assert lines[3].endswith("| – |")  # the clone did not run in the server
+    assert all(line.count("|") == lines[0].count("|") for line in lines)
+
+
+def test_reports_and_rows_survive_json():
+    kf = _report("keyframes", [2.0, 4.0, 3.5], [0.1, -0.3, 0.0], [True, True, False], [False, True, False])
+    again = report_from_dict(json.loads(json.dumps(kf.to_dict(with_trials=True))))
+    assert again == kf and again.results == kf.results
+    rows = comparison_rows({"keyframes": kf}, {"keyframes": kf})
+    assert json.loads(json.dumps(rows_as_json(rows)))[0]["simspark"]["accuracy"] == pytest.approx(2 / 3)
+
+
+def test_a_broken_report_file_is_a_one_line_error():
+    from k2p.motion.errors import FormatError
+
+    with pytest.raises(FormatError, match="x.json: not a k2p evaluation report"):
+        report_from_dict({"source": "a", "accuracy": 1.0}, "x.json")
+
+
+# ---- stamps and configs ---------------------------------------------------------------------------
+
+
+def test_a_stage_is_reused_only_with_its_key_and_its_unchanged_outputs(tmp_path):
+    stages = Stages(tmp_path)
+    out = tmp_path / "a.txt"
+    out.write_text("one")
+    key = stage_key({"b": 1, "a": [2, 3]})
+    assert key == stage_key({"a": [2, 3], "b": 1}) != stage_key({"a": [2, 3], "b": 2})
+    assert not stages.reusable("s", key)
+    stages.finish("s", key, [out], wall_s=1.5)
+    assert stages.reusable("s", key) and stages.wall_s("s") == 1.5
+    assert not stages.reusable("s", stage_key({"b": 2}))
+    out.write_text("two")  # same size, other content
+    assert not stages.reusable("s", key)
+    out.write_text("one")
+    assert stages.reusable("s", key)
+    out.unlink()
+    assert not stages.reusable("s", key)
+    (tmp_path / ".stages" / "s.json").write_text("{not json")
+    assert not stages.reusable("s", key)
+
+
+def test_full_and_quick_share_the_finetune_settings_and_differ_in_budgets():
+    assert FULL.finetune is FINETUNE
+    assert QUICK.finetune.with_(samples=FINETUNE.samples, checkpoint_every=FINETUNE.checkpoint_every) == FINETUNE
+    assert QUICK.finetune.samples < FULL.finetune.samples and QUICK.simspark_trials < FULL.simspark_trials
+    assert QUICK.trials == FULL.trials == 100
+    seeded = demo_config(True, seed=3)
+    assert (seeded.seed, seeded.clone.seed, seeded.finetune.seed) == (3, 3, 3)
+    assert FULL.kick == DEFAULT_KICK and DEFAULT_KICK.is_file()
+    with pytest.raises(ConfigError, match="trials must be an integer >= 1"):
+        DemoConfig(trials=0)
+
+
+# ---- the pipeline on tiny budgets ---------------------------------------------------------------
+
+
+def _tiny(kick: Path) -> DemoConfig:
+    return DemoConfig(
+        kick=kick,
+        clone=TrainConfig(epochs=100, target_mae_rad=0.0),
+        finetune=FinetuneConfig(
+            ppo=PPOConfig(update_epochs=1, minibatches=1),
+            samples=160,
+            workers=1,
+            envs_per_worker=1,
+            steps_per_env=160,
+            init_std=0.001,
+        ),
+        trials=2,
+        eval_workers=1,
+    )
+
+
+def _stage_log(result) -> dict[str, bool]:
+    return {name: entry["reused"] for name, entry in result.summary["stages"].items()}
+
+
+def test_tiny_demo_writes_everything_and_reruns_only_what_changed(tmp_path):
+    out = tmp_path / "demo"
+    tiny = _tiny(DEFAULT_KICK)
+    first = run_demo(tiny, out, simspark="off")
+    for name in ("report.md", "report.json", "learning_curve.png", "landing.png", "joints.png"):
+        assert (out / name).stat().st_size > 500, name
+    summary = json.loads((out / "report.json").read_text())
+    assert [r["source"] for r in summary["rows"]] == ["keyframes", "clone", "fine-tuned"]
+    assert all(r["kick_world"]["trials"] == 2 and r["simspark"] is None for r in summary["rows"])
+    assert summary["finetune"]["samples"] == 160 and summary["finetune"]["last_update_distance_m"] is not None
+    assert not any(_stage_log(first).values())
+    assert "| fine-tuned |" in first.markdown and "`--simspark off`" in first.markdown
+
+    again = run_demo(tiny, out, simspark="off")
+    assert all(_stage_log(again).values())
+    assert again.summary["rows"] == first.summary["rows"]
+
+    (out / "clone.pt").write_bytes((out / "clone.pt").read_bytes() + b"\0")  # a damaged output
+    mended = _stage_log(run_demo(tiny, out, simspark="off"))
+    assert mended["dataset"] and mended["eval.keyframes.mujoco"] and not mended["clone"]
+
+    # another fine-tuning seed: the old run's checkpoint is not resumed (its config differs)
+    other = replace(tiny, finetune=tiny.finetune.with_(seed=1))
+    changed = _stage_log(run_demo(other, out, simspark="off"))
+    assert changed["clone"] and not changed["finetune"] and changed["eval.keyframes.mujoco"]
+    from k2p.finetune.checkpoint import load_checkpoint
+
+    assert load_checkpoint(out / "finetune" / "checkpoint.pt").config.seed == 1
+
+
+def test_bad_demo_inputs_are_one_line_errors(tmp_path):
+    with pytest.raises(ConfigError, match="no such kick file"):
+        run_demo(replace(FULL, kick=tmp_path / "none.kf.toml"), tmp_path / "d")
+    with pytest.raises(ConfigError, match="simspark 'maybe'; valid: auto, on, off"):
+        run_demo(FULL, tmp_path / "d", simspark="maybe")
+    result = subprocess.run(
+        [sys.executable, "-m", "k2p.cli", "demo", "--no-view", "--kick", str(tmp_path / "none.txt")],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert result.returncode == 2 and result.stderr.strip().splitlines() == [
+        f"k2p demo: error: {tmp_path / 'none.txt'}: no such kick file"
+    ]
+
+
+# ---- the real quick demo ------------------------------------------------------------------------
+
+QUICK_ARGS = [sys.executable, "-m", "k2p.cli", "demo", "--quick", "--no-view", "--simspark", "off"]
+
+
+@pytest.fixture(scope="module")
+def quick_demo(tmp_path_factory):
+    out = tmp_path_factory.mktemp("demo") / "quick"
+    result = subprocess.run([*QUICK_ARGS, "-o", str(out)], capture_output=True, text=True, cwd=ROOT)
+    assert result.returncode == 0, result.stderr[-2000:]
+    return out, result
+
+
+@pytest.mark.slow
+def test_quick_demo_end_to_end(quick_demo):
+    out, result = quick_demo
+    summary = json.loads((out / "report.json").read_text())
+    rows = {r["source"]: r for r in summary["rows"]}
+    assert list(rows) == ["keyframes", "clone", "fine-tuned"]
+    assert "| keyframes | 100 % |" in result.stdout and result.stdout.count("\n| ") == 4
+    kf = rows["keyframes"]["kick_world"]
+    # docs/cloning.md: the keyframes kick 3.26 ± 0.30 m, the clone 100-103 % of that, neither falls
+    assert kf["trials"] == 100 and kf["accuracy"] == 1.0 and kf["distance_mean_m"] == pytest.approx(3.26, abs=0.1)
+    for name in ("clone", "fine-tuned"):
+        figures = rows[name]["kick_world"]
+        assert figures["accuracy"] >= 0.95 and figures["fall_rate"] == 0.0, name
+        assert 0.9 <= rows[name]["share_of_baseline"] <= 1.1, name
+    assert summary["finetune"]["samples"] == QUICK.finetune.samples
+    assert np.isfinite(summary["finetune"]["last_update_distance_m"])
+    again = subprocess.run([*QUICK_ARGS, "-o", str(out)], capture_output=True, text=True, cwd=ROOT)
+    assert again.returncode == 0
+    assert again.stderr.count(": reused (") == 9  # dataset, clone, finetune, 3 evals, 3 rollouts
+
+
+@pytest.mark.slow
+def test_quick_demo_killed_in_finetuning_resumes_to_the_same_table(quick_demo, tmp_path):
+    whole, _ = quick_demo
+    out = tmp_path / "killed"
+    proc = subprocess.Popen([*QUICK_ARGS, "-o", str(out)], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    checkpoint = out / "finetune" / "checkpoint.pt"
+    deadline = time.monotonic() + 600
+    while time.monotonic() < deadline and proc.poll() is None and not checkpoint.exists():
+        time.sleep(0.05)
+    killed_mid_run = proc.poll() is None
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert killed_mid_run
+    resumed = subprocess.run([*QUICK_ARGS, "-o", str(out)], capture_output=True, text=True, cwd=ROOT)
+    assert resumed.returncode == 0, resumed.stderr[-2000:]
+    assert "dataset: reused" in resumed.stderr and "clone: reused" in resumed.stderr
+    assert "finetune: resuming at update" in resumed.stderr
+    rows = json.loads((out / "report.json").read_text())["rows"]
+    assert rows == json.loads((whole / "report.json").read_text())["rows"]
+
+
+@pytest.mark.slow
+@pytest.mark.simspark
+def test_quick_demo_with_the_server_has_a_simspark_column(tmp_path):
+    args = [sys.executable, "-m", "k2p.cli", "demo", "--quick", "--no-view", "--simspark", "on"]
+    result = subprocess.run([*args, "-o", str(tmp_path / "d")], capture_output=True, text=True, cwd=ROOT)
+    assert result.returncode == 0, result.stderr[-2000:]
+    rows = json.loads((tmp_path / "d" / "report.json").read_text())["rows"]
+    assert "SimSpark (4 kicks)" in result.stdout
+    for row in rows:
+        ss = row["simspark"]
+        # docs/simspark.md: the default kick 100 %, 2.78 ± 0.28 m in the server, its clone 2.85 m
+        assert ss["trials"] == 4 and ss["accuracy"] == 1.0 and 2.0 < ss["distance_mean_m"] < 3.6, row["source"]
