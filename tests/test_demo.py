@@ -238,7 +238,9 @@ def test_quick_demo_end_to_end(quick_demo):
 def test_quick_demo_killed_in_finetuning_resumes_to_the_same_table(quick_demo, tmp_path):
     whole, _ = quick_demo
     out = tmp_path / "killed"
-    proc = subprocess.Popen([*QUICK_ARGS, "-o", str(out)], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [*QUICK_ARGS, "-o", str(out)], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
     checkpoint = out / "finetune" / "checkpoint.pt"
     deadline = time.monotonic() + 600
     while time.monotonic() < deadline and proc.poll() is None and not checkpoint.exists():

@@ -63,9 +63,7 @@ class DemoConfig:
 
     def with_seed(self, seed: int) -> DemoConfig:
         """The same demo under another seed (clone, fine-tuning and trial seeds alike)."""
-        return replace(
-            self, seed=seed, clone=replace(self.clone, seed=seed), finetune=self.finetune.with_(seed=seed)
-        )
+        return replace(self, seed=seed, clone=replace(self.clone, seed=seed), finetune=self.finetune.with_(seed=seed))
 
     def to_dict(self) -> dict:
         out = asdict(self)

@@ -128,7 +128,9 @@ class Demo:
 
                 motion = load_motion(self.config.kick)
                 trajectory = interpolate(motion, method="executed")
-                save_dataset(build_dataset(trajectory, hold_s=self.config.dataset_hold_s, source_path=self.config.kick), out)
+                save_dataset(
+                    build_dataset(trajectory, hold_s=self.config.dataset_hold_s, source_path=self.config.kick), out
+                )
         return out
 
     def clone(self, dataset: Path) -> Path:
@@ -358,9 +360,9 @@ def _markdown(config: DemoConfig, table: str, summary: dict, simspark_note: str)
         f"{table}\n"
         "accuracy: kicks whose ball left faster than 0.5 m/s; distance: ball travel along the kick, mean ± std "
         "over all kicks; max height: the ball's highest point above the ground, mean over kicks; counted kicks: "
-        "distance of the counted kicks; lateral: sideways rest offset, + left, its mean and the mean of its size; falls: "
-        "robot not upright 1 s after the kick; distance vs keyframes: mean distance over the keyframe kick's. "
-        "The protocol: docs/protocol.md.\n\n"
+        "distance of the counted kicks; lateral: sideways rest offset, + left, its mean and the mean of its "
+        "size; falls: robot not upright 1 s after the kick; distance vs keyframes: mean distance over the "
+        "keyframe kick's. The protocol: docs/protocol.md.\n\n"
         "Pictures: `learning_curve.png` (fine-tuning), `landing.png` (ball rest points), `joints.png` "
         "(the kicking leg in trial 0). `k2p view` shows the three kicks: "
         f"`k2p view {' '.join(summary['sources'].values())}`.\n"
@@ -377,5 +379,3 @@ def run_demo(
 ) -> DemoResult:
     """Run (or reuse) every stage of the demo in ``folder``; see the module docstring."""
     return Demo(config, folder, simspark=simspark, bar=bar, say=say).run()
-
-
