@@ -282,6 +282,11 @@ class Demo:
         for label, path in sources.items():
             reports["mujoco"][label] = self.evaluate(label, path, "mujoco")
         rollouts = {label: self.rollout(label, path) for label, path in sources.items()}
+        if with_ss:
+            self.simspark_note = (
+                "The SimSpark kicks had not run when this report was written; the same command with the same "
+                "`-o` runs them."
+            )
         result = self.write_report(sources, reports, rollouts, time.perf_counter() - t0)
         if with_ss:  # the slow one last: the kick world's table is on disk before it starts
             reports["simspark"] = {label: self.evaluate(label, path, "simspark") for label, path in sources.items()}
