@@ -54,9 +54,9 @@ SERVER_APEX_M = (0.389, 0.156)
 
 
 def test_drop_apexes_match_the_server():
-    """docs/simulation.md: 0.380 / 0.152 m from 1 m; the server 0.389 / 0.156 (within 10 %)."""
+    """docs/simulation.md: 0.391 / 0.162 m from 1 m; the server 0.389 / 0.156 (within 10 %)."""
     first, second = (v for _n, v in drop_apexes(MujocoSimulator()))
-    assert first == pytest.approx(0.380, abs=0.003) and second == pytest.approx(0.152, abs=0.003)
+    assert first == pytest.approx(0.391, abs=0.003) and second == pytest.approx(0.162, abs=0.003)
     assert first == pytest.approx(SERVER_APEX_M[0], rel=0.10)
     assert second == pytest.approx(SERVER_APEX_M[1], rel=0.10)
     # the drag acts in the air: even a lossless bounce would return to 0.803 m only
@@ -287,7 +287,9 @@ def test_ball_starts_in_front_of_right_foot(world):
 def test_config_validation_names_choices():
     with pytest.raises(ConfigError, match="valid: implicitfast"):
         WorldConfig(integrator="rk5")
+    with pytest.raises(ConfigError, match="valid: server, mujoco"):
+        WorldConfig(ball_contact="ode")
     with pytest.raises(ConfigError, match="below 2 timesteps"):
-        WorldConfig(robot_solref=(0.005, 1.0))
+        WorldConfig(robot_solref=(0.004, 1.0))  # 2 timesteps at 8 substeps: 0.005 s
     with pytest.raises(ConfigError, match="robot type"):
         WorldConfig(robot_type=7)

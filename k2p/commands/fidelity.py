@@ -38,7 +38,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         action="append",
         default=[],
         metavar="FIELD=VALUE",
-        help="a WorldConfig field for both simulators' worlds, e.g. --set substeps=8 (repeatable)",
+        help="a WorldConfig field for both simulators' worlds, e.g. --set substeps=4 (repeatable)",
     )
     parser.add_argument("--json", action="store_true", help="print the table as JSON")
     parser.add_argument("-o", "--output", type=Path, default=None, help="write fidelity.json, .md and .png here")

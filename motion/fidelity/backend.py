@@ -21,11 +21,16 @@ from ..report import TrialResult
 from ..simulator import KickSimulator
 from ..world.config import WorldConfig
 from ..world.kick_world import KickWorld
-from ..world.scene import TORSO_BODY, build_model, build_spec
 from ..world.stand import hold_velocity_rad_s
 
-AIR_TORSO_HEIGHT_M: float = 1.0
-"""Where the torso is held for the in-the-air joint responses (feet well clear of the field)."""
+AIR_TORSO_HEIGHT_M: float = 5.0
+"""Where the in-the-air joint responses start: the robot is put there upright, at rest, and the
+probe runs while it falls (5 m: 1 s of free fall, 50 cycles, more than the probe's 30 and the
+settling cycles). Free fall unloads every joint in both simulators alike; in the server, moving
+the robot with the trainer every cycle instead (to hold it up) drops a joint's motion for one
+cycle now and then (seen at cycles 3 and 13 of a 30-cycle probe)."""
+AIR_SETTLE_CYCLES: int = 2
+"""Cycles held after the robot is put in the air, before the probe starts."""
 
 
 @dataclass(frozen=True)
@@ -104,11 +109,10 @@ class MujocoSimulator:
         self._worlds: dict[tuple[int, bool], KickWorld] = {}
 
     def world(self, robot_type: int = 0, in_air: bool = False) -> KickWorld:
-        key = (robot_type, in_air)
+        key = (robot_type, False)
         if key not in self._worlds:
             config = WorldConfig(**{**self.config.__dict__, "robot_type": robot_type})
-            model = _air_model(config) if in_air else None
-            self._worlds[key] = KickWorld(config, model=model)
+            self._worlds[key] = KickWorld(config)
         return self._worlds[key]
 
     def ball_track(self, pos_world: np.ndarray, vel_world: np.ndarray, cycles: int) -> np.ndarray:
@@ -122,8 +126,17 @@ class MujocoSimulator:
         return out
 
     def joint_trace(self, joint: str, command_rad_s: np.ndarray, in_air: bool) -> np.ndarray:
-        world = self.world(in_air=in_air)
-        return probe_trace(world, world.reset(), world.joint_names.index(joint), command_rad_s, world.step)
+        world = self.world()
+        obs = world.reset()
+        if in_air:
+            d = world.data
+            d.qpos[2] += AIR_TORSO_HEIGHT_M - float(obs.torso_pos_world[2])
+            d.qvel[:] = 0.0
+            mujoco.mj_forward(world.model, d)
+            obs = world.observe()
+            for _ in range(AIR_SETTLE_CYCLES):
+                obs = world.step(hold_velocity_rad_s(world.stand_pose_rad, obs.q_rad))
+        return probe_trace(world, obs, world.joint_names.index(joint), command_rad_s, world.step)
 
     def stand(self, cycles: int) -> StandTrace:
         return stand_trace(self.world(), cycles)
@@ -159,19 +172,6 @@ def kick_trial(world: KickSimulator, make_policy, ball_offset_m: tuple[float, fl
     policy = record_launch(make_policy())
     result = run_trial(world, policy, ball_offset_m, EvalProtocol())
     return KickTrial(result, policy.launch_vel_world)
-
-
-def _air_model(config: WorldConfig) -> mujoco.MjModel:
-    """The kick world with the torso welded upright at ``AIR_TORSO_HEIGHT_M``."""
-    spec = build_spec(config)
-    weld = spec.add_equality()
-    weld.type = mujoco.mjtEq.mjEQ_WELD
-    weld.objtype = mujoco.mjtObj.mjOBJ_BODY
-    weld.name1 = TORSO_BODY
-    weld.name2 = "world"
-    # data: anchor (3), relative pose of body 2 in body 1 (pos 3, quat 4), torque scale
-    weld.data[:] = [0, 0, 0, 0, 0, -AIR_TORSO_HEIGHT_M, 1, 0, 0, 0, 1]
-    return build_model(config, spec)
 
 
 CYCLES_PER_S: int = round(1.0 / CYCLE_S)

@@ -16,7 +16,7 @@ import numpy as np
 from ..simspark import LocalServer, ServerAddress, SimSparkWorld
 from ..world.config import WorldConfig
 from ..world.stand import hold_velocity_rad_s
-from .backend import AIR_TORSO_HEIGHT_M, KickTrial, StandTrace, kick_trial, probe_trace, stand_trace
+from .backend import AIR_SETTLE_CYCLES, AIR_TORSO_HEIGHT_M, KickTrial, StandTrace, kick_trial, probe_trace, stand_trace
 
 PLACED_WITHIN_M: float = 0.3
 """The ball counts as placed once it is seen this close to where it was put."""
@@ -73,17 +73,11 @@ class SimSparkSimulator:
     def joint_trace(self, joint: str, command_rad_s: np.ndarray, in_air: bool) -> np.ndarray:
         world = self.world()
         obs = world.reset()
-        move = world._move_text(AIR_TORSO_HEIGHT_M)
-
-        def step(cmd: np.ndarray):
-            if in_air:
-                world._trainer.append(move)  # sent with this cycle's command, as set_ball does
-            return world.step(cmd)
-
-        if in_air:
-            for _ in range(PLACE_CYCLES):
-                obs = step(_hold_velocity(world, obs))
-        return probe_trace(world, obs, world.joint_names.index(joint), command_rad_s, step)
+        if in_air:  # put upright at rest AIR_TORSO_HEIGHT_M up once, then the probe while it falls
+            world._trainer.append(world._move_text(AIR_TORSO_HEIGHT_M))
+            for _ in range(1 + AIR_SETTLE_CYCLES):
+                obs = world.step(_hold_velocity(world, obs))
+        return probe_trace(world, obs, world.joint_names.index(joint), command_rad_s, world.step)
 
     def stand(self, cycles: int) -> StandTrace:
         return stand_trace(self.world(), cycles)

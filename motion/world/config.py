@@ -18,6 +18,10 @@ command moves it back into range (see actuation.py); ``off``: every command is a
 
 INTEGRATORS: tuple[str, ...] = ("implicitfast", "implicit", "euler")
 CONES: tuple[str, ...] = ("pyramidal", "elliptic")
+BALL_CONTACTS: tuple[str, ...] = ("server", "mujoco")
+"""``server``: the ball meets the robot as in the server's one 20 ms ODE step per cycle
+(ball_contact.py); ``mujoco``: MuJoCo contact pairs every substep (``ball_robot_friction``,
+``ball_robot_solref``)."""
 SERVOS: tuple[str, ...] = ("capped", "mujoco")
 """``capped``: the server's motor, per substep: the commanded velocity unless that needs more
 than the torque cap, then exactly ± the cap (kick_world.py); ``mujoco``: the command goes to
@@ -30,8 +34,10 @@ class WorldConfig:
     """The kick world: robot body type, physics settings, the start (ball and standing pose)."""
 
     robot_type: int = 0
-    substeps: int = 4
-    """MuJoCo steps per 20 ms cycle (timestep = 0.02 / substeps)."""
+    substeps: int = 8
+    """MuJoCo steps per 20 ms cycle (timestep = 0.02 / substeps). At 4 (5 ms) the standing
+    robot's feet creep back 6 mm in the first 10 cycles of UT's kick and its support foot lands
+    1.6 cm short; at 8 they stay as in the server (docs/fidelity.md)."""
     integrator: str = "implicitfast"
     solver_iterations: int = 50
     cone: str = "elliptic"
@@ -51,16 +57,17 @@ class WorldConfig:
     """Sliding friction of robot parts and the field (the server has μ = ∞ with slip)."""
     robot_solref: tuple[float, float] = (0.01, 1.0)
     """MuJoCo solref (time constant [s], damping ratio) of robot–field contacts."""
-    ball_friction: float = 5.0
+    ball_friction: float = 10.0
     """Sliding friction of the ball against anything (ball geom priority wins)."""
-    ball_solref: tuple[float, float] = (0.062, 0.1)
+    ball_solref: tuple[float, float] = (0.062, 0.12)
+    """Ball–field bounce (MuJoCo solref): at 8 substeps damping ratio 0.12 puts the drop's
+    first and second apexes within 4 % of the server's (0.391 and 0.162 m against 0.390 and
+    0.156 m; the damping that matches depends on the substep)."""
+    ball_contact: str = "server"
     ball_robot_friction: float = 0.3
-    """Sliding friction of the ball against robot parts."""
+    """Sliding friction of the ball against robot parts (``ball_contact="mujoco"``)."""
     ball_robot_solref: tuple[float, float] = (0.062, 0.1)
-    """Ball–robot contacts (MuJoCo solref)."""
-    """Ball contacts (MuJoCo solref): natural frequency 1/(0.062·0.08) = 202 rad/s, six
-    substeps per period at 4 substeps; damping ratio 0.08 gives bounces of restitution
-    0.73-0.84 (0.78 from 1 m) with the discretisation (measured, docs/simulation.md)."""
+    """Ball–robot contacts (MuJoCo solref, ``ball_contact="mujoco"``)."""
     ball_rest_solref: tuple[float, float] = (0.01, 1.0)
     """Ball–field contact when the ball would reach the field slower than
     ``ball_bounce_min_speed_m_s``: critically damped, no bounce (the server's ball bounces only
@@ -89,6 +96,8 @@ class WorldConfig:
             raise ConfigError(f"integrator {self.integrator!r}; valid: {', '.join(INTEGRATORS)}")
         if self.servo not in SERVOS:
             raise ConfigError(f"servo {self.servo!r}; valid: {', '.join(SERVOS)}")
+        if self.ball_contact not in BALL_CONTACTS:
+            raise ConfigError(f"ball_contact {self.ball_contact!r}; valid: {', '.join(BALL_CONTACTS)}")
         if self.cone not in CONES:
             raise ConfigError(f"cone {self.cone!r}; valid: {', '.join(CONES)}")
         if self.stop_rule not in STOP_RULES:

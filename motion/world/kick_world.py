@@ -28,9 +28,10 @@ from ..policy import Action, Observation
 from ..simulator import trial_ball_offset
 from .actuation import Actuation
 from .ball import BALL_RADIUS_M
+from .ball_contact import ServerBallContact
 from .config import WorldConfig
 from .placement import box_corners_world, place_on_ground
-from .scene import BALL_BODY, BALL_FLOOR_PAIR, FLOOR_GEOM, TORSO_BODY, build_model
+from .scene import BALL_BODY, BALL_FLOOR_PAIR, BALL_GEOM, FLOOR_GEOM, TORSO_BODY, build_model
 from .stand import hold_velocity_rad_s, standing_pose_rad
 
 MAX_ACTIVE_SET_PASSES: int = 4
@@ -76,6 +77,10 @@ class KickWorld:
             np.array([m.geom(f"{b}_geom").id for b in side if _has_geom(m, f"{b}_geom")]) for side in feet
         ]
         self._sole_geoms = np.concatenate(self._foot_geoms)
+        self.ball_contact: ServerBallContact | None = None
+        if self.config.ball_contact == "server":
+            colliders = [g for g in range(m.ngeom) if m.body_rootid[m.geom_bodyid[g]] == torso and m.geom_contype[g]]
+            self.ball_contact = ServerBallContact(m, self._ball_body, m.geom(BALL_GEOM).id, np.array(colliders))
         self._sole_body_geoms = (m.geom("lfoot_geom").id, m.geom("rfoot_geom").id)
         self.stand_pose_rad = standing_pose_rad(self.robot_type)
         self._madr = m.dof_Madr[self._jv]
@@ -198,6 +203,8 @@ class KickWorld:
             vz = float(d.qvel[self._bv + 2])
             bouncy = vz * vz + 2.0 * 9.81 * height > self._bounce_min_sq
             m.pair_solref[self._floor_pair] = self._bounce_solref if bouncy else self._rest_solref
+        if self.ball_contact is not None:
+            self.ball_contact.apply(d)
         c = self.config.body_drag_coef
         if c > 0:
             ids = self._robot_bodies

@@ -92,7 +92,10 @@ def build_spec(config: WorldConfig) -> mujoco.MjSpec:
     geom.contype = geom.conaffinity = 0  # the ball collides through the explicit pairs below
     geom.rgba = [1.0, 1.0, 1.0, 1.0]
     robot_colliders = [g.name for g in spec.geoms if g.name.endswith("_geom") and g.name != BALL_GEOM]
-    for other in [FLOOR_GEOM, *robot_colliders]:
+    # With the server's ball contact (ball_contact.py) the ball meets the robot once per cycle
+    # outside MuJoCo; MuJoCo then keeps only its contact with the field.
+    pair_colliders = robot_colliders if config.ball_contact == "mujoco" else []
+    for other in [FLOOR_GEOM, *pair_colliders]:
         pair = spec.add_pair()
         pair.name = f"ball_{other}"
         pair.geomname1 = BALL_GEOM

@@ -1,0 +1,195 @@
+"""The server's ball–robot contact: ODE's rule, applied once per 20 ms cycle.
+
+The server takes one 20 ms ODE step per cycle (``dWorldStep``): it finds the contacts in the
+state at the start of the step and solves them within it. A kicking foot moves 5–8 cm in a
+cycle, more than the ball's radius (4.2 cm), so the first contact the server finds often has
+the ball's centre already inside the foot's box, and ODE's sphere–box test then pushes the ball
+out through the face nearest to its centre. A toe that meets the ball pitched down sends it out
+through the foot's top face: that is why the server's kicks loft (UT's t0 leaves at ≈45°).
+MuJoCo's own contacts, every 2.5 ms substep, meet the toe's end face instead and the ball leaves flat.
+
+With ``WorldConfig.ball_contact = "server"`` the kick world has no MuJoCo ball–robot contacts;
+at the start of every cycle this module finds the ball's contacts with the robot's colliders as
+ODE does (``dCollideSphereBox``, ``dCollideCapsuleSphere``, ``dCollideSphereSphere``: one
+contact each) and solves each as ODE's contact joint over one 20 ms step with the mixed surface
+parameters of the two colliders' handlers (``odecontactjointhandler.cpp``: μ = ∞, the average
+of ERP, CFM and slip where both set them, the ball's bounce): an impulse on the ball and the
+opposite one on the robot, through MuJoCo's joint-space inertia (so momentum is conserved).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from ..joints import CYCLE_S
+
+# Contact handlers (rcssserver3d 0.7.3): ball.rsg's and the Nao's (contactjointhandler.rsg,
+# touchperceptorhandler.rsg on the feet carry the same numbers).
+BALL_ERP, BALL_CFM, BALL_SLIP = 0.5, 0.05, 0.6
+BALL_BOUNCE, BALL_BOUNCE_MIN_M_S = 0.8, 0.8
+ROBOT_ERP, ROBOT_CFM, ROBOT_SLIP = 0.6, 1e-4, 5e-3
+
+
+@dataclass(frozen=True)
+class Surface:
+    """One contact's surface parameters as ODE's contact joint uses them."""
+
+    erp: float = (BALL_ERP + ROBOT_ERP) / 2
+    cfm: float = (BALL_CFM + ROBOT_CFM) / 2
+    slip: float = (BALL_SLIP + ROBOT_SLIP) / 2
+    """Force-dependent slip: the CFM of both friction rows [m/(s·N)]."""
+    bounce: float = BALL_BOUNCE
+    bounce_min_m_s: float = BALL_BOUNCE_MIN_M_S
+
+
+SERVER_SURFACE = Surface()
+
+
+@dataclass(frozen=True)
+class Contact:
+    point_world: np.ndarray
+    normal_world: np.ndarray
+    """Unit vector from the robot into the ball (the way the ball is pushed)."""
+    depth_m: float
+    geom: int
+
+
+def sphere_box(
+    centre: np.ndarray, radius: float, box_pos: np.ndarray, box_rot: np.ndarray, half: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, float] | None:
+    """ODE's ``dCollideSphereBox``: (point, normal into the sphere, depth) or None."""
+    local = box_rot.T @ (centre - box_pos)
+    clipped = np.clip(local, -half, half)
+    if np.array_equal(clipped, local):  # the centre is inside: out through the nearest face
+        face = half - np.abs(local)
+        axis = int(np.argmin(face))
+        n_local = np.zeros(3)
+        n_local[axis] = 1.0 if local[axis] > 0 else -1.0
+        return centre.copy(), box_rot @ n_local, float(face[axis] + radius)
+    q = box_pos + box_rot @ clipped
+    r = centre - q
+    dist = float(math.sqrt(float(r @ r)))
+    if dist >= radius:
+        return None
+    return q, r / dist, radius - dist
+
+
+def sphere_segment(
+    centre: np.ndarray, radius: float, a: np.ndarray, b: np.ndarray, seg_radius: float
+) -> tuple[np.ndarray, np.ndarray, float] | None:
+    """ODE's capsule–sphere (and, for a == b, sphere–sphere) test."""
+    ab = b - a
+    denom = float(ab @ ab)
+    t = 0.0 if denom == 0.0 else min(1.0, max(0.0, float((centre - a) @ ab) / denom))
+    p = a + t * ab
+    r = centre - p
+    dist = float(math.sqrt(float(r @ r)))
+    depth = radius + seg_radius - dist
+    if depth <= 0.0:
+        return None
+    n = r / dist if dist > 0 else np.array([0.0, 0.0, 1.0])
+    return centre - n * (radius - 0.5 * depth), n, depth
+
+
+def find_contacts(model: mujoco.MjModel, data: mujoco.MjData, ball_geom: int, geoms: np.ndarray) -> list[Contact]:
+    """The ball's contacts with ``geoms`` in the current kinematics (``mj_kinematics`` done)."""
+    centre = data.geom_xpos[ball_geom]
+    radius = float(model.geom_size[ball_geom, 0])
+    near = geoms[np.linalg.norm(data.geom_xpos[geoms] - centre, axis=1) < model.geom_rbound[geoms] + radius]
+    out: list[Contact] = []
+    for g in near:
+        kind, size = model.geom_type[g], model.geom_size[g]
+        pos, rot = data.geom_xpos[g], data.geom_xmat[g].reshape(3, 3)
+        if kind == mujoco.mjtGeom.mjGEOM_BOX:
+            hit = sphere_box(centre, radius, pos, rot, size)
+        elif kind == mujoco.mjtGeom.mjGEOM_CAPSULE:
+            half = rot[:, 2] * size[1]
+            hit = sphere_segment(centre, radius, pos - half, pos + half, float(size[0]))
+        elif kind == mujoco.mjtGeom.mjGEOM_SPHERE:
+            hit = sphere_segment(centre, radius, pos, pos, float(size[0]))
+        else:
+            raise ValueError(f"ball contact: geom {model.geom(g).name} has a shape the server's robot has not")
+        if hit is not None:
+            out.append(Contact(hit[0], hit[1], hit[2], int(g)))
+    return out
+
+
+def tangent_basis(normal: np.ndarray) -> np.ndarray:
+    """(3, 3) rows: the normal and two unit tangents (ODE's dPlaneSpace; any pair would do, as
+    both friction rows have the same bounds and CFM)."""
+    n = normal
+    if abs(n[2]) > 0.7071067811865476:
+        k = 1.0 / math.sqrt(n[1] * n[1] + n[2] * n[2])
+        t1 = np.array([0.0, -n[2] * k, n[1] * k])
+    else:
+        k = 1.0 / math.sqrt(n[0] * n[0] + n[1] * n[1])
+        t1 = np.array([-n[1] * k, n[0] * k, 0.0])
+    return np.stack([n, t1, np.cross(n, t1)])
+
+
+def contact_impulse(
+    rows: np.ndarray, inv_mass: np.ndarray, rel_vel: np.ndarray, depth_m: float, surface: Surface, dt_s: float
+) -> np.ndarray:
+    """The impulses [N·s] along ``rows`` (normal, tangent, tangent) of one ODE contact joint
+    over a step of ``dt_s``: ``(A + CFM/dt) P = c − J v`` with A = ``rows · inv_mass · rowsᵀ``
+    (``inv_mass``: the 3×3 inverse effective mass of the relative motion at the contact point),
+    the normal's c the ERP's push-out ``erp·depth/dt`` or the bounce, whichever is faster, the
+    friction rows' c zero and their CFM the slip; μ = ∞, so only the normal impulse is bounded
+    (≥ 0), as in ODE without ``dContactApprox1``."""
+    v = rows @ rel_vel
+    target = surface.erp * depth_m / dt_s
+    approach = -v[0]
+    if approach > surface.bounce_min_m_s:
+        target = max(target, surface.bounce * approach)
+    a = rows @ inv_mass @ rows.T
+    soft = a + np.diag([surface.cfm, surface.slip, surface.slip]) / dt_s
+    b = np.array([target, 0.0, 0.0]) - v
+    p = np.linalg.solve(soft, b)
+    if p[0] < 0.0:  # separating: the normal row is at its bound, the friction rows still act
+        p = np.zeros(3)
+        p[1:] = np.linalg.solve(soft[1:, 1:], b[1:])
+    return p
+
+
+class ServerBallContact:
+    """The rule above for one kick world: call ``apply`` at the start of every cycle."""
+
+    def __init__(self, model: mujoco.MjModel, ball_body: int, ball_geom: int, robot_geoms: np.ndarray) -> None:
+        self.model = model
+        self.ball_body, self.ball_geom = ball_body, ball_geom
+        self.geoms = np.asarray(robot_geoms, dtype=int)
+        self.surface = SERVER_SURFACE
+        nv = model.nv
+        self._jb, self._jr = np.zeros((3, nv)), np.zeros((3, nv))
+        self._jrot = np.zeros((3, nv))
+        self._minv = np.zeros((3, nv))
+        self.impulses: list[np.ndarray] = []
+        """The ball impulses [N·s, world] applied in the last call (for tests and probes)."""
+
+    def apply(self, data: mujoco.MjData) -> list[Contact]:
+        m = self.model
+        mujoco.mj_kinematics(m, data)
+        contacts = find_contacts(m, data, self.ball_geom, self.geoms)
+        self.impulses = []
+        if not contacts:
+            return contacts
+        mujoco.mj_comPos(m, data)
+        mujoco.mj_crb(m, data)
+        mujoco.mj_factorM(m, data)
+        for c in contacts:
+            body = int(m.geom_bodyid[c.geom])
+            mujoco.mj_jac(m, data, self._jb, self._jrot, c.point_world, self.ball_body)
+            mujoco.mj_jac(m, data, self._jr, self._jrot, c.point_world, body)
+            j = self._jb - self._jr  # the ball's contact point relative to the robot's
+            mujoco.mj_solveM(m, data, self._minv, j)
+            inv_mass = j @ self._minv.T
+            rows = tangent_basis(c.normal_world)
+            p = contact_impulse(rows, inv_mass, j @ data.qvel, c.depth_m, self.surface, CYCLE_S)
+            impulse = rows.T @ p
+            data.qvel += self._minv.T @ impulse
+            self.impulses.append(impulse)
+        return contacts

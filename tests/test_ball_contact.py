@@ -1,0 +1,143 @@
+"""The server's ball–robot contact rule (motion/world/ball_contact.py): ODE's geometry tests,
+its contact-joint impulse, and the effect in the kick world."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import mujoco
+import numpy as np
+import pytest
+
+from k2p.motion.world.ball import BALL_MASS_KG, BALL_RADIUS_M
+from k2p.motion.world.ball_contact import (
+    SERVER_SURFACE,
+    Surface,
+    contact_impulse,
+    sphere_box,
+    sphere_segment,
+    tangent_basis,
+)
+from k2p.motion.world.config import WorldConfig
+from k2p.motion.world.kick_world import KickWorld
+
+HALF = np.array([0.08, 0.04, 0.01])  # the Nao's foot box, half sizes
+R = BALL_RADIUS_M
+
+
+def test_a_centre_inside_the_box_leaves_through_the_nearest_face():
+    rot = np.eye(3)
+    hit = sphere_box(np.array([0.068, 0.0, 0.007]), R, np.zeros(3), rot, HALF)
+    assert hit is not None
+    point, normal, depth = hit
+    np.testing.assert_allclose(normal, [0, 0, 1])  # 3 mm to the top face, 12 mm to the toe face
+    assert depth == pytest.approx(0.003 + R)
+    np.testing.assert_allclose(point, [0.068, 0.0, 0.007])
+
+
+def test_a_pitched_box_pushes_along_its_own_top_normal():
+    """A toe pitched 28° down meeting the ball's centre: the ball is pushed up and forward at
+    62°, as the server launched UT's t0 kick (its first contact state, recorded)."""
+    a = np.radians(28.0)
+    rot = np.array([[np.cos(a), 0, np.sin(a)], [0, 1, 0], [-np.sin(a), 0, np.cos(a)]])
+    centre = rot @ np.array([0.068, 0.0, 0.007])
+    _point, normal, _depth = sphere_box(centre, R, np.zeros(3), rot, HALF)
+    assert np.degrees(np.arctan2(normal[2], normal[0])) == pytest.approx(62.0, abs=1e-9)
+
+
+def test_outside_the_box_the_normal_runs_from_the_nearest_point():
+    hit = sphere_box(np.array([0.08 + 0.03, 0.0, 0.0]), R, np.zeros(3), np.eye(3), HALF)
+    assert hit is not None
+    point, normal, depth = hit
+    np.testing.assert_allclose(point, [0.08, 0, 0])
+    np.testing.assert_allclose(normal, [1, 0, 0])
+    assert depth == pytest.approx(R - 0.03)
+    assert sphere_box(np.array([0.08 + R + 1e-6, 0.0, 0.0]), R, np.zeros(3), np.eye(3), HALF) is None
+
+
+def test_capsule_and_sphere_tests():
+    a, b = np.array([0.0, 0.0, -0.05]), np.array([0.0, 0.0, 0.05])
+    end = sphere_segment(np.array([0.0, 0.0, 0.05 + 0.05]), R, a, b, 0.02)  # beyond the end: the cap
+    assert end is not None
+    np.testing.assert_allclose(end[1], [0, 0, 1])
+    assert end[2] == pytest.approx(R + 0.02 - 0.05)
+    hit = sphere_segment(np.array([0.05, 0.0, 0.0]), R, a, b, 0.02)
+    point, normal, depth = hit
+    np.testing.assert_allclose(normal, [1, 0, 0])
+    assert depth == pytest.approx(R + 0.02 - 0.05)
+    assert sphere_segment(np.array([0.07, 0.0, 0.0]), R, a, b, 0.02) is None
+
+
+def test_tangent_basis_is_orthonormal():
+    for n in (np.array([0, 0, 1.0]), np.array([0.6, 0.0, 0.8]), np.array([1.0, 0, 0])):
+        rows = tangent_basis(n)
+        np.testing.assert_allclose(rows @ rows.T, np.eye(3), atol=1e-12)
+        np.testing.assert_allclose(rows[0], n)
+
+
+def _ball_inv_mass() -> np.ndarray:
+    return np.eye(3) / BALL_MASS_KG  # contact at the centre: no lever arm
+
+
+def test_the_push_out_is_erp_times_depth_per_step_softened_by_cfm():
+    """A ball at rest, a still robot of infinite mass: (1/m + CFM/dt)·P = ERP·depth/dt."""
+    depth, dt = 0.04, 0.02
+    p = contact_impulse(tangent_basis(np.array([0, 0, 1.0])), _ball_inv_mass(), np.zeros(3), depth, SERVER_SURFACE, dt)
+    target = SERVER_SURFACE.erp * depth / dt
+    assert p[0] == pytest.approx(target / (1 / BALL_MASS_KG + SERVER_SURFACE.cfm / dt))
+    assert p[1] == pytest.approx(0.0) and p[2] == pytest.approx(0.0)
+
+
+def test_a_fast_approach_bounces_at_the_balls_restitution():
+    rigid = Surface(erp=0.2, cfm=0.0, slip=0.0)
+    v_rel = np.array([0.0, 0.0, -3.0])  # the ball comes in at 3 m/s
+    p = contact_impulse(tangent_basis(np.array([0, 0, 1.0])), _ball_inv_mass(), v_rel, 0.001, rigid, 0.02)
+    assert v_rel[2] + p[0] / BALL_MASS_KG == pytest.approx(rigid.bounce * 3.0)
+
+
+def test_friction_is_unbounded_and_slips_by_the_force():
+    """μ = ∞: the tangential impulse stops the sliding but for the force-dependent slip,
+    v_t' = slip·F_t = slip·P_t/dt."""
+    dt = 0.02
+    v_rel = np.array([2.0, 0.0, 0.0])
+    p = contact_impulse(tangent_basis(np.array([0, 0, 1.0])), _ball_inv_mass(), v_rel, 0.0, SERVER_SURFACE, dt)
+    rows = tangent_basis(np.array([0, 0, 1.0]))
+    v_after = v_rel + rows.T @ p / BALL_MASS_KG
+    impulse_t = rows.T @ p
+    np.testing.assert_allclose(v_after[:2], -SERVER_SURFACE.slip * impulse_t[:2] / dt, atol=1e-12)
+    soft = SERVER_SURFACE.slip / dt
+    assert v_after[0] == pytest.approx(2.0 * soft / (1 / BALL_MASS_KG + soft))  # 0.56 m/s: the ball's slip is large
+
+
+def test_the_impulse_conserves_momentum_between_ball_and_robot():
+    """A ball set into the standing robot's right shin: the robot gains what the ball loses."""
+    world = KickWorld()
+    world.reset(seed=0)
+    m, d = world.model, world.data
+    shin = m.body("rshank").id
+    mujoco.mj_forward(m, d)
+    centre = d.xpos[shin] + np.array([0.035 + R - 0.01, 0.0, 0.0])  # 1 cm into the shin's front
+    world.set_ball(centre, (-2.0, 0.0, 0.0))
+    total = m.body_subtreemass[m.body("torso").id]
+
+    def momenta():
+        mujoco.mj_forward(m, d)
+        mujoco.mj_subtreeVel(m, d)
+        robot = d.subtree_linvel[m.body("torso").id] * total
+        ball = d.qvel[world._bv : world._bv + 3] * BALL_MASS_KG
+        return robot.copy(), ball.copy()
+
+    r0, b0 = momenta()
+    contacts = world.ball_contact.apply(d)
+    r1, b1 = momenta()
+    assert contacts and world.ball_contact.impulses
+    np.testing.assert_allclose(b1 - b0, world.ball_contact.impulses[0], atol=1e-9)
+    np.testing.assert_allclose(r1 - r0, -(b1 - b0), atol=1e-9)
+    assert b1[0] > 0  # pushed back out of the shin
+
+
+def test_mujoco_pairs_only_in_mujoco_mode():
+    server = KickWorld(WorldConfig())
+    mj = KickWorld(replace(WorldConfig(), ball_contact="mujoco"))
+    assert server.model.npair == 1 and server.ball_contact is not None
+    assert mj.model.npair > 1 and mj.ball_contact is None
