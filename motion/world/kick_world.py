@@ -234,14 +234,17 @@ class KickWorld:
         applied torques."""
         m, d = self.model, self.data
         cap, kv = self.config.torque_limit_nm, self.config.actuator_kv
-        act, jv = self._act, self._jv_s
+        act, jv = self._act_s, self._jv_s
         qd0 = self._qvel[jv].copy()
         # First guess of the set: a joint saturates when one substep at the cap does not reach
         # its target (the speed change dt·cap/M, M the joint's inertia at the cycle start).
         error = motor - qd0
         saturated = np.abs(error) >= self._reach
         sign = np.sign(error)
-        saved = (d.qpos.copy(), d.qvel.copy(), d.qacc_warmstart.copy(), d.time)
+        np.copyto(self._saved_qpos, d.qpos)
+        np.copyto(self._saved_qvel, d.qvel)
+        np.copyto(self._saved_warm, d.qacc_warmstart)
+        saved_time = d.time
         attempt = 0
         while True:
             self._ctrl[act] = np.where(saturated, qd0 + sign * SATURATING_ERROR_RAD_S, motor)
@@ -261,8 +264,10 @@ class KickWorld:
                 saturated = saturated | over
             else:
                 saturated = saturated & ~passed
-            d.qpos[:], d.qvel[:], d.qacc_warmstart[:] = saved[0], saved[1], saved[2]
-            d.time = saved[3]
+            np.copyto(d.qpos, self._saved_qpos)
+            np.copyto(d.qvel, self._saved_qvel)
+            np.copyto(d.qacc_warmstart, self._saved_warm)
+            d.time = saved_time
             attempt += 1
         return torque
 
@@ -270,6 +275,9 @@ class KickWorld:
         """Cache the numpy views of MjData's arrays (each attribute access builds a new view)."""
         self._qvel, self._ctrl, self._qM = self.data.qvel, self.data.ctrl, self.data.qM
         self._forcerange = self.model.actuator_forcerange
+        self._saved_qpos = np.empty_like(self.data.qpos)  # the substep's start, to take it again
+        self._saved_qvel = np.empty_like(self.data.qvel)
+        self._saved_warm = np.empty_like(self.data.qacc_warmstart)
 
     def servo_torque_nm(self) -> np.ndarray:
         """The largest |servo torque| of each joint over the last cycle's substeps, canonical
