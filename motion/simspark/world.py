@@ -91,7 +91,7 @@ class SimSparkWorld:
         config: WorldConfig | None = None,
         server: ServerAddress | None = None,
         *,
-        timeout_s: float = 10.0,
+        timeout_s: float = 30.0,  # a loaded machine (load 20 on 2 cores) made 10 s too short
         spot_m: tuple[float, float] = (-5.0, 0.0),
         pose_time_s: tuple[float, float] = (0.2, 3.0),
     ) -> None:
