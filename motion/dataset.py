@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ConfigError, FormatError
-from .joints import check_robot_type
+from .joints import RobotId, check_robot, is_nao
 from .joints import joint_names as canonical_joint_names
 from .npz_file import read_npz, write_npz
 from .trajectory import Trajectory
@@ -75,7 +75,7 @@ class Dataset:
     rfoot_pos_torso_m: np.ndarray
     com_pos_torso_m: np.ndarray
     joint_names: tuple[str, ...]
-    robot_type: int
+    robot_type: RobotId
     dt_s: float
     interpolation: str
     source: str = ""
@@ -137,11 +137,16 @@ def arrays_sha256(arrays: dict[str, np.ndarray], schema_version: int = DATASET_S
     return h.hexdigest()
 
 
-def fk_features(robot_type: int, q_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def fk_features(robot_type: RobotId, q_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(left sole, right sole, CoM) in the torso frame, (T, 3) each, from Pinocchio."""
     from .retarget.nao import nao_adapter
 
-    robot = nao_adapter(robot_type)
+    if is_nao(robot_type):
+        robot = nao_adapter(int(robot_type))
+    else:
+        from .t1.model import t1_adapter
+
+        robot = t1_adapter()
     feats = [robot.features_in_torso(q) for q in np.atleast_2d(q_rad)]
     left = np.array([f.sole_pose["left"].translation for f in feats])
     right = np.array([f.sole_pose["right"].translation for f in feats])
@@ -235,7 +240,7 @@ def load_dataset(path: str | Path, *, check_source: bool = False) -> Dataset:
         if key not in header:
             raise FormatError(path, None, f"header has no {key!r}", "a complete dataset header")
     try:
-        robot_type = check_robot_type(header["robot_type"])
+        robot_type = check_robot(header["robot_type"])
     except ConfigError as exc:
         raise FormatError(path, None, str(exc)) from None
     names = tuple(header["joint_names"])

@@ -22,7 +22,7 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 
 from .errors import ConfigError
-from .joints import CYCLE_S, limits_rad, max_speed_rad_s
+from .joints import CYCLE_S, RobotId, limits_rad, max_speed_rad_s
 from .keyframe import KeyframeMotion
 from .player import execute_kinematic, frame_cycles
 from .trajectory import Trajectory
@@ -60,7 +60,7 @@ def sample_times(duration_s: float, dt_s: float) -> np.ndarray:
     return np.arange(n + 1) * dt_s
 
 
-def default_start_pose(robot_type: int) -> np.ndarray:
+def default_start_pose(robot_type: RobotId) -> np.ndarray:
     """The kick world's standing pose (motion/world/stand.py), canonical joint order [rad]."""
     return np.asarray(standing_pose_rad(robot_type), dtype=float)
 

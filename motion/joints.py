@@ -1,4 +1,4 @@
-"""Canonical joints of the simulated Nao: ids, order, ranges and speed limits per body type.
+"""Canonical joints of every robot: ids, order, ranges and speed limits per Nao body type and the T1.
 
 Ids are the server's perceptor names in one fixed order (DESIGN.md): hj1 hj2, laj1-4, raj1-4,
 llj1-6, rlj1-6, and llj7 rlj7 on type 4. Ranges are the server's, in degrees in the table and
@@ -15,8 +15,22 @@ from types import MappingProxyType
 import numpy as np
 
 from .errors import ConfigError
+from .t1 import table as t1_table
+from .t1.table import ROBOT as T1
 
 ROBOT_TYPES: tuple[int, ...] = (0, 1, 2, 3, 4)
+"""The simulated Nao's body types."""
+
+RobotId = int | str
+"""A robot: a Nao body type 0-4, or a named robot of another server (``"t1"``, RCSSServerMJ's
+Booster T1, ``motion/t1``). Every table below takes either."""
+
+ROBOTS: tuple[RobotId, ...] = (*ROBOT_TYPES, T1)
+
+ACTUATIONS: tuple[str, ...] = ("velocity", "pd")
+"""How a robot's server takes a joint command: ``velocity`` (SimSpark: one angular velocity per
+joint and cycle, ``Action.joint_velocity_rad_s``), ``pd`` (RCSSServerMJ: a PD servo towards
+``Action.q_target_rad`` and ``Action.joint_velocity_rad_s``, gains per joint)."""
 
 CYCLE_S: float = 0.02
 """The server's control cycle [s]."""
@@ -79,36 +93,73 @@ class JointInfo:
 
 
 def check_robot_type(robot_type: int) -> int:
-    if robot_type not in ROBOT_TYPES:
+    """A Nao body type 0-4 (the T1 is not one: use ``check_robot`` where any robot will do)."""
+    if robot_type not in ROBOT_TYPES or isinstance(robot_type, (bool, str)):
         raise ConfigError(f"robot type {robot_type!r} does not exist; valid: 0, 1, 2, 3, 4")
     return int(robot_type)
 
 
-def joint_names(robot_type: int) -> tuple[str, ...]:
-    """Joint ids of a body type in canonical order (22, or 24 with toes on type 4)."""
-    return JOINTS_24 if check_robot_type(robot_type) == 4 else JOINTS_22
+def check_robot(robot: RobotId) -> RobotId:
+    """Any robot k2p knows: a Nao body type 0-4 or ``"t1"``."""
+    if isinstance(robot, str):
+        if robot.lower() == T1:
+            return T1
+        raise ConfigError(f"robot {robot!r} does not exist; valid: 0, 1, 2, 3, 4 (Nao body types), t1")
+    return check_robot_type(robot)
 
 
-def joint_info(robot_type: int, name: str) -> JointInfo:
+def is_nao(robot: RobotId) -> bool:
+    return not isinstance(robot, str)
+
+
+def nao_type(robot: RobotId, what: str = "this") -> int:
+    """The Nao body type of ``robot``; a one-line error naming ``what`` needs one otherwise."""
+    if isinstance(robot, str):
+        raise ConfigError(f"{what} needs a Nao body type (0-4); robot {robot!r} is not a Nao")
+    return check_robot_type(robot)
+
+
+def robot_label(robot: RobotId) -> str:
+    """"type-0 Nao" or "T1", for messages."""
+    return "T1" if check_robot(robot) == T1 else f"type-{robot} Nao"
+
+
+def actuation_kind(robot: RobotId) -> str:
+    """``velocity`` for the Nao (SimSpark), ``pd`` for the T1 (RCSSServerMJ); see ``ACTUATIONS``."""
+    return "pd" if check_robot(robot) == T1 else "velocity"
+
+
+def joint_names(robot_type: RobotId) -> tuple[str, ...]:
+    """Joint ids of a robot in canonical order (Nao: 22, or 24 with toes on type 4; T1: 23)."""
+    robot = check_robot(robot_type)
+    if robot == T1:
+        return t1_table.JOINT_NAMES
+    return JOINTS_24 if robot == 4 else JOINTS_22
+
+
+def joint_info(robot_type: RobotId, name: str) -> JointInfo:
     names = joint_names(robot_type)
     if name not in names:
-        raise ConfigError(f"joint {name!r} is not on a type-{robot_type} Nao; valid: {' '.join(names)}")
+        raise ConfigError(f"joint {name!r} is not on a {robot_label(robot_type)}; valid: {' '.join(names)}")
+    if robot_type == T1:
+        j = t1_table.joint(name)
+        return JointInfo(name, j.min_rad, j.max_rad, t1_table.MAX_SPEED_RAD_S)
     lo, hi = _RANGES_DEG[name]
     speed = _TYPE2_SPEED_RAD_S.get(name, MAX_SPEED_RAD_S) if robot_type == 2 else MAX_SPEED_RAD_S
     return JointInfo(name, math.radians(lo), math.radians(hi), speed)
 
 
-def joint_table(robot_type: int) -> tuple[JointInfo, ...]:
+def joint_table(robot_type: RobotId) -> tuple[JointInfo, ...]:
     return tuple(joint_info(robot_type, n) for n in joint_names(robot_type))
 
 
-def limits_rad(robot_type: int) -> tuple[np.ndarray, np.ndarray]:
+def limits_rad(robot_type: RobotId) -> tuple[np.ndarray, np.ndarray]:
     """(lower, upper) joint limits [rad], canonical order."""
     table = joint_table(robot_type)
     return np.array([j.min_rad for j in table]), np.array([j.max_rad for j in table])
 
 
-def max_speed_rad_s(robot_type: int) -> np.ndarray:
+def max_speed_rad_s(robot_type: RobotId) -> np.ndarray:
     """Per-joint speed limit [rad/s], canonical order."""
     return np.array([j.max_speed_rad_s for j in joint_table(robot_type)])
 

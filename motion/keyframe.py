@@ -25,7 +25,7 @@ from types import MappingProxyType
 import numpy as np
 
 from .errors import ConfigError
-from .joints import check_robot_type, joint_names
+from .joints import RobotId, check_robot, joint_names, robot_label
 
 
 class Execution(str, Enum):
@@ -80,7 +80,7 @@ class KeyframeMotion:
     """A keyframe motion for one body type; see the module docstring for its meaning."""
 
     frames: tuple[Keyframe, ...]
-    robot_type: int = 0
+    robot_type: RobotId = 0
     execution: Execution = Execution.PCONTROL
     name: str = ""
     source: str = field(default="", compare=False)
@@ -89,7 +89,7 @@ class KeyframeMotion:
     def __post_init__(self) -> None:
         object.__setattr__(self, "frames", tuple(self.frames))
         object.__setattr__(self, "execution", Execution.parse(self.execution))
-        check_robot_type(self.robot_type)
+        object.__setattr__(self, "robot_type", check_robot(self.robot_type))
         if not self.frames:
             raise ConfigError("a keyframe motion needs at least one frame")
         valid = set(self.joint_names)
@@ -97,7 +97,7 @@ class KeyframeMotion:
             unknown = (set(frame.targets_rad) | set(frame.scales)) - valid
             if unknown:
                 raise ConfigError(
-                    f"frame {i}: joint(s) {', '.join(sorted(unknown))} not on a type-{self.robot_type} Nao; "
+                    f"frame {i}: joint(s) {', '.join(sorted(unknown))} not on a {robot_label(self.robot_type)}; "
                     f"valid: {' '.join(self.joint_names)}"
                 )
 

@@ -19,7 +19,7 @@ import mujoco
 import numpy as np
 
 from .errors import ConfigError
-from .joints import joint_names
+from .joints import RobotId, is_nao, joint_names, nao_type
 
 FEET: tuple[str, ...] = ("left", "right")
 FOOT_CHOICES: tuple[str, ...] = ("auto", *FEET)
@@ -69,8 +69,13 @@ def _robot_model(robot_type: int) -> mujoco.MjModel:
     return mujoco.MjModel.from_xml_string(robot_mjcf(robot_type))
 
 
-def soles_in_torso(robot_type: int, q_rad: np.ndarray) -> dict[str, np.ndarray]:
+def soles_in_torso(robot_type: RobotId, q_rad: np.ndarray) -> dict[str, np.ndarray]:
     """Sole body positions in the torso frame, (T, 3) per side, for joint paths (T, n_joints)."""
+    if not is_nao(robot_type):
+        from .t1.model import soles_in_torso as t1_soles
+
+        return t1_soles(q_rad)
+    robot_type = nao_type(robot_type)
     model = _robot_model(robot_type)
     data = mujoco.MjData(model)
     names = joint_names(robot_type)
@@ -91,7 +96,7 @@ def soles_in_torso(robot_type: int, q_rad: np.ndarray) -> dict[str, np.ndarray]:
     return out
 
 
-def kicking_foot(robot_type: int, q_rad: np.ndarray) -> FootEstimate:
+def kicking_foot(robot_type: RobotId, q_rad: np.ndarray) -> FootEstimate:
     """The kicking foot of a joint path (T, n_joints) from the start pose (row 0) on."""
     soles = soles_in_torso(robot_type, q_rad)
     reach, lift = {}, {}

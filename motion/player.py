@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 from .command import UTHold, reach_velocity
-from .joints import CYCLE_S, limits_rad, max_speed_rad_s
+from .joints import CYCLE_S, RobotId, limits_rad, max_speed_rad_s
 from .keyframe import Execution, KeyframeMotion
 from .policy import Action, Observation, Policy
 from .trajectory import Trajectory
@@ -151,7 +151,7 @@ def execute_policy_kinematic(
 
 
 def _integrate(
-    policy: Policy, robot_type: int, start_q_rad: np.ndarray, n_cycles: int, stop_rule: str, *, until_done: bool
+    policy: Policy, robot_type: RobotId, start_q_rad: np.ndarray, n_cycles: int, stop_rule: str, *, until_done: bool
 ) -> tuple[np.ndarray, np.ndarray]:
     actuation = Actuation(robot_type, stop_rule)
     lower, upper = limits_rad(robot_type)

@@ -13,6 +13,8 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from .joints import RobotId
+
 
 @dataclass(frozen=True)
 class Observation:
@@ -56,7 +58,11 @@ class Action:
 class Policy(Protocol):
     """A kick source. ``reset`` is called with the first observation of every episode."""
 
-    robot_type: int
+    @property
+    def robot_type(self) -> RobotId:
+        """A Nao body type 0-4 or ``"t1"`` (read-only here: an ``int`` attribute satisfies it)."""
+        ...
+
     joint_names: tuple[str, ...]
 
     def reset(self, obs: Observation) -> None: ...

@@ -8,6 +8,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .errors import ConfigError
+from .joints import RobotId
 
 
 @dataclass(frozen=True)
@@ -35,7 +36,7 @@ class KickReport:
     """Summary over N trials. ``accuracy`` and ``fall_rate`` are fractions in [0, 1]."""
 
     source: str
-    robot_type: int
+    robot_type: RobotId
     trials: int
     seed: int
     accuracy: float
@@ -54,7 +55,7 @@ class KickReport:
 
     @classmethod
     def from_results(
-        cls, source: str, robot_type: int, seed: int, results: list[TrialResult], foot: str = "right"
+        cls, source: str, robot_type: RobotId, seed: int, results: list[TrialResult], foot: str = "right"
     ) -> KickReport:
         if not results:
             raise ConfigError(f"a report needs at least one trial; {source!r} has none")

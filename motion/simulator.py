@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
 
+from .joints import RobotId
 from .policy import Action, Observation
 
 if TYPE_CHECKING:
@@ -31,7 +32,11 @@ class KickSimulator(Protocol):
     """One robot and one ball, stepped one 20 ms server cycle at a time. Frames as in
     ``Observation`` (x = kick direction, y left, z up; the torso starts at x = y = 0)."""
 
-    robot_type: int
+    @property
+    def robot_type(self) -> RobotId:
+        """A Nao body type 0-4 or ``"t1"`` (read-only here: an ``int`` attribute satisfies it)."""
+        ...
+
     joint_names: tuple[str, ...]
     ball_start_world: np.ndarray
     """Where the ball lay at time 0 of the current trial (3,) [m]."""

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .errors import FormatError
+from .joints import RobotId, actuation_kind
 from .keyframe import KeyframeMotion
 from .player import KeyframePlayer
 from .policy import Policy
@@ -47,7 +48,7 @@ class KickSource:
 
     name: str
     make_policy: PolicyFactory
-    robot_type: int
+    robot_type: RobotId
     kind: str = "keyframes"
 
 
@@ -124,7 +125,12 @@ def refuse_keyframe_options(path: Path, options: SourceOptions, what: str, expec
 
 
 def keyframe_source(motion: KeyframeMotion) -> PolicyFactory:
-    """Factory of players for one motion."""
+    """Factory of players for one motion: the KeyframePlayer (velocity commands), or the
+    PDKeyframePlayer for a robot whose server takes PD commands (the T1)."""
+    if actuation_kind(motion.robot_type) == "pd":
+        from .pd_player import PDKeyframePlayer
+
+        return lambda: PDKeyframePlayer(motion)
     return lambda: KeyframePlayer(motion)
 
 

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import ConfigError
-from .joints import check_robot_type
+from .joints import RobotId, check_robot
 
 
 @dataclass(frozen=True)
@@ -23,7 +23,8 @@ class Trajectory:
     q_rad: np.ndarray
     """(T, J) joint angles [rad]."""
     joint_names: tuple[str, ...]
-    robot_type: int
+    robot_type: RobotId
+    """A Nao body type 0-4 or ``"t1"`` (``joints.RobotId``)."""
     q_target_rad: np.ndarray | None = None
     """(T, J) targets in force [rad], when known."""
     interpolation: str = ""
@@ -32,7 +33,7 @@ class Trajectory:
     """Human-readable notes on targets not reached in time (frame, joint, error)."""
 
     def __post_init__(self) -> None:
-        check_robot_type(self.robot_type)
+        object.__setattr__(self, "robot_type", check_robot(self.robot_type))
         object.__setattr__(self, "joint_names", tuple(self.joint_names))
         t = _readonly(self.time_s, "time_s", ndim=1)
         q = _readonly(self.q_rad, "q_rad", ndim=2)

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ConfigError, FormatError
-from ..joints import CYCLE_S, check_robot_type, joint_info, joint_names
+from ..joints import CYCLE_S, RobotId, check_robot_type, joint_info, joint_names
 from ..keyframe import KeyframeMotion
 
 MAX_FILE_BYTES = 16 * 1024 * 1024
@@ -123,7 +123,7 @@ def parse_number(token: str, path: Path, line: int | None, what: str) -> float:
 _NUMBER = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?")
 
 
-def target_rad(joint: str, value_deg: float, robot_type: int, path: Path, line: int | None, strict: bool) -> float:
+def target_rad(joint: str, value_deg: float, robot_type: RobotId, path: Path, line: int | None, strict: bool) -> float:
     """A joint target from degrees: finite, and inside the joint range (clipped with a
     ``ClipWarning``, or an error when ``strict``). Every reader converts with this function so
     that a value written as ``repr(degrees)`` reads back bit for bit."""

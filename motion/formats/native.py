@@ -37,7 +37,7 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 from ..errors import FormatError
-from ..joints import joint_info, joint_names
+from ..joints import T1, RobotId, is_nao, joint_info, joint_names
 from ..keyframe import Execution, Keyframe, KeyframeMotion
 from .common import FormatSpec, ReadOptions, WriteOptions, decode_text, exact_degrees, target_rad
 
@@ -117,8 +117,8 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
     if type(version) is not int or version != FORMAT_VERSION:
         fail(lines.top("format_version"), f"format_version {version!r} is not supported", f"{FORMAT_VERSION}")
     robot_type = doc["robot_type"]
-    if type(robot_type) is not int or robot_type not in range(5):
-        fail(lines.top("robot_type"), f"robot_type {robot_type!r} does not exist", "0, 1, 2, 3 or 4")
+    if not ((type(robot_type) is int and robot_type in range(5)) or robot_type == T1):
+        fail(lines.top("robot_type"), f"robot_type {robot_type!r} does not exist", f'0, 1, 2, 3, 4 or "{T1}"')
     if opts.robot_type is not None and opts.robot_type != robot_type:
         fail(
             lines.top("robot_type"),
@@ -191,7 +191,7 @@ def read(data: bytes, path: Path, opts: ReadOptions) -> KeyframeMotion:
     return KeyframeMotion(tuple(frames), robot_type, Execution(execution), name, source=source)
 
 
-def _target_from_rad(joint: str, v: float, robot_type: int, path: Path, line: int | None, strict: bool) -> float:
+def _target_from_rad(joint: str, v: float, robot_type: RobotId, path: Path, line: int | None, strict: bool) -> float:
     """A radian target: kept bit for bit when in range, else clipped (or an error) like degrees."""
     info = joint_info(robot_type, joint)
     if info.min_rad <= v <= info.max_rad:
@@ -222,7 +222,7 @@ def to_text(motion: KeyframeMotion, angle_unit: str | None = None, path: Path | 
         out.append("# angles in radians: some values have no exact degree form")
     out += [
         f"format_version = {FORMAT_VERSION}",
-        f"robot_type = {motion.robot_type}",
+        f"robot_type = {motion.robot_type}" if is_nao(motion.robot_type) else f'robot_type = "{motion.robot_type}"',
         f'angle_unit = "{angle_unit}"',
         f'execution = "{motion.execution.value}"',
         f"name = {tomlkit.string(motion.name).as_string()}",

@@ -21,6 +21,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import ConfigError
+from ..joints import RobotId
 
 SIDES: tuple[str, ...] = ("left", "right")
 
@@ -70,8 +71,8 @@ class RobotModelAdapter:
     max_speed_rad_s: np.ndarray
     neutral_q_rad: np.ndarray
     """(J,) joint angles used for joints the source robot does not have (default zeros)."""
-    robot_type: int | None = None
-    """The Nao body type, when the robot is one."""
+    robot_type: RobotId | None = None
+    """The robot id (a Nao body type 0-4, ``"t1"``), when k2p knows the robot (a Trajectory needs one)."""
 
     @classmethod
     def create(
@@ -85,7 +86,7 @@ class RobotModelAdapter:
         contact_points: Mapping[str, Sequence[FramePoint]],
         hip_frame: Mapping[str, str],
         model_joint: Mapping[str, str] | None = None,
-        robot_type: int | None = None,
+        robot_type: RobotId | None = None,
         lower_rad: np.ndarray | None = None,
         upper_rad: np.ndarray | None = None,
         max_speed_rad_s: np.ndarray | None = None,
@@ -238,4 +239,7 @@ def _frame_id(model: pin.Model, name: str, robot: str) -> int:
     if not model.existFrame(name):
         valid = " ".join(f.name for f in model.frames if f.type == pin.FrameType.BODY)
         raise ConfigError(f"robot {robot}: no frame {name!r} in the model; bodies: {valid}")
+    # A body and a site may share a name (the T1's "torso"): the body wins.
+    if model.existFrame(name, pin.FrameType.BODY):
+        return int(model.getFrameId(name, pin.FrameType.BODY))
     return int(model.getFrameId(name))

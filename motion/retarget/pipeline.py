@@ -29,6 +29,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import ConfigError
+from ..joints import RobotId
 from ..trajectory import Trajectory
 from .correspondence import JointCorrespondence
 from .model import SIDES, RobotModelAdapter
@@ -277,9 +278,9 @@ def _path_error_m(robot: RobotModelAdapter, q: np.ndarray, support: str, want: p
     return float(np.linalg.norm(f.sole_pose[support].actInv(f.sole_pose[kick]).translation - want.translation))
 
 
-def _trajectory_type(robot: RobotModelAdapter) -> int:
+def _trajectory_type(robot: RobotModelAdapter) -> RobotId:
     if robot.robot_type is None:
-        raise ConfigError(f"robot {robot.name} has no Nao body type; a Trajectory needs one (0-4) for now")
+        raise ConfigError(f"robot {robot.name} has no robot id; a Trajectory needs one (a Nao type 0-4 or t1)")
     return robot.robot_type
 
 

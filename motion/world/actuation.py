@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..joints import limits_rad, max_speed_rad_s
+from ..joints import RobotId, limits_rad, max_speed_rad_s
 
 STOP_TOLERANCE_RAD: float = 1e-6
 """A joint within this of its range's end counts as at the stop."""
@@ -28,7 +28,7 @@ STOP_TOLERANCE_RAD: float = 1e-6
 class Actuation:
     """Per-robot actuation state: the command in flight and the motor velocity in force."""
 
-    def __init__(self, robot_type: int, stop_rule: str = "server") -> None:
+    def __init__(self, robot_type: RobotId, stop_rule: str = "server") -> None:
         self.lower_rad, self.upper_rad = limits_rad(robot_type)
         self.max_speed_rad_s = max_speed_rad_s(robot_type)
         self.stop_rule = stop_rule

@@ -16,16 +16,19 @@ import math
 import numpy as np
 
 from ..command import UT_P
-from ..joints import UT_ARMS_DEG, joint_names
+from ..joints import UT_ARMS_DEG, RobotId, is_nao, joint_names
+from ..t1 import table as t1_table
 
 CROUCH_DEG: float = 20.0
 HOLD_GAIN_PER_S: float = UT_P * 180.0 / math.pi
 """UT's P = 0.15 (rad/s per degree of error) in rad/s per rad: 8.59 /s."""
 
 
-def standing_pose_rad(robot_type: int) -> np.ndarray:
-    """The standing start pose, canonical order [rad]."""
+def standing_pose_rad(robot_type: RobotId) -> np.ndarray:
+    """The standing start pose, canonical order [rad] (the T1's: ``t1.table.STAND_DEG``)."""
     names = joint_names(robot_type)
+    if not is_nao(robot_type):
+        return np.radians([t1_table.STAND_DEG.get(n, 0.0) for n in names])
     pose_deg = dict.fromkeys(names, 0.0)
     pose_deg.update(UT_ARMS_DEG)
     for side in "lr":
