@@ -35,7 +35,7 @@ from .joints import CYCLE_S
 from .kick_foot import FootEstimate, check_foot, kicking_foot
 from .policy import Action, Observation, Policy
 from .report import KickReport, TrialResult
-from .simulator import KickSimulator, WorldFactory, trial_ball_offset
+from .simulator import KickSimulator, WorldFactory, WorldSettings, trial_ball_offset
 from .world.ball import BALL_RADIUS_M, roll_out
 from .world.config import WorldConfig
 from .world.kick_world import KickWorld
@@ -161,10 +161,19 @@ def fell(world: KickSimulator, protocol: Protocol) -> bool:
     return bool(tilt > protocol.fall_tilt_deg or world.torso_height_m() < protocol.fall_torso_height_m)
 
 
+def ball_radius_m(world: KickSimulator) -> float:
+    """The simulator's ball radius (``ball_radius_m`` where it has one: the T1's 0.11 m ball),
+    else the Nao ball's."""
+    return float(getattr(world, "ball_radius_m", BALL_RADIUS_M))
+
+
 def _rolls_freely(world: KickSimulator, obs: Observation, protocol: Protocol) -> bool:
     """The ball is on the field, rolls without slipping, and is moving away from the robot at
-    least ``free_roll_distance_m`` from the torso: nothing but the drag law acts on it any more."""
+    least ``free_roll_distance_m`` from the torso: nothing but the drag law acts on it any more.
+    Only for the Nao's ball (``roll_out`` is its drag law)."""
     p, v = obs.ball_pos_world, obs.ball_vel_world
+    if ball_radius_m(world) != BALL_RADIUS_M:
+        return False
     if p[2] - BALL_RADIUS_M > 0.002 or abs(v[2]) > 0.02:
         return False
     away = p[:2] - obs.torso_pos_world[:2]
@@ -193,6 +202,7 @@ def run_trial(
     obs = world.reset(ball_offset_m=ball_offset_m, foot=setup.foot, start_pose_rad=setup.start_pose_rad)
     policy.reset(obs)
     start = world.ball_start_world.copy()
+    radius = ball_radius_m(world)
     check_cycles = round(protocol.fall_check_s / CYCLE_S)
     height_max = 0.0
     launch = 0.0
@@ -208,7 +218,7 @@ def run_trial(
         obs = world.step(action)
         speed = float(np.linalg.norm(obs.ball_vel_world))
         launch = max(launch, speed)
-        height_max = max(height_max, float(obs.ball_pos_world[2]) - BALL_RADIUS_M)
+        height_max = max(height_max, float(obs.ball_pos_world[2]) - radius)
         if done_at is None or n + 1 - done_at < check_cycles:
             continue
         if fell_flag is None:
@@ -238,7 +248,7 @@ def run_trial(
 
 def evaluate(
     make_policy: Callable[[], Policy],
-    world_config: WorldConfig | None = None,
+    world_config: WorldSettings | None = None,
     *,
     trials: int = 100,
     seed: int = 0,
@@ -255,7 +265,7 @@ def evaluate(
     after each trial. In the kick world the numbers depend only on (source, world_config,
     protocol, trials, seed), not on ``workers``. ``setup``: what ``prepare(make_policy,
     protocol)`` gives (computed here when not given)."""
-    config = world_config or WorldConfig()
+    config: WorldSettings = world_config or WorldConfig()
     if trials < 1:
         raise ConfigError(f"trials must be >= 1, got {trials}")
     if workers < 1:
@@ -270,7 +280,7 @@ def evaluate(
         policy = make_policy()
         if policy.robot_type != config.robot_type:
             raise ConfigError(
-                f"the kick source is for robot type {policy.robot_type}, the world is type {config.robot_type}"
+                f"the kick source is for robot {policy.robot_type!r}, the world is for {config.robot_type!r}"
             )
         world = make_world(config)
         try:

@@ -120,7 +120,7 @@ def nao_type(robot: RobotId, what: str = "this") -> int:
 
 
 def robot_label(robot: RobotId) -> str:
-    """"type-0 Nao" or "T1", for messages."""
+    """ "type-0 Nao" or "T1", for messages."""
     return "T1" if check_robot(robot) == T1 else f"type-{robot} Nao"
 
 

@@ -18,7 +18,9 @@ from .keyframe import Execution, Keyframe, KeyframeMotion
 from .trajectory import Trajectory
 
 
-def lead_in_s(start_q_rad: np.ndarray, first_q_rad: np.ndarray, robot_type: RobotId, speed_fraction: float = 0.5) -> float:
+def lead_in_s(
+    start_q_rad: np.ndarray, first_q_rad: np.ndarray, robot_type: RobotId, speed_fraction: float = 0.5
+) -> float:
     """Whole cycles needed to move from ``start_q_rad`` to ``first_q_rad`` at ``speed_fraction``
     of the speed limit (0 when they are equal)."""
     gap = np.abs(np.asarray(first_q_rad) - np.asarray(start_q_rad))

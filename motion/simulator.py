@@ -9,15 +9,12 @@ ball of trial i under a seed lies, in every simulator and every command.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
 from .joints import RobotId
 from .policy import Action, Observation
-
-if TYPE_CHECKING:
-    from .world.config import WorldConfig
 
 
 def trial_ball_offset(seed: int, trial: int, range_m: float) -> tuple[float, float]:
@@ -79,5 +76,16 @@ class KickSimulator(Protocol):
         ...
 
 
-WorldFactory = Callable[["WorldConfig"], KickSimulator]
+class WorldSettings(Protocol):
+    """What the protocol reads from a world configuration (``WorldConfig`` for the Nao,
+    ``t1.sim.T1WorldConfig`` for the T1)."""
+
+    @property
+    def robot_type(self) -> RobotId: ...
+
+    @property
+    def ball_offset_range_m(self) -> float: ...
+
+
+WorldFactory = Callable[[Any], KickSimulator]
 """Makes one simulator for a world configuration (evaluation makes one per worker)."""

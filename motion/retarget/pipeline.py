@@ -8,7 +8,7 @@ motion; the target's support sole is held at the same place. Per sample the targ
 * kicking sole relative to the support sole = the source's, its position displacement from the
   zero-pose stance scaled by the leg-length ratio: ``p0_t + s (p_src - p0_s)``;
 * torso orientation in the world = the source's;
-* CoM over the support foot (x, y) = the source's;
+* CoM over the support foot (x, y) = the source's, times ``com_scale`` (1; the path scale when None);
 * the kicking foot's contact points stay above the ground (one-sided);
 * posture = the source angles mapped by the `JointCorrespondence` (arms, head, and whatever the
   tasks leave free);
@@ -58,6 +58,10 @@ class RetargetConfig:
     enforce_speed_limit: bool = True
     path_scale: float | None = None
     """Scale of the kicking sole's displacement; None: target leg length / source leg length."""
+    com_scale: float | None = 1.0
+    """Scale of the CoM's horizontal position relative to the support sole: 1 keeps the source's
+    (Nao to Nao); None takes the path scale (a robot of other proportions: the T1, whose feet
+    stand twice as far apart, keeps the CoM at the same fraction of its stance)."""
     reach_tolerance_m: float = 0.001
     """A sample is out of reach when the kicking sole is more than this off its path [m] and the
     speed limit, the ground or a joint range held the leg back."""
@@ -84,6 +88,8 @@ class RetargetConfig:
             raise ConfigError(
                 f"path_scale must be a positive number or None (leg-length ratio), got {self.path_scale!r}"
             )
+        if self.com_scale is not None and not (math.isfinite(self.com_scale) and self.com_scale > 0):
+            raise ConfigError(f"com_scale must be a positive number or None (the path scale), got {self.com_scale!r}")
         if not self.max_iterations >= 1:
             raise ConfigError(f"max_iterations must be >= 1, got {self.max_iterations!r}")
 
@@ -172,6 +178,8 @@ def retarget(
     p0_src = _zero_stance(source, side)
     p0_tgt = _zero_stance(target, side)
     posture = np.clip(correspondence.map(q_src, source, target), target.lower_rad, target.upper_rad)
+    com_target = src_world.com_m.copy()
+    com_target[:, :2] *= scale if config.com_scale is None else config.com_scale
 
     q_out = np.empty((n, len(target.joint_names)))
     q_full = []
@@ -181,7 +189,7 @@ def retarget(
     for k in range(n):
         rel_src = src_world.kick_rel[k]
         rel_target = pin.SE3(rel_src.rotation, p0_tgt + scale * (rel_src.translation - p0_src))
-        tasks = _tasks(target, config, side, rel_target, src_world.torso[k].rotation, src_world.com_m[k], posture[k])
+        tasks = _tasks(target, config, side, rel_target, src_world.torso[k].rotation, com_target[k], posture[k])
         previous = q_out[k - 1] if k > 0 and config.enforce_speed_limit else None
         box = joint_box(target, previous, dt_s)
         warm = np.clip(posture[k], box.lower_rad, box.upper_rad)
