@@ -16,12 +16,15 @@ from ._warnings import call_collecting, print_warnings
 
 if TYPE_CHECKING:  # the protocol's modules import MuJoCo: only the commands that simulate load them
     from k2p.motion.evaluate import Protocol, TrialSetup
-    from k2p.motion.world import WorldConfig
 
 SOURCE_HELP = "a keyframe file (any format k2p reads), a clone checkpoint .pt or an exported .onnx"
 
 SIMS: tuple[str, ...] = ("mujoco", "simspark")
-"""Simulators a kick can run in (``--sim``); the first is the default."""
+"""Simulators a Nao kick can run in (``--sim``); the first is the default."""
+SIMS_WITH_T1: tuple[str, ...] = (*SIMS, "rcssmj")
+"""With ``--robot t1`` (commands that take it): ``mujoco`` is k2p's T1 kick world, ``rcssmj``
+the official simulation of RCSSServerMJ in-process; ``simspark`` has no T1."""
+ROBOT_CHOICES: tuple[str, ...] = ("nao", "t1")
 
 
 def default_of(cls: type, name: str):
@@ -104,6 +107,17 @@ def say_foot(command: str, name: str, setup: TrialSetup, protocol: Protocol) -> 
     note(command, f"{name}: ball in front of the {setup.foot} foot ({how})")
 
 
+def add_robot_option(parser: argparse.ArgumentParser) -> None:
+    """--robot nao|t1: which robot kicks (a Nao kick file with --robot t1 is retargeted to the T1)."""
+    parser.add_argument(
+        "--robot",
+        choices=ROBOT_CHOICES,
+        default=ROBOT_CHOICES[0],
+        help="robot that kicks (default: nao, its body type from --robot-type or the file); t1: RCSSServerMJ's "
+        "Booster T1 (needs the extra .[rcssmj]): a Nao kick is retargeted to it (docs/t1.md)",
+    )
+
+
 def add_sim_options(parser: argparse.ArgumentParser, sims: tuple[str, ...] = SIMS) -> None:
     """--sim (and, where the league's server is a choice, --server and --monitor-port)."""
     parser.add_argument(
@@ -111,7 +125,9 @@ def add_sim_options(parser: argparse.ArgumentParser, sims: tuple[str, ...] = SIM
         choices=sims,
         default=sims[0],
         help=f"simulator the kicks run in (default: {sims[0]}, k2p's kick world"
-        + (", or simspark: the league's server rcssserver3d)" if "simspark" in sims else ")"),
+        + (", or simspark: the league's server rcssserver3d" if "simspark" in sims else "")
+        + (", or rcssmj: RCSSServerMJ's official simulation in-process, --robot t1 only" if "rcssmj" in sims else "")
+        + ")",
     )
     if "simspark" in sims:
         parser.add_argument(
@@ -128,9 +144,23 @@ def add_sim_options(parser: argparse.ArgumentParser, sims: tuple[str, ...] = SIM
 
 
 def world_factory_from(args: argparse.Namespace):
-    """The simulator factory ``evaluate(make_world=...)`` takes, from --sim/--server/--monitor-port."""
+    """The simulator factory ``evaluate(make_world=...)`` takes, from --robot/--sim/--server/--monitor-port."""
     from k2p.motion.errors import ConfigError
 
+    if getattr(args, "robot", "nao") == "t1":
+        if getattr(args, "server", None) is not None:
+            raise ConfigError("--server is SimSpark's; the T1 runs in-process (--sim rcssmj) or in k2p's world")
+        if args.sim == "rcssmj":
+            from k2p.motion.t1.official import OfficialT1World
+
+            return OfficialT1World
+        if args.sim == "mujoco":
+            from k2p.motion.t1.world import T1KickWorld
+
+            return T1KickWorld
+        raise ConfigError(f"--sim {args.sim} has no T1; valid with --robot t1: mujoco, rcssmj")
+    if args.sim == "rcssmj":
+        raise ConfigError("--sim rcssmj runs RCSSServerMJ's T1: add --robot t1 (it has no Nao)")
     if args.sim == "mujoco":
         if getattr(args, "server", None) is not None or getattr(args, "monitor_port", None) is not None:
             raise ConfigError("--server and --monitor-port need --sim simspark")
@@ -192,10 +222,52 @@ def protocol_from(args: argparse.Namespace) -> Protocol:
     return Protocol(foot=args.foot, start=args.start, after=args.after)
 
 
-def world_config_from(args: argparse.Namespace, robot_type: int) -> WorldConfig:
+def world_config_from(args: argparse.Namespace, robot_type):
+    """The world configuration for the source's robot (the Nao's ``WorldConfig`` or the T1's)."""
+    if robot_type == "t1":
+        from k2p.motion.t1.sim import T1WorldConfig
+
+        return T1WorldConfig(ball_offset_range_m=args.ball_offset)
     from k2p.motion.world import WorldConfig
 
     return WorldConfig(robot_type=robot_type, ball_offset_range_m=args.ball_offset)
+
+
+def robot_kick_source(args: argparse.Namespace, command: str, source: KickSource) -> KickSource:
+    """The source for ``--robot``: as loaded for the Nao; for the T1 a T1 file as it is, a Nao
+    keyframe file retargeted to the T1 (its retarget figures noted)."""
+    from k2p.motion.errors import ConfigError
+
+    if getattr(args, "robot", "nao") == "nao":
+        if source.robot_type == "t1":
+            raise ConfigError(f"{args.source} is a T1 kick: add --robot t1")
+        return source
+    if source.robot_type == "t1":
+        return source
+    if source.kind != "keyframes":
+        raise ConfigError(f"--robot t1 retargets Nao keyframe files; {args.source} is a {source.kind} source of a Nao")
+    from k2p.motion.formats import load_motion
+    from k2p.motion.sources import keyframe_source
+    from k2p.motion.t1.retarget import retarget_to_t1
+
+    motion = call_collecting(
+        lambda: load_motion(
+            args.source,
+            fmt=args.fmt,
+            robot_type=args.robot_type,
+            params=tuple(args.params),
+            skill=args.skill,
+            strict=args.strict,
+        )
+    )[0]
+    kick = retarget_to_t1(motion)
+    r = kick.report
+    note(
+        command,
+        f"{source.name} retargeted to the T1: path scale {r.scale:.2f}, path error max {r.path_error_max_mm:.2f} mm, "
+        f"support slide {r.support_slide_max_mm:.3f} mm, {r.limited_samples} of {r.samples} samples out of reach",
+    )
+    return KickSource(kick.motion.name, keyframe_source(kick.motion), "t1")
 
 
 def note(command: str, text: str) -> None:
