@@ -26,6 +26,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "log-import": ("log_import", "robots, joint angles and kicks from a SimSpark monitor log"),
     "tune": ("tune", "search a keyframe kick's parameters (simulated annealing, DE, CMA-ES)"),
     "kick-table": ("kick_table", "kick look-up table: build a grid of kick variants, query it for a target"),
+    "agent": ("agent", "a Booster T1 client of RCSSServerMJ that beams, waits and kicks"),
 }
 
 
