@@ -13,6 +13,8 @@ referee's ``drop_ball`` (play on). The joint angles the policy sees are the perc
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ..errors import ConfigError
@@ -44,7 +46,8 @@ class OfficialT1World(T1Sim):
     def __init__(self, config: T1WorldConfig | None = None) -> None:
         super().__init__(config)
         self._lib = _rcsssmj()
-        self.sim = None
+        self.sim: Any = None
+        self.agent: Any = None
         self._start()
 
     def _start(self) -> None:
