@@ -8,7 +8,8 @@ motion; the target's support sole is held at the same place. Per sample the targ
 * kicking sole relative to the support sole = the source's, its position displacement from the
   zero-pose stance scaled by the leg-length ratio: ``p0_t + s (p_src - p0_s)``;
 * torso orientation in the world = the source's;
-* CoM over the support foot (x, y) = the source's, times ``com_scale`` (1; the path scale when None);
+* CoM over the support foot (x, y) = the source's times ``com_scale``, or (None) the target's standing
+  CoM plus the source's CoM displacement times the path scale;
 * the kicking foot's contact points stay above the ground (one-sided);
 * posture = the source angles mapped by the `JointCorrespondence` (arms, head, and whatever the
   tasks leave free);
@@ -60,8 +61,9 @@ class RetargetConfig:
     """Scale of the kicking sole's displacement; None: target leg length / source leg length."""
     com_scale: float | None = 1.0
     """Scale of the CoM's horizontal position relative to the support sole: 1 keeps the source's
-    (Nao to Nao); None takes the path scale (a robot of other proportions: the T1, whose feet
-    stand twice as far apart, keeps the CoM at the same fraction of its stance)."""
+    (Nao to Nao). None: a robot of other proportions (the T1, feet twice as far apart, CoM ahead
+    of its sole centre when it stands): its CoM starts where its own neutral (standing) pose has
+    it and moves by the source's CoM displacement times the path scale."""
     reach_tolerance_m: float = 0.001
     """A sample is out of reach when the kicking sole is more than this off its path [m] and the
     speed limit, the ground or a joint range held the leg back."""
@@ -179,7 +181,13 @@ def retarget(
     p0_tgt = _zero_stance(target, side)
     posture = np.clip(correspondence.map(q_src, source, target), target.lower_rad, target.upper_rad)
     com_target = src_world.com_m.copy()
-    com_target[:, :2] *= scale if config.com_scale is None else config.com_scale
+    if config.com_scale is None:
+        # the CoM's displacement from the start, scaled like the path, from the target's own
+        # CoM at its neutral pose (its standing pose)
+        neutral = support_world(target, target.neutral_q_rad[None], side).com_m[0]
+        com_target[:, :2] = neutral[:2] + scale * (src_world.com_m[:, :2] - src_world.com_m[0, :2])
+    else:
+        com_target[:, :2] *= config.com_scale
 
     q_out = np.empty((n, len(target.joint_names)))
     q_full = []

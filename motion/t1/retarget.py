@@ -12,17 +12,24 @@ standing twice as far apart), inside the T1's ranges and speed bound, and sample
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
 
+import numpy as np
+
+from ..errors import ConfigError
 from ..interpolate import default_start_pose, interpolate
+from ..joints import CYCLE_S
 from ..keyframe import KeyframeMotion
 from ..retarget import RetargetConfig, RetargetReport, nao_adapter, retarget
 from ..sampled import keyframes_from_trajectory
+from ..trajectory import Trajectory
 from .aliases import nao_to_t1
 from .model import t1_adapter
 from .table import ROBOT
 
 T1_RETARGET = RetargetConfig(com_scale=None)
+TIME_SCALE: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -31,12 +38,29 @@ class T1Kick:
     report: RetargetReport
 
 
-def retarget_to_t1(motion: KeyframeMotion, config: RetargetConfig = T1_RETARGET) -> T1Kick:
-    """The T1 version of a Nao keyframe motion and the retarget's report (see the module)."""
+def retarget_to_t1(
+    motion: KeyframeMotion, config: RetargetConfig = T1_RETARGET, *, time_scale: float = TIME_SCALE
+) -> T1Kick:
+    """The T1 version of a Nao keyframe motion and the retarget's report (see the module);
+    ``time_scale`` stretches the retargeted path in time (resampled at 20 ms)."""
     from ..joints import nao_type
 
+    if not (math.isfinite(time_scale) and time_scale > 0):
+        raise ConfigError(f"time_scale must be a positive number, got {time_scale!r}")
     source = nao_adapter(nao_type(motion.robot_type, "retargeting to the T1"))
     result = retarget(interpolate(motion), source, t1_adapter(), config, correspondence=nao_to_t1())
     name = f"{motion.name or 'kick'}_t1"
-    kf = keyframes_from_trajectory(result.trajectory, start_q_rad=default_start_pose(ROBOT), name=name)
+    kf = keyframes_from_trajectory(
+        stretched(result.trajectory, time_scale), start_q_rad=default_start_pose(ROBOT), name=name
+    )
     return T1Kick(kf, result.report)
+
+
+def stretched(trajectory: Trajectory, time_scale: float) -> Trajectory:
+    """The path played ``time_scale`` times slower, sampled every 20 ms (linear between samples)."""
+    if time_scale == 1.0:
+        return trajectory
+    t = np.asarray(trajectory.time_s) - trajectory.time_s[0]
+    grid = np.arange(0.0, t[-1] * time_scale + 1e-9, CYCLE_S)
+    q = np.stack([np.interp(grid, t * time_scale, col) for col in np.asarray(trajectory.q_rad).T], axis=1)
+    return replace(trajectory, time_s=grid, q_rad=q, q_target_rad=None)
