@@ -39,6 +39,7 @@ from .solve import Box, PoseSolution, joint_box, solve_pose
 from .tasks import ComTask, FrameOrientationTask, FramePoseTask, GroundTask, PostureTask, RelativePoseTask
 
 SUPPORT_CHOICES: tuple[str, ...] = ("auto", "left", "right")
+COM_MODES: tuple[str, ...] = ("source", "stance")
 
 
 @dataclass(frozen=True)
@@ -59,11 +60,14 @@ class RetargetConfig:
     enforce_speed_limit: bool = True
     path_scale: float | None = None
     """Scale of the kicking sole's displacement; None: target leg length / source leg length."""
-    com_scale: float | None = 1.0
-    """Scale of the CoM's horizontal position relative to the support sole: 1 keeps the source's
-    (Nao to Nao). None: a robot of other proportions (the T1, feet twice as far apart, CoM ahead
-    of its sole centre when it stands): its CoM starts where its own neutral (standing) pose has
-    it and moves by the source's CoM displacement times the path scale."""
+    com_mode: str = "source"
+    """Where the CoM goes over the support foot: ``source``, the source's position relative to the
+    support sole (Nao to Nao); ``stance``, for a robot of other proportions (the T1: feet twice as
+    far apart, CoM ahead of its sole centre when it stands): sideways, the target's own standing
+    CoM (its neutral pose) plus the source's sideways CoM displacement times the path scale;
+    forwards, the target's standing CoM plus ``com_forward_offset_m``, held."""
+    com_forward_offset_m: float = 0.0
+    """``com_mode = "stance"``: the CoM's forward offset from the target's standing CoM [m]."""
     reach_tolerance_m: float = 0.001
     """A sample is out of reach when the kicking sole is more than this off its path [m] and the
     speed limit, the ground or a joint range held the leg back."""
@@ -90,8 +94,10 @@ class RetargetConfig:
             raise ConfigError(
                 f"path_scale must be a positive number or None (leg-length ratio), got {self.path_scale!r}"
             )
-        if self.com_scale is not None and not (math.isfinite(self.com_scale) and self.com_scale > 0):
-            raise ConfigError(f"com_scale must be a positive number or None (the path scale), got {self.com_scale!r}")
+        if self.com_mode not in COM_MODES:
+            raise ConfigError(f"com_mode {self.com_mode!r}; valid: {', '.join(COM_MODES)}")
+        if not math.isfinite(self.com_forward_offset_m):
+            raise ConfigError(f"com_forward_offset_m must be finite, got {self.com_forward_offset_m!r}")
         if not self.max_iterations >= 1:
             raise ConfigError(f"max_iterations must be >= 1, got {self.max_iterations!r}")
 
@@ -181,13 +187,10 @@ def retarget(
     p0_tgt = _zero_stance(target, side)
     posture = np.clip(correspondence.map(q_src, source, target), target.lower_rad, target.upper_rad)
     com_target = src_world.com_m.copy()
-    if config.com_scale is None:
-        # the CoM's displacement from the start, scaled like the path, from the target's own
-        # CoM at its neutral pose (its standing pose)
+    if config.com_mode == "stance":
         neutral = support_world(target, target.neutral_q_rad[None], side).com_m[0]
-        com_target[:, :2] = neutral[:2] + scale * (src_world.com_m[:, :2] - src_world.com_m[0, :2])
-    else:
-        com_target[:, :2] *= config.com_scale
+        com_target[:, 0] = neutral[0] + config.com_forward_offset_m
+        com_target[:, 1] = neutral[1] + scale * (src_world.com_m[:, 1] - src_world.com_m[0, 1])
 
     q_out = np.empty((n, len(target.joint_names)))
     q_full = []

@@ -3,9 +3,8 @@
 ``retarget_to_t1(motion)`` interpolates the Nao motion (its own runtime's timing), retargets it
 from its Nao type onto the T1 (``t1_adapter``, the alias table ``nao_to_t1`` for the posture),
 with the kicking sole's path scaled by the leg-length ratio (0.558 / 0.272 = 2.05 from type 0),
-the support sole flat and still, the CoM over the support foot at the same fraction of the
-stance (``RetargetConfig.com_scale = None``: the CoM offset scaled like the path, the T1's feet
-standing twice as far apart), inside the T1's ranges and speed bound, and samples the result as a
+the support sole flat and still, the CoM over the support foot (``T1_RETARGET``), inside the
+T1's ranges and speed bound; plays the result ``TIME_SCALE`` times slower and samples it as a
 ``reach`` keyframe motion of 20 ms frames led in from the T1's standing pose (played by the
 ``PDKeyframePlayer``).
 """
@@ -28,8 +27,13 @@ from .aliases import nao_to_t1
 from .model import t1_adapter
 from .table import ROBOT
 
-T1_RETARGET = RetargetConfig(com_scale=None)
-TIME_SCALE: float = 1.0
+T1_RETARGET = RetargetConfig(com_mode="stance", com_forward_offset_m=-0.025)
+"""The CoM over the T1's support foot: sideways as the Nao's, scaled; forwards held 2.5 cm behind
+where the T1's standing pose has it (3.4 cm ahead of the sole centre), which leaves room for the
+forward pitch the back-swing of a 6 kg leg gives the robot (docs/t1.md: the choice, measured)."""
+TIME_SCALE: float = 1.3
+"""The retargeted path is played 1.3 times slower than the Nao's (a longer leg swings slower:
+Froude scaling gives sqrt(2.05) = 1.43; 1.3 is where the T1 kicks without falling, docs/t1.md)."""
 
 
 @dataclass(frozen=True)

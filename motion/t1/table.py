@@ -12,7 +12,9 @@ What the model does not give, and k2p chooses:
 * a speed limit: the model has none (``velocityLimit`` is infinite); ``MAX_SPEED_RAD_S`` bounds
   interpolation and retargeting, as the Nao's 6.14 rad/s does;
 * the PD gains a keyframe kick sends with every command (``kp`` [N·m/rad], ``kd`` [N·m·s/rad]):
-  stiff legs (the note's check: kp 200, kd 5 stands, kp 60, kd 2 falls), softer arms and head.
+  stiff legs and stiffer ankles (on one foot the robot is an inverted pendulum of m·g·h = 31.6 ·
+  9.81 · 0.57 = 177 N·m/rad: an ankle kp below that cannot hold it; with legs 200/5 and ankles
+  150/3 the retargeted kick's first pose falls over), softer arms and head.
 """
 
 from __future__ import annotations
@@ -43,8 +45,8 @@ class T1Joint:
     kd: float
 
 
-_LEG_KP, _LEG_KD = 200.0, 5.0
-_ANKLE_KP, _ANKLE_KD = 150.0, 3.0
+_LEG_KP, _LEG_KD = 400.0, 6.0
+_ANKLE_KP, _ANKLE_KD = 500.0, 3.0
 _ARM_KP, _ARM_KD = 40.0, 1.0
 _HEAD_KP, _HEAD_KD = 20.0, 0.5
 
