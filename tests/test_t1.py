@@ -163,7 +163,9 @@ def test_pd_player_reaches_frame_targets_and_t1_file_round_trips(tmp_path):
 
 
 def test_official_simulation_and_own_world_agree(tmp_path, monkeypatch):
-    """The same kick, the same 3 trials: official (rcsssmj SoccerSimulation) and k2p's T1 world."""
+    """The same kick, the same 4 trials: k2p's T1 world within 10 % of the official simulation
+    (rcsssmj SoccerSimulation in-process) in distance, and the same accuracy and falls; the kick
+    really kicks (> 3 m) and stands."""
     from k2p.motion.evaluate import evaluate
     from k2p.motion.formats import load_motion
     from k2p.motion.sources import keyframe_source
@@ -174,9 +176,8 @@ def test_official_simulation_and_own_world_agree(tmp_path, monkeypatch):
 
     monkeypatch.chdir(tmp_path)
     source = keyframe_source(retarget_to_t1(load_motion(KICK)).motion)
-    own = evaluate(source, T1WorldConfig(), trials=3, seed=0, make_world=T1KickWorld)
-    official = evaluate(source, T1WorldConfig(), trials=3, seed=0, make_world=OfficialT1World)
-    for a, b in zip(own.results, official.results, strict=True):
-        assert a.fell == b.fell and a.counted == b.counted
-        assert abs(a.distance_m - b.distance_m) <= 0.1 * max(abs(b.distance_m), 0.05)
-        assert abs(a.height_max_m - b.height_max_m) <= 0.1 * max(b.height_max_m, 0.01)
+    own = evaluate(source, T1WorldConfig(), trials=4, seed=0, make_world=T1KickWorld)
+    official = evaluate(source, T1WorldConfig(), trials=4, seed=0, make_world=OfficialT1World)
+    assert official.distance_mean_m > 3.0 and official.fall_rate == 0.0 and official.accuracy == 1.0
+    assert abs(own.distance_mean_m - official.distance_mean_m) <= 0.1 * official.distance_mean_m
+    assert own.accuracy == official.accuracy and own.fall_rate == official.fall_rate

@@ -73,6 +73,7 @@ def test_agent_plays_a_whole_kick_and_sees_the_ball(agent_run):
     assert agent_run["ball_sightings"] >= 100
 
 
-@pytest.mark.xfail(strict=True, reason="the retargeted T1 kick falls before its foot reaches the ball (docs/t1.md)")
 def test_agent_kick_moves_the_ball_a_metre(agent_run):
+    """The default kick retargeted to the T1, in the real server: the ball, as the agent's vision
+    sees it, has moved at least 1 m."""
     assert agent_run["ball_moved_m"] >= 1.0

@@ -127,9 +127,9 @@ class Camera:
 
 @dataclass(frozen=True)
 class AgentPlan:
-    beam_xy_m: tuple[float, float] = (-0.31, 0.106)
+    beam_xy_m: tuple[float, float] = (-0.28, 0.106)
     """Where the torso is beamed (field frame, left team: x towards the right goal); the ball waits
-    at the centre spot, 0.03 m in front of the right toe."""
+    at the centre spot, about 0.03 m in front of the right toe (as the evaluation protocol places it)."""
     wait_s: float = 1.0
     after_s: float = 4.0
     head_pitch_rad: float = 1.0
