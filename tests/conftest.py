@@ -2,7 +2,8 @@
 
 Tiers (markers registered in pyproject, ``--strict-markers``): ``slow`` (run by ``.ci/run`` after
 the fast suite), ``browser`` (needs headless Chromium: skipped on a machine without it, a
-failure in CI), ``simspark`` (needs the real server).
+failure in CI), ``simspark`` (needs the real server), ``rcssmj`` (needs the extra ``.[rcssmj]``: the
+T1 tests import ``rcsssmj`` and fail without it, in CI and elsewhere; ``.ci/run`` installs it).
 """
 
 from __future__ import annotations
