@@ -13,8 +13,12 @@ referee's ``drop_ball`` (play on). The joint angles the policy sees are the perc
 
 from __future__ import annotations
 
+import contextlib
+import sys
+import threading
 from typing import Any
 
+import mujoco
 import numpy as np
 
 from ..errors import ConfigError
@@ -34,6 +38,31 @@ def _rcsssmj():
     except ModuleNotFoundError as exc:
         raise ConfigError(EXTRA_HINT) from exc
     return SoccerSimulation, create_soccer_field, create_soccer_rule_book, InitRequest, MotorAction
+
+
+_WARNING_LOCK = threading.Lock()
+
+
+@contextlib.contextmanager
+def _quirk_b_warnings_held():
+    """MuJoCo's "Nan, Inf or huge value in CTRL" warnings of quirk (b), printed to stdout by
+    default (they would spoil ``--json``), held back while a player joins: the control inputs are
+    cleared right after. Other warnings pass to the previous handler."""
+    with _WARNING_LOCK:
+        previous = mujoco.get_mju_user_warning()
+
+        def hold(message: str) -> None:
+            if "in CTRL" not in message:
+                if previous is not None:
+                    previous(message)
+                else:
+                    print(f"WARNING: {message}", file=sys.stderr)
+
+        mujoco.set_mju_user_warning(hold)
+        try:
+            yield
+        finally:
+            mujoco.set_mju_user_warning(previous)
 
 
 def _trunc2(values: np.ndarray) -> np.ndarray:
@@ -56,7 +85,8 @@ class OfficialT1World(T1Sim):
         if not sim.init():
             raise ConfigError("rcsssmj: SoccerSimulation.init() failed")
         sim.step([])  # quirk (a)
-        agent = sim.add_players([init_request(MODEL_NAME, TEAM, 1)])[0]
+        with _quirk_b_warnings_held():
+            agent = sim.add_players([init_request(MODEL_NAME, TEAM, 1)])[0]
         if agent is None:
             raise ConfigError("rcsssmj refused the T1 player")
         sim.mj_data.ctrl[:] = 0.0  # quirk (b)
