@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ConfigError, FormatError
-from .joints import RobotId, check_robot, is_nao
+from .joints import RobotId, check_robot, is_nao, robot_label
 from .joints import joint_names as canonical_joint_names
 from .npz_file import read_npz, write_npz
 from .trajectory import Trajectory
@@ -301,7 +301,7 @@ def describe_dataset(dataset: Dataset) -> dict:
 def format_description(info: dict) -> str:
     """Human-readable lines of `describe_dataset`."""
     lines = [
-        f"dataset (schema {info['schema_version']}): type-{info['robot_type']} Nao, {info['joints']} joints, "
+        f"dataset (schema {info['schema_version']}): {robot_label(info['robot_type'])}, {info['joints']} joints, "
         f"{info['samples']} samples every {info['dt_s'] * 1000:.0f} ms "
         f"({info['motion_duration_s']:.2f} s motion + {info['hold_samples']} hold)",
         f"interpolation: {info['interpolation']}",

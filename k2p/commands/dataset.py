@@ -32,6 +32,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="T2",
         help="retarget the motion to body type T2 with Pinocchio IK",
     )
+    parser.add_argument(
+        "--robot",
+        choices=("nao", "t1"),
+        default="nao",
+        help="t1: retarget the Nao motion to RCSSServerMJ's Booster T1 (docs/t1.md; needs the extra .[rcssmj]), "
+        "played 1.3 times slower, sampled every 20 ms",
+    )
     parser.add_argument("--dt", type=float, default=0.02, metavar="S", help="sample spacing [s] (default: 0.02)")
     parser.add_argument(
         "--hold",
@@ -69,6 +76,7 @@ def run(args: argparse.Namespace) -> int:
     from k2p.motion.dataset import build_dataset, describe_dataset, format_description, save_dataset
     from k2p.motion.formats import load_motion, save_motion
     from k2p.motion.interpolate import interpolate
+    from k2p.motion.joints import robot_label
 
     check_output(args.output, (".npz",), "dataset")
     if args.keyframes_out is not None:
@@ -90,7 +98,21 @@ def run(args: argparse.Namespace) -> int:
     notes = [str(w.message) for w in caught]
     trajectory = interpolate(motion, method=args.interp, dt_s=args.dt)
     extra: dict = {"format_warnings": notes} if notes else {}
-    if args.retarget_to is not None:  # the same type too: the ground and speed checks still apply
+    if args.robot == "t1":
+        from k2p.motion.errors import ConfigError
+        from k2p.motion.t1.retarget import retarget_trajectory_to_t1
+
+        if args.retarget_to is not None or args.path_scale is not None or args.support_foot != "auto":
+            raise ConfigError(
+                "--robot t1 retargets with the T1's settings: leave out --retarget-to, --path-scale, --support-foot"
+            )
+        if args.dt != 0.02:
+            raise ConfigError("--robot t1 samples every 20 ms (the server's cycle): leave out --dt")
+        with tqdm(total=len(trajectory.time_s), desc="retarget to the T1", unit="sample", file=sys.stderr,
+                  disable=None, leave=False, mininterval=0.5) as bar:  # fmt: skip
+            trajectory, report = retarget_trajectory_to_t1(trajectory, progress=bar.update)
+        extra["retarget"] = report.as_dict()
+    elif args.retarget_to is not None:  # the same type too: the ground and speed checks still apply
         from k2p.motion.retarget import RetargetConfig, nao_adapter, retarget
 
         with tqdm(
@@ -120,7 +142,7 @@ def run(args: argparse.Namespace) -> int:
         kf = keyframes_from_trajectory(
             trajectory,
             start_q_rad=default_start_pose(trajectory.robot_type),
-            name=f"{motion.name or args.input.stem} (type {trajectory.robot_type})",
+            name=f"{motion.name or args.input.stem} ({robot_label(trajectory.robot_type)})",
         )
         save_motion(kf, args.keyframes_out)
     info = describe_dataset(dataset)

@@ -12,6 +12,7 @@ T1's ranges and speed bound; plays the result ``TIME_SCALE`` times slower and sa
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -47,17 +48,28 @@ def retarget_to_t1(
 ) -> T1Kick:
     """The T1 version of a Nao keyframe motion and the retarget's report (see the module);
     ``time_scale`` stretches the retargeted path in time (resampled at 20 ms)."""
+    trajectory, report = retarget_trajectory_to_t1(interpolate(motion), config, time_scale=time_scale)
+    name = f"{motion.name or 'kick'}_t1"
+    kf = keyframes_from_trajectory(trajectory, start_q_rad=default_start_pose(ROBOT), name=name)
+    return T1Kick(kf, report)
+
+
+def retarget_trajectory_to_t1(
+    trajectory: Trajectory,
+    config: RetargetConfig = T1_RETARGET,
+    *,
+    time_scale: float = TIME_SCALE,
+    progress: Callable[[int], None] | None = None,
+) -> tuple[Trajectory, RetargetReport]:
+    """A Nao joint trajectory retargeted onto the T1 and stretched by ``time_scale``, and the
+    retarget's report (``progress(1)`` after each sample)."""
     from ..joints import nao_type
 
     if not (math.isfinite(time_scale) and time_scale > 0):
         raise ConfigError(f"time_scale must be a positive number, got {time_scale!r}")
-    source = nao_adapter(nao_type(motion.robot_type, "retargeting to the T1"))
-    result = retarget(interpolate(motion), source, t1_adapter(), config, correspondence=nao_to_t1())
-    name = f"{motion.name or 'kick'}_t1"
-    kf = keyframes_from_trajectory(
-        stretched(result.trajectory, time_scale), start_q_rad=default_start_pose(ROBOT), name=name
-    )
-    return T1Kick(kf, result.report)
+    source = nao_adapter(nao_type(trajectory.robot_type, "retargeting to the T1"))
+    result = retarget(trajectory, source, t1_adapter(), config, correspondence=nao_to_t1(), progress=progress)
+    return stretched(result.trajectory, time_scale), result.report
 
 
 def stretched(trajectory: Trajectory, time_scale: float) -> Trajectory:
