@@ -19,6 +19,7 @@ import torch
 
 from k2p.motion.errors import ConfigError, FormatError
 from k2p.motion.fileio import write_with
+from k2p.motion.joints import is_nao, robot_label
 
 from .network import CloneConfig, CloneNet
 
@@ -134,9 +135,10 @@ def _check_state(path: Path, net: CloneNet, state: dict) -> None:
 
 
 def config_summary(config: CloneConfig) -> str:
-    """``type 0, input time, 1-75-50-23``."""
+    """``type 0, input time, 1-75-50-23`` (``T1, ...`` for the T1)."""
     sizes = "-".join(str(s) for s in (config.n_inputs, *config.hidden, config.n_outputs))
-    return f"type {config.robot_type}, input {config.input}, {sizes}"
+    robot = f"type {config.robot_type}" if is_nao(config.robot_type) else robot_label(config.robot_type)
+    return f"{robot}, input {config.input}, {sizes}"
 
 
 def describe_checkpoint(path: str | Path) -> dict:

@@ -26,7 +26,7 @@ import torch
 from torch import nn
 
 from k2p.motion.errors import ConfigError
-from k2p.motion.joints import CYCLE_S, check_robot_type, joint_names
+from k2p.motion.joints import CYCLE_S, RobotId, check_robot, joint_names
 
 INPUT_KINDS: tuple[str, ...] = ("time", "phase", "state")
 PUBLISHED_HIDDEN: tuple[int, ...] = (75, 50)
@@ -37,7 +37,7 @@ STATE_LOOKAHEAD_CYCLES: int = 2
 class CloneConfig:
     """Everything needed to rebuild a clone network (saved as JSON in its checkpoint)."""
 
-    robot_type: int
+    robot_type: RobotId
     duration_s: float
     """Length of the cloned motion [s]; time inputs are clamped to [0, duration_s]."""
     input: str = "time"
@@ -51,7 +51,7 @@ class CloneConfig:
     """The dataset (or motion) this net was cloned from, for provenance."""
 
     def __post_init__(self) -> None:
-        check_robot_type(self.robot_type)
+        object.__setattr__(self, "robot_type", check_robot(self.robot_type))
         object.__setattr__(self, "hidden", tuple(int(h) for h in self.hidden))
         if self.input not in INPUT_KINDS:
             raise ConfigError(f"clone input {self.input!r} is not known; valid: {', '.join(INPUT_KINDS)}")

@@ -28,7 +28,7 @@ import numpy as np
 
 from k2p.motion.command import UTHold, reach_velocity
 from k2p.motion.errors import FormatError, exception_reason
-from k2p.motion.joints import limits_rad, max_speed_rad_s
+from k2p.motion.joints import actuation_kind, limits_rad, max_speed_rad_s
 from k2p.motion.policy import Action, Observation
 
 from .network import CloneConfig
@@ -59,6 +59,7 @@ class ClonePolicy:
         self._last_target: np.ndarray | None = None
         self._hold = UTHold()
         self._done = False
+        self._pd = actuation_kind(config.robot_type) == "pd"
 
     def reset(self, obs: Observation) -> None:
         self._previous = np.zeros(self.config.n_joints)
@@ -79,6 +80,8 @@ class ClonePolicy:
         return np.asarray(self._evaluate(rows), dtype=float)
 
     def act(self, obs: Observation) -> Action:
+        if self._pd:
+            return self._act_pd(obs)
         c = self.config
         j, dt, t = c.n_joints, c.cycle_s, obs.time_s
         q = np.asarray(obs.q_rad, dtype=float)
@@ -104,6 +107,27 @@ class ClonePolicy:
         v = np.clip(v, -self._max_speed, self._max_speed)
         self._previous = v
         return Action(joint_velocity_rad_s=v, q_target_rad=np.array(target), done=self._done)
+
+    def _act_pd(self, obs: Observation) -> Action:
+        """For a PD robot (the T1): q* = the net's pose at the end of this cycle, dq* = the slope
+        from its pose now; after the end flag, hold the last target (dq* = 0)."""
+        c = self.config
+        j, dt, t = c.n_joints, c.cycle_s, obs.time_s
+        if not self._done:
+            if c.input == "state":
+                y = self._query([t], obs)
+                target, flag = y[0, :j], y[0, j]
+                now = self._last_target if self._last_target is not None else np.asarray(obs.q_rad, dtype=float)
+            else:
+                y = self._query([t + dt, t], obs)
+                target, flag, now = y[0, :j], y[0, j], y[1, :j]
+            self._done = bool(flag > 0.5) or t + dt > c.duration_s + 1e-9
+            if not self._done:
+                target = np.clip(target, self._lower, self._upper)
+                self._last_target = target
+                return Action(joint_velocity_rad_s=(target - now) / dt, q_target_rad=np.array(target), done=False)
+        held = np.asarray(obs.q_rad, dtype=float) if self._last_target is None else self._last_target
+        return Action(joint_velocity_rad_s=np.zeros(j), q_target_rad=np.array(held), done=True)
 
 
 def torch_evaluator(net) -> Evaluator:

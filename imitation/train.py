@@ -18,7 +18,7 @@ import numpy as np
 import torch
 
 from k2p.motion.errors import ConfigError
-from k2p.motion.joints import max_speed_rad_s
+from k2p.motion.joints import RobotId, max_speed_rad_s, robot_label
 
 from .data import CloneSamples, augment_state
 from .network import PUBLISHED_HIDDEN, CloneConfig, CloneNet, split_output
@@ -107,7 +107,7 @@ class TrainResult:
 
 def build_net(
     samples: CloneSamples,
-    robot_type: int,
+    robot_type: RobotId,
     hidden=(75, 50),
     negative_slope: float = 0.01,
     cycle_s: float = 0.02,
@@ -126,7 +126,7 @@ def build_net(
     )
     if samples.q_rad.shape[1] != config.n_joints:
         raise ConfigError(
-            f"samples have {samples.q_rad.shape[1]} joints; a type-{robot_type} Nao has {config.n_joints}"
+            f"samples have {samples.q_rad.shape[1]} joints; a {robot_label(robot_type)} has {config.n_joints}"
         )
     with torch.random.fork_rng(devices=[]):
         torch.manual_seed(seed)
@@ -153,7 +153,7 @@ def _speed_excess(q_pred: torch.Tensor, max_step_rad: torch.Tensor) -> torch.Ten
     return torch.mean(excess**2)
 
 
-def fast_sample_weights(samples: CloneSamples, robot_type: int, fast_weight: float) -> np.ndarray:
+def fast_sample_weights(samples: CloneSamples, robot_type: RobotId, fast_weight: float) -> np.ndarray:
     """(N,) loss weight per sample: 1 + fast_weight · s², normalised to mean 1, with s the fastest
     joint step into or out of the sample as a fraction of the speed limit (the swing of a kick
     gets the most weight)."""
@@ -275,7 +275,7 @@ def _train(net, samples, eval_samples, config, progress) -> TrainResult:
 
 def fit(
     samples: CloneSamples,
-    robot_type: int,
+    robot_type: RobotId,
     config: TrainConfig | None = None,
     source: str = "",
     progress: Callable[[int, float, float], None] | None = None,
@@ -313,7 +313,7 @@ def clone_dataset(
     samples = samples_from_training_arrays(arrays, input)
     result = fit(
         samples,
-        int(dataset.robot_type),
+        dataset.robot_type,
         config,
         source=dataset_path or str(dataset.source),
         progress=progress,
@@ -325,7 +325,7 @@ def clone_dataset(
         "dataset": dataset_path,
         "dataset_source": str(dataset.source),
         "dataset_source_sha256": str(dataset.source_sha256),
-        "robot_type": int(dataset.robot_type),
+        "robot_type": dataset.robot_type,
         "input": input,
         "targets": arrays.targets,
         "targets_note": arrays.note,

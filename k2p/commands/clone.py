@@ -23,6 +23,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     hidden = ",".join(map(str, PUBLISHED_HIDDEN))
     parser.add_argument("dataset", type=Path, help="dataset .npz (from `k2p dataset`)")
     parser.add_argument(
+        "--robot",
+        choices=("nao", "t1"),
+        default="nao",
+        help="the robot the dataset is for (default nao); t1: a dataset from `k2p dataset --robot t1` (docs/t1.md)",
+    )
+    parser.add_argument(
         "-o",
         "--output",
         type=Path,
@@ -130,6 +136,15 @@ def run(args: argparse.Namespace) -> int:
 
     check_output(args.output, (".pt",), "clone checkpoint", "`k2p export CLONE.pt -o OUT.onnx` writes ONNX")
     dataset = load_dataset(args.dataset)
+    if (dataset.robot_type == "t1") != (args.robot == "t1"):
+        from k2p.motion.errors import ConfigError
+
+        what = (
+            "a T1 dataset: add --robot t1"
+            if dataset.robot_type == "t1"
+            else "a Nao dataset (`k2p dataset --robot t1` makes a T1 one)"
+        )
+        raise ConfigError(f"{args.dataset} is {what}")
     config = TrainConfig(
         epochs=args.epochs,
         lr=args.lr,
