@@ -71,19 +71,21 @@ def _robot_model(robot_type: int) -> mujoco.MjModel:
 
 def soles_in_torso(robot_type: RobotId, q_rad: np.ndarray) -> dict[str, np.ndarray]:
     """Sole body positions in the torso frame, (T, 3) per side, for joint paths (T, n_joints)."""
-    if not is_nao(robot_type):
-        from .t1.model import soles_in_torso as t1_soles
-
-        return t1_soles(q_rad)
-    robot_type = nao_type(robot_type)
-    model = _robot_model(robot_type)
-    data = mujoco.MjData(model)
     names = joint_names(robot_type)
-    adr = np.array([model.joint(n).qposadr[0] for n in names])
+    if is_nao(robot_type):
+        model = _robot_model(nao_type(robot_type))
+        adr = np.array([model.joint(n).qposadr[0] for n in names])
+        soles = _SOLE_BODY
+    else:
+        from .t1.model import FOOT_BODIES, model_qpos_address, mujoco_robot_shared
+
+        model = mujoco_robot_shared()
+        adr, soles = model_qpos_address(model), FOOT_BODIES
     q = np.atleast_2d(np.asarray(q_rad, dtype=float))
     if q.shape[1] != len(names):
-        raise ConfigError(f"joint path has {q.shape[1]} joints; type {robot_type} has {len(names)}")
-    bodies = {side: model.body(name).id for side, name in _SOLE_BODY.items()}
+        raise ConfigError(f"joint path has {q.shape[1]} joints; robot {robot_type} has {len(names)}")
+    data = mujoco.MjData(model)
+    bodies = {side: model.body(name).id for side, name in soles.items()}
     torso = model.body("torso").id
     out = {side: np.empty((len(q), 3)) for side in FEET}
     for t, row in enumerate(q):

@@ -77,14 +77,26 @@ class MessageSocket:
     prefix is a ``ServerError``.
     """
 
-    def __init__(self, host: str, port: int, *, timeout_s: float, what: str) -> None:
+    def __init__(
+        self,
+        host: str,
+        port: int,
+        *,
+        timeout_s: float,
+        what: str,
+        server: str = "rcssserver3d",
+        sync_hint: str = "k2p starts its servers with $agentSyncMode = true",
+    ) -> None:
+        """``server`` and ``sync_hint`` name the server and how it runs in sync mode in errors
+        (rcssserver3d by default; the T1 agent's rcssservermj: ``--no-realtime``)."""
         self.what = f"{what} to {host}:{port}"
         self.timeout_s = timeout_s
+        self._sync_hint = sync_hint
         try:
             self.sock = socket.create_connection((host, port), timeout=timeout_s)
         except OSError as exc:
             raise ServerError(
-                f"cannot open the {self.what} ({exc.strerror or exc}); is rcssserver3d running there?"
+                f"cannot open the {self.what} ({exc.strerror or exc}); is {server} running there?"
             ) from None
         self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self._quickack = getattr(socket, "TCP_QUICKACK", None)
@@ -133,7 +145,7 @@ class MessageSocket:
             except TimeoutError:
                 raise ServerError(
                     f"no message on the {self.what} for {self.timeout_s:g} s; the server hangs or runs without "
-                    "sync mode (k2p starts its servers with $agentSyncMode = true)"
+                    f"sync mode ({self._sync_hint})"
                 ) from None
             except OSError as exc:
                 raise ServerError(f"the server closed the {self.what} ({exc.strerror or exc})") from None

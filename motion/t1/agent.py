@@ -1,6 +1,7 @@
 """T1Agent: a client of the rcssservermj server over its TCP protocol, that beams, waits and kicks.
 
-Wire: every message is a 4-byte big-endian length, then an ASCII S-expression (as SimSpark's).
+Wire: every message is a 4-byte big-endian length, then an ASCII S-expression, as SimSpark's
+(``simspark.wire``: the same framing, parser and socket).
 The agent sends ``(init T1 <team> <unum>)`` first; then, once per server cycle (the server in sync
 mode, ``--no-realtime``, waits for one message per agent and cycle), one message of 23 joint
 commands ``(<effector> <q deg> <dq deg/s> <kp> <kd> <tau>)``, and a ``(beam x y theta_deg)`` while
@@ -20,9 +21,6 @@ the way are kept.
 from __future__ import annotations
 
 import math
-import re
-import socket
-import struct
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -32,34 +30,10 @@ import numpy as np
 from ..errors import ConfigError
 from ..joints import CYCLE_S
 from ..policy import Observation, Policy
+from ..simspark.wire import MessageSocket, Sexp, number, parse_sexp
 from ..world.stand import standing_pose_rad
 from . import table
 from .model import model_qpos_address, mujoco_robot
-
-_ATOM = re.compile(rb"\(|\)|[^\s()]+")
-
-
-def parse_sexp(payload: bytes) -> list:
-    """An S-expression message -> nested lists of bytes atoms (several top-level expressions)."""
-    stack: list[list] = [[]]
-    for token in _ATOM.findall(payload):
-        if token == b"(":
-            stack.append([])
-        elif token == b")":
-            if len(stack) == 1:
-                raise ConfigError(f"unbalanced ')' in a server message: {payload[:80]!r}")
-            done = stack.pop()
-            stack[-1].append(done)
-        else:
-            stack[-1].append(token)
-    if len(stack) != 1:
-        raise ConfigError(f"unbalanced '(' in a server message: {payload[:80]!r}")
-    return stack[0]
-
-
-def frame(payload: bytes) -> bytes:
-    """One length-prefixed message."""
-    return struct.pack(">I", len(payload)) + payload
 
 
 @dataclass
@@ -74,37 +48,42 @@ class Percept:
     ball_pol: tuple[float, float, float] | None = None
 
 
-def read_percept(payload: bytes) -> Percept:
+def read_percept(text: str) -> Percept:
+    """The parts of one server message the agent uses (``wire.parse_sexp``; a bad number is a
+    ``ServerError``)."""
     p = Percept()
-    for node in parse_sexp(payload):
-        if not node or not isinstance(node[0], bytes):
+    for node in parse_sexp(text, "perception"):
+        if not isinstance(node, list) or not node or not isinstance(node[0], str):
             continue
         head, rest = node[0], node[1:]
-        if head == b"time":
-            p.time_s = float(_sub(rest, b"now")[0])
-        elif head == b"GS":
-            pm = _sub(rest, b"pm")
-            p.play_mode = pm[0].decode() if pm else None
-        elif head == b"pos":
-            p.torso_pos = np.array([float(x) for x in _sub(rest, b"p")])
-        elif head == b"quat":
-            p.torso_quat_wxyz = np.array([float(x) for x in _sub(rest, b"q")])
-        elif head == b"HJ":
-            name = _sub(rest, b"n")[0].decode()
-            p.joints_deg[name] = (float(_sub(rest, b"ax")[0]), float(_sub(rest, b"vx")[0]))
-        elif head == b"See":
+        if head == "time":
+            p.time_s = number(_sub(rest, "now")[0], "time")
+        elif head == "GS":
+            pm = _sub(rest, "pm")
+            p.play_mode = str(pm[0]) if pm else None
+        elif head == "pos":
+            p.torso_pos = np.array([number(x, "torso position") for x in _sub(rest, "p")])
+        elif head == "quat":
+            p.torso_quat_wxyz = np.array([number(x, "torso orientation") for x in _sub(rest, "q")])
+        elif head == "HJ":
+            name = str(_sub(rest, "n")[0])
+            p.joints_deg[name] = (
+                number(_sub(rest, "ax")[0], "joint angle"),
+                number(_sub(rest, "vx")[0], "joint speed"),
+            )
+        elif head == "See":
             for obj in rest:
-                if isinstance(obj, list) and obj and obj[0] == b"B":
-                    pol = _sub(obj[1:], b"pol")
-                    p.ball_pol = (float(pol[0]), float(pol[1]), float(pol[2]))
+                if isinstance(obj, list) and obj and obj[0] == "B":
+                    pol = _sub(obj[1:], "pol")
+                    p.ball_pol = (number(pol[0], "ball"), number(pol[1], "ball"), number(pol[2], "ball"))
     return p
 
 
-def _sub(nodes: list, key: bytes) -> list:
+def _sub(nodes: list[Sexp], key: str) -> list[Sexp]:
     for n in nodes:
         if isinstance(n, list) and n and n[0] == key:
             return n[1:]
-    return []
+    return [""]
 
 
 class Camera:
@@ -163,13 +142,21 @@ class T1Agent:
         self.kp = np.array([j.kp for j in table.JOINTS])
         self.kd = np.array([j.kd for j in table.JOINTS])
 
-    def run(self, plan: AgentPlan = AgentPlan(), timeout_s: float = 60.0) -> AgentResult:
-        with socket.create_connection(self.address, timeout=timeout_s) as sock:
-            sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-            sock.sendall(frame(f"(init {table.MODEL_NAME} {self.team} {self.unum})".encode()))
+    def run(self, plan: AgentPlan = AgentPlan(), timeout_s: float = 30.0) -> AgentResult:
+        sock = MessageSocket(
+            *self.address,
+            timeout_s=timeout_s,
+            what="agent connection",
+            server="rcssservermj",
+            sync_hint="rcssservermj --no-realtime",
+        )
+        try:
+            sock.send(f"(init {table.MODEL_NAME} {self.team} {self.unum})")
             return self._loop(sock, plan)
+        finally:
+            sock.close()
 
-    def _loop(self, sock: socket.socket, plan: AgentPlan) -> AgentResult:
+    def _loop(self, sock: MessageSocket, plan: AgentPlan) -> AgentResult:
         stand = standing_pose_rad(table.ROBOT)
         n_wait, n_after = round(plan.wait_s / CYCLE_S), round(plan.after_s / CYCLE_S)
         seen: list[tuple[float, np.ndarray]] = []
@@ -179,7 +166,7 @@ class T1Agent:
         quat = np.array([1.0, 0.0, 0.0, 0.0])
         cycle, kick_start, kick_end = 0, n_wait, None
         while True:
-            p = read_percept(_receive(sock))
+            p = read_percept(sock.receive())
             for name, (ax, vx) in p.joints_deg.items():
                 i = self._perceptor.get(name.removeprefix("q_"))
                 if i is not None:
@@ -190,11 +177,11 @@ class T1Agent:
                 quat = p.torso_quat_wxyz
             if p.ball_pol is not None and p.time_s is not None:
                 seen.append((p.time_s, self.camera.ball_world(torso, quat, q, p.ball_pol)))
-            commands = b""
+            commands = ""
             if cycle < kick_start:
                 target, velocity = stand, np.zeros(len(stand))
                 if p.play_mode in ("BeforeKickOff", "Goal_Left", "Goal_Right") and cycle < 5:
-                    commands += f"(beam {plan.beam_xy_m[0]:.4f} {plan.beam_xy_m[1]:.4f} 0)".encode()
+                    commands += f"(beam {plan.beam_xy_m[0]:.4f} {plan.beam_xy_m[1]:.4f} 0)"
             else:
                 obs = _observation(cycle - kick_start, q, qd, torso, quat)
                 if cycle == kick_start:
@@ -206,35 +193,19 @@ class T1Agent:
             target = np.array(target, dtype=float)
             target[self._head_pitch] = plan.head_pitch_rad  # look down at the ball (vision: ±60°)
             commands += self._joint_commands(target, velocity)
-            sock.sendall(frame(commands))
+            sock.send(commands)
             cycle += 1
             if kick_end is not None and cycle - kick_end >= n_after:
                 return AgentResult(seen, cycle)
 
-    def _joint_commands(self, q_rad: np.ndarray, dq_rad_s: np.ndarray) -> bytes:
+    def _joint_commands(self, q_rad: np.ndarray, dq_rad_s: np.ndarray) -> str:
         parts = [
             f"({j.name} {math.degrees(q):.3f} {math.degrees(dq):.3f} {kp:.2f} {kd:.2f} 0)"
             for j, q, dq, kp, kd in zip(table.JOINTS, q_rad, dq_rad_s, self.kp, self.kd, strict=True)
         ]
-        return "".join(parts).encode()
+        return "".join(parts)
 
 
 def _observation(step: int, q: np.ndarray, qd: np.ndarray, torso: np.ndarray, quat: np.ndarray) -> Observation:
     zeros = np.zeros(3)
     return Observation(step * CYCLE_S, step, q.copy(), qd.copy(), torso.copy(), quat.copy(), zeros, zeros, zeros)
-
-
-def _receive(sock: socket.socket) -> bytes:
-    size = struct.unpack(">I", _exactly(sock, 4))[0]
-    return _exactly(sock, size)
-
-
-def _exactly(sock: socket.socket, n: int) -> bytes:
-    chunks, got = [], 0
-    while got < n:
-        chunk = sock.recv(n - got)
-        if not chunk:
-            raise ConfigError("the server closed the connection")
-        chunks.append(chunk)
-        got += len(chunk)
-    return b"".join(chunks)

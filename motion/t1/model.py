@@ -64,7 +64,8 @@ def mujoco_robot() -> mujoco.MjModel:
 
 
 @cache
-def _mujoco_robot_cached() -> mujoco.MjModel:
+def mujoco_robot_shared() -> mujoco.MjModel:
+    """One MuJoCo model of the T1 alone, shared: for reading only (kinematics into your own MjData)."""
     return mujoco_robot()
 
 
@@ -75,27 +76,6 @@ def model_qpos_address(model: mujoco.MjModel, prefix: str = "") -> np.ndarray:
 
 def model_dof_address(model: mujoco.MjModel, prefix: str = "") -> np.ndarray:
     return np.array([model.joint(prefix + j.model_joint).dofadr[0] for j in table.JOINTS])
-
-
-def soles_in_torso(q_rad: np.ndarray) -> dict[str, np.ndarray]:
-    """Foot body positions in the torso frame, (T, 3) per side, for joint paths (T, 23)."""
-    model = _mujoco_robot_cached()
-    data = mujoco.MjData(model)
-    adr = model_qpos_address(model)
-    q = np.atleast_2d(np.asarray(q_rad, dtype=float))
-    if q.shape[1] != len(adr):
-        raise ConfigError(f"joint path has {q.shape[1]} joints; the T1 has {len(adr)}")
-    bodies = {side: model.body(name).id for side, name in FOOT_BODIES.items()}
-    torso = model.body(TORSO_BODY).id
-    out = {side: np.empty((len(q), 3)) for side in FOOT_BODIES}
-    for t, row in enumerate(q):
-        data.qpos[:] = model.qpos0
-        data.qpos[adr] = row
-        mujoco.mj_kinematics(model, data)
-        rot, origin = data.xmat[torso].reshape(3, 3), data.xpos[torso]
-        for side, b in bodies.items():
-            out[side][t] = rot.T @ (data.xpos[b] - origin)
-    return out
 
 
 @cache
@@ -125,7 +105,7 @@ def t1_adapter():
     from ..joints import limits_rad, max_speed_rad_s
     from ..retarget.model import SIDES, FramePoint, RobotModelAdapter
 
-    mj = _mujoco_robot_cached()
+    mj = mujoco_robot_shared()
     sole, contacts, hips = {}, {}, {}
     for side in SIDES:
         g = mj.geom(FOOT_GEOMS[side])

@@ -30,7 +30,7 @@ from .table import ROBOT
 
 T1_RETARGET = RetargetConfig(com_mode="stance", com_forward_offset_m=-0.025)
 """The CoM over the T1's support foot: sideways as the Nao's, scaled; forwards held 2.5 cm behind
-where the T1's standing pose has it (3.4 cm ahead of the sole centre), which leaves room for the
+where the T1's standing pose has it (2.6 cm ahead of the sole centre), which leaves room for the
 forward pitch the back-swing of a 6 kg leg gives the robot (docs/t1.md: the choice, measured)."""
 TIME_SCALE: float = 1.3
 """The retargeted path is played 1.3 times slower than the Nao's (a longer leg swings slower:
