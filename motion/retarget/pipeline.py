@@ -8,7 +8,8 @@ motion; the target's support sole is held at the same place. Per sample the targ
 * kicking sole relative to the support sole = the source's, its position displacement from the
   zero-pose stance scaled by the leg-length ratio: ``p0_t + s (p_src - p0_s)``;
 * torso orientation in the world = the source's;
-* CoM over the support foot (x, y) = the source's;
+* CoM over the support foot (x, y) = the source's times ``com_scale``, or (None) the target's standing
+  CoM plus the source's CoM displacement times the path scale;
 * the kicking foot's contact points stay above the ground (one-sided);
 * posture = the source angles mapped by the `JointCorrespondence` (arms, head, and whatever the
   tasks leave free);
@@ -29,6 +30,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import ConfigError
+from ..joints import RobotId
 from ..trajectory import Trajectory
 from .correspondence import JointCorrespondence
 from .model import SIDES, RobotModelAdapter
@@ -37,6 +39,7 @@ from .solve import Box, PoseSolution, joint_box, solve_pose
 from .tasks import ComTask, FrameOrientationTask, FramePoseTask, GroundTask, PostureTask, RelativePoseTask
 
 SUPPORT_CHOICES: tuple[str, ...] = ("auto", "left", "right")
+COM_MODES: tuple[str, ...] = ("source", "stance")
 
 
 @dataclass(frozen=True)
@@ -57,6 +60,14 @@ class RetargetConfig:
     enforce_speed_limit: bool = True
     path_scale: float | None = None
     """Scale of the kicking sole's displacement; None: target leg length / source leg length."""
+    com_mode: str = "source"
+    """Where the CoM goes over the support foot: ``source``, the source's position relative to the
+    support sole (Nao to Nao); ``stance``, for a robot of other proportions (the T1: feet twice as
+    far apart, CoM ahead of its sole centre when it stands): sideways, the target's own standing
+    CoM (its neutral pose) plus the source's sideways CoM displacement times the path scale;
+    forwards, the target's standing CoM plus ``com_forward_offset_m``, held."""
+    com_forward_offset_m: float = 0.0
+    """``com_mode = "stance"``: the CoM's forward offset from the target's standing CoM [m]."""
     reach_tolerance_m: float = 0.001
     """A sample is out of reach when the kicking sole is more than this off its path [m] and the
     speed limit, the ground or a joint range held the leg back."""
@@ -83,6 +94,10 @@ class RetargetConfig:
             raise ConfigError(
                 f"path_scale must be a positive number or None (leg-length ratio), got {self.path_scale!r}"
             )
+        if self.com_mode not in COM_MODES:
+            raise ConfigError(f"com_mode {self.com_mode!r}; valid: {', '.join(COM_MODES)}")
+        if not math.isfinite(self.com_forward_offset_m):
+            raise ConfigError(f"com_forward_offset_m must be finite, got {self.com_forward_offset_m!r}")
         if not self.max_iterations >= 1:
             raise ConfigError(f"max_iterations must be >= 1, got {self.max_iterations!r}")
 
@@ -171,6 +186,11 @@ def retarget(
     p0_src = _zero_stance(source, side)
     p0_tgt = _zero_stance(target, side)
     posture = np.clip(correspondence.map(q_src, source, target), target.lower_rad, target.upper_rad)
+    com_target = src_world.com_m.copy()
+    if config.com_mode == "stance":
+        neutral = support_world(target, target.neutral_q_rad[None], side).com_m[0]
+        com_target[:, 0] = neutral[0] + config.com_forward_offset_m
+        com_target[:, 1] = neutral[1] + scale * (src_world.com_m[:, 1] - src_world.com_m[0, 1])
 
     q_out = np.empty((n, len(target.joint_names)))
     q_full = []
@@ -180,7 +200,7 @@ def retarget(
     for k in range(n):
         rel_src = src_world.kick_rel[k]
         rel_target = pin.SE3(rel_src.rotation, p0_tgt + scale * (rel_src.translation - p0_src))
-        tasks = _tasks(target, config, side, rel_target, src_world.torso[k].rotation, src_world.com_m[k], posture[k])
+        tasks = _tasks(target, config, side, rel_target, src_world.torso[k].rotation, com_target[k], posture[k])
         previous = q_out[k - 1] if k > 0 and config.enforce_speed_limit else None
         box = joint_box(target, previous, dt_s)
         warm = np.clip(posture[k], box.lower_rad, box.upper_rad)
@@ -277,9 +297,9 @@ def _path_error_m(robot: RobotModelAdapter, q: np.ndarray, support: str, want: p
     return float(np.linalg.norm(f.sole_pose[support].actInv(f.sole_pose[kick]).translation - want.translation))
 
 
-def _trajectory_type(robot: RobotModelAdapter) -> int:
+def _trajectory_type(robot: RobotModelAdapter) -> RobotId:
     if robot.robot_type is None:
-        raise ConfigError(f"robot {robot.name} has no Nao body type; a Trajectory needs one (0-4) for now")
+        raise ConfigError(f"robot {robot.name} has no robot id; a Trajectory needs one (a Nao type 0-4 or t1)")
     return robot.robot_type
 
 
