@@ -19,7 +19,7 @@ import mujoco
 import numpy as np
 
 from .errors import ConfigError
-from .joints import joint_names
+from .joints import RobotId, is_nao, joint_names, nao_type
 
 FEET: tuple[str, ...] = ("left", "right")
 FOOT_CHOICES: tuple[str, ...] = ("auto", *FEET)
@@ -69,16 +69,23 @@ def _robot_model(robot_type: int) -> mujoco.MjModel:
     return mujoco.MjModel.from_xml_string(robot_mjcf(robot_type))
 
 
-def soles_in_torso(robot_type: int, q_rad: np.ndarray) -> dict[str, np.ndarray]:
+def soles_in_torso(robot_type: RobotId, q_rad: np.ndarray) -> dict[str, np.ndarray]:
     """Sole body positions in the torso frame, (T, 3) per side, for joint paths (T, n_joints)."""
-    model = _robot_model(robot_type)
-    data = mujoco.MjData(model)
     names = joint_names(robot_type)
-    adr = np.array([model.joint(n).qposadr[0] for n in names])
+    if is_nao(robot_type):
+        model = _robot_model(nao_type(robot_type))
+        adr = np.array([model.joint(n).qposadr[0] for n in names])
+        soles = _SOLE_BODY
+    else:
+        from .t1.model import FOOT_BODIES, model_qpos_address, mujoco_robot_shared
+
+        model = mujoco_robot_shared()
+        adr, soles = model_qpos_address(model), FOOT_BODIES
     q = np.atleast_2d(np.asarray(q_rad, dtype=float))
     if q.shape[1] != len(names):
-        raise ConfigError(f"joint path has {q.shape[1]} joints; type {robot_type} has {len(names)}")
-    bodies = {side: model.body(name).id for side, name in _SOLE_BODY.items()}
+        raise ConfigError(f"joint path has {q.shape[1]} joints; robot {robot_type} has {len(names)}")
+    data = mujoco.MjData(model)
+    bodies = {side: model.body(name).id for side, name in soles.items()}
     torso = model.body("torso").id
     out = {side: np.empty((len(q), 3)) for side in FEET}
     for t, row in enumerate(q):
@@ -91,7 +98,7 @@ def soles_in_torso(robot_type: int, q_rad: np.ndarray) -> dict[str, np.ndarray]:
     return out
 
 
-def kicking_foot(robot_type: int, q_rad: np.ndarray) -> FootEstimate:
+def kicking_foot(robot_type: RobotId, q_rad: np.ndarray) -> FootEstimate:
     """The kicking foot of a joint path (T, n_joints) from the start pose (row 0) on."""
     soles = soles_in_torso(robot_type, q_rad)
     reach, lift = {}, {}

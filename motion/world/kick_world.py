@@ -28,9 +28,10 @@ from ..policy import Action, Observation
 from ..simulator import trial_ball_offset
 from .actuation import Actuation
 from .ball import BALL_RADIUS_M
+from .ball_contact import ServerBallContact
 from .config import WorldConfig
 from .placement import box_corners_world, place_on_ground
-from .scene import BALL_BODY, BALL_FLOOR_PAIR, FLOOR_GEOM, TORSO_BODY, build_model
+from .scene import BALL_BODY, BALL_FLOOR_PAIR, BALL_GEOM, FLOOR_GEOM, TORSO_BODY, build_model
 from .stand import hold_velocity_rad_s, standing_pose_rad
 
 MAX_ACTIVE_SET_PASSES: int = 4
@@ -76,6 +77,10 @@ class KickWorld:
             np.array([m.geom(f"{b}_geom").id for b in side if _has_geom(m, f"{b}_geom")]) for side in feet
         ]
         self._sole_geoms = np.concatenate(self._foot_geoms)
+        self.ball_contact: ServerBallContact | None = None
+        if self.config.ball_contact == "server":
+            colliders = [g for g in range(m.ngeom) if m.body_rootid[m.geom_bodyid[g]] == torso and m.geom_contype[g]]
+            self.ball_contact = ServerBallContact(m, self._ball_body, m.geom(BALL_GEOM).id, np.array(colliders))
         self._sole_body_geoms = (m.geom("lfoot_geom").id, m.geom("rfoot_geom").id)
         self.stand_pose_rad = standing_pose_rad(self.robot_type)
         self._madr = m.dof_Madr[self._jv]
@@ -198,6 +203,8 @@ class KickWorld:
             vz = float(d.qvel[self._bv + 2])
             bouncy = vz * vz + 2.0 * 9.81 * height > self._bounce_min_sq
             m.pair_solref[self._floor_pair] = self._bounce_solref if bouncy else self._rest_solref
+        if self.ball_contact is not None:
+            self.ball_contact.apply(d)
         c = self.config.body_drag_coef
         if c > 0:
             ids = self._robot_bodies
@@ -227,14 +234,17 @@ class KickWorld:
         applied torques."""
         m, d = self.model, self.data
         cap, kv = self.config.torque_limit_nm, self.config.actuator_kv
-        act, jv = self._act, self._jv_s
+        act, jv = self._act_s, self._jv_s
         qd0 = self._qvel[jv].copy()
         # First guess of the set: a joint saturates when one substep at the cap does not reach
         # its target (the speed change dt·cap/M, M the joint's inertia at the cycle start).
         error = motor - qd0
         saturated = np.abs(error) >= self._reach
         sign = np.sign(error)
-        saved = (d.qpos.copy(), d.qvel.copy(), d.qacc_warmstart.copy(), d.time)
+        np.copyto(self._saved_qpos, d.qpos)
+        np.copyto(self._saved_qvel, d.qvel)
+        np.copyto(self._saved_warm, d.qacc_warmstart)
+        saved_time = d.time
         attempt = 0
         while True:
             self._ctrl[act] = np.where(saturated, qd0 + sign * SATURATING_ERROR_RAD_S, motor)
@@ -254,8 +264,10 @@ class KickWorld:
                 saturated = saturated | over
             else:
                 saturated = saturated & ~passed
-            d.qpos[:], d.qvel[:], d.qacc_warmstart[:] = saved[0], saved[1], saved[2]
-            d.time = saved[3]
+            np.copyto(d.qpos, self._saved_qpos)
+            np.copyto(d.qvel, self._saved_qvel)
+            np.copyto(d.qacc_warmstart, self._saved_warm)
+            d.time = saved_time
             attempt += 1
         return torque
 
@@ -263,6 +275,9 @@ class KickWorld:
         """Cache the numpy views of MjData's arrays (each attribute access builds a new view)."""
         self._qvel, self._ctrl, self._qM = self.data.qvel, self.data.ctrl, self.data.qM
         self._forcerange = self.model.actuator_forcerange
+        self._saved_qpos = np.empty_like(self.data.qpos)  # the substep's start, to take it again
+        self._saved_qvel = np.empty_like(self.data.qvel)
+        self._saved_warm = np.empty_like(self.data.qacc_warmstart)
 
     def servo_torque_nm(self) -> np.ndarray:
         """The largest |servo torque| of each joint over the last cycle's substeps, canonical
