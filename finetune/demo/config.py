@@ -73,7 +73,7 @@ class DemoConfig:
 
 
 FULL = DemoConfig()
-"""``k2p demo``: the budgets of the full demo (about half an hour on 2 cores, docs/demo.md)."""
+"""``k2p demo``: the budgets of the full demo (its measured wall time: docs/demo.md)."""
 
 QUICK = replace(
     FULL,
