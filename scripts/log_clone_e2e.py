@@ -2,6 +2,10 @@
 clone -> eval, beside the original kick under the same protocol (docs/logs.md).
 
     .venv/bin/python scripts/log_clone_e2e.py --robot-type 0 --trials 100 --out runs/log_e2e
+    .venv/bin/python scripts/log_clone_e2e.py --source ../shared/external-keyframes/fcportugal/slot/r4/Kick_Motion.xml \
+        --robot-type 4 --out runs/log_e2e_fcp_r4
+
+Without --source: UT's kick.skl with defaultParams.txt + defaultParams_t<T>.txt, SKILL_KICK_RIGHT_LEG.
 """
 
 from __future__ import annotations
@@ -33,31 +37,33 @@ def main() -> None:
     ap.add_argument("--log-step", type=float, default=0.02)
     ap.add_argument("--rollout-s", type=float, default=5.0)
     ap.add_argument("--out", type=Path, default=Path("runs/log_e2e"))
+    ap.add_argument("--source", type=Path, help="another team's keyframe file (default: UT's kick.skl)")
     a = ap.parse_args()
     t, out = a.robot_type, a.out
     out.mkdir(parents=True, exist_ok=True)
-    kick = UT / "skills" / "kick.skl"
-    params = [str(UT / "paramfiles" / "defaultParams.txt"), str(UT / "paramfiles" / f"defaultParams_t{t}.txt")]
-    make = load_source(
-        kick, SourceOptions(robot_type=t, params=tuple(params), skill="SKILL_KICK_RIGHT_LEG")
-    ).make_policy
+    if a.source is None:
+        kick = UT / "skills" / "kick.skl"
+        params = [str(UT / "paramfiles" / "defaultParams.txt"), str(UT / "paramfiles" / f"defaultParams_t{t}.txt")]
+        options, skill = SourceOptions(robot_type=t, params=tuple(params), skill="SKILL_KICK_RIGHT_LEG"), True
+    else:
+        kick, params, options, skill = a.source, [], SourceOptions(robot_type=t), False
+    make = load_source(kick, options).make_policy
     rollout = run_episode(KickWorld(WorldConfig(robot_type=t)), make(), max_time_s=a.rollout_s, source=str(kick))
-    rollout.save(out / "ut.rollout.npz")
-    log = out / f"ut_t{t}.log"
+    rollout.save(out / "original.rollout.npz")
+    log = out / f"original_t{t}.log"
     write_log(rollout, log, LogWriteConfig(step_s=a.log_step))
     imported = k2p("log-import", str(log), "--kicks-only", "-o", str(out / "import"))
     kick0 = imported["kicks"][0]
     kf, ds = kick0["files"]
     clone = k2p("clone", ds, "-o", str(out / "clone.pt"))
     common = ["--trials", str(a.trials), "--workers", "2"]
+    read = [*(["--params", *params, "--skill", "SKILL_KICK_RIGHT_LEG"] if skill else []), "--robot-type", str(t)]
     rows = {
-        "original (UT kick.skl)": k2p(
-            "eval", str(kick), "--params", *params, "--skill", "SKILL_KICK_RIGHT_LEG", "--robot-type", str(t), *common
-        ),
+        f"original ({kick.name})": k2p("eval", str(kick), *read, *common),
         "imported keyframes": k2p("eval", kf, *common),
         "clone of the import": k2p("eval", str(out / "clone.pt"), *common),
     }
-    base = rows["original (UT kick.skl)"]
+    base = rows[f"original ({kick.name})"]
     print(json.dumps({"kick": kick0, "clone": {k: clone[k] for k in ("epochs", "mae_rad", "max_error_rad")}}, indent=1))
     print("| source | accuracy | distance [m] | % of original |")
     print("|---|---|---|---|")
