@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from _cli_errors import cli_error
+from _formats_files import external, ut_params
 
 from k2p.finetune.search.query import TableQuery
 from k2p.finetune.search.table import GridSpec, KickTable
@@ -172,6 +173,10 @@ def test_cli_errors_are_one_line(tmp_path, capsys):
     assert "needs --target" in cli_error(["kick-table", "query", str(tmp_path / "t.npz")], capsys)
     (tmp_path / "bad.npz").write_text("not a table")
     assert "bad.npz" in cli_error(["kick-table", "query", str(tmp_path / "bad.npz"), "--target", "1", "1"], capsys)
+    skl, params = str(external("utaustinvilla/skills/kick.skl")), [str(p) for p in ut_params(0)]
+    grid = ["--grid", "strength=0.5:1:2,offset=0:0.01:2,angle=0:0", "-o", str(tmp_path / "x.npz")]
+    assert "outside its range" in cli_error(["kick-table", skl, "--params", *params, "--strict", *grid], capsys)
+    assert "bad XML" in cli_error(["kick-table", str(NATIVE), "--from", "fcp", *grid], capsys)
 
 
 def test_small_real_table(tmp_path, capsys):
@@ -190,6 +195,8 @@ def test_small_real_table(tmp_path, capsys):
                 "1",
                 "--workers",
                 "1",
+                "--robot-type",
+                "0",
                 "-o",
                 str(out),
             ]
@@ -197,6 +204,7 @@ def test_small_real_table(tmp_path, capsys):
         == 0
     )
     table = KickTable.load(out)
+    assert table.header["source_files"][0]["robot_type"] == 0  # misses reads the source the same way
     assert table.rest_xy_m.shape == (1, 2, 2, 2)
     assert table.rest_xy_m[0, 1, :, 0].mean() > table.rest_xy_m[0, 0, :, 0].mean()  # stronger goes further
     capsys.readouterr()

@@ -20,10 +20,11 @@ from _search_synthetic import run as synthetic_run
 
 from k2p.finetune.search.fitness import FitnessConfig, fitness, trial_score
 from k2p.finetune.search.optimizers import OPTIMIZERS, BudgetSpent, OptimizerConfig, optimize
-from k2p.finetune.search.space import FrameSpace, UtSpace, parse_spec
+from k2p.finetune.search.space import FrameSpace, UtSpace, parse_spec, space_for
 from k2p.motion.errors import ConfigError
 from k2p.motion.formats import load_motion
 from k2p.motion.report import TrialResult
+from k2p.motion.sources import SourceOptions
 
 REPO = Path(__file__).resolve().parents[1]
 KICK_SKL = "utaustinvilla/skills/kick.skl"
@@ -262,6 +263,19 @@ def test_cli_errors_are_one_line(tmp_path, capsys):
         ["tune", str(NATIVE), "--search", "2.rlj3", "--budget", "0", "-o", str(tmp_path / "o.kf.toml")], capsys
     )
     assert "no such file" in cli_error(["tune", str(tmp_path / "none.skl"), "-o", str(tmp_path / "o")], capsys)
+
+
+def test_tune_reads_its_source_with_the_shared_options(tmp_path, capsys):
+    """--strict, --from and --robot-type mean what they mean for every command that reads a keyframe file."""
+    skl = str(external(KICK_SKL))
+    params, out = [str(p) for p in ut_params(0)], str(tmp_path / "o")
+    assert "outside its range" in cli_error(["tune", skl, "--params", *params, "--strict", "-o", out], capsys)
+    assert "bad XML" in cli_error(["tune", str(NATIVE), "--from", "fcp", "--search", "2.rlj3", "-o", out], capsys)
+    renamed = tmp_path / "kick.txt"
+    renamed.write_bytes(Path(skl).read_bytes())
+    options = SourceOptions(fmt="ut", params=tuple(ut_params(0)), skill="SKILL_KICK_RIGHT_LEG", robot_type=2)
+    space = space_for(renamed, (), options)
+    assert isinstance(space, UtSpace) and space.robot_type == 2 and "kick_p1" in space.names
 
 
 def test_tune_cli_end_to_end_small(tmp_path, capsys):

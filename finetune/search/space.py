@@ -36,6 +36,7 @@ from k2p.motion.formats.ut import choose_skill, parse_skills, resolve_skill
 from k2p.motion.formats.ut_params import ParamValue, load_param_values, substitute_tracked, used_params
 from k2p.motion.joints import CYCLE_S, joint_info
 from k2p.motion.keyframe import KeyframeMotion
+from k2p.motion.sources import SourceOptions
 
 
 @dataclass(frozen=True)
@@ -131,13 +132,16 @@ class UtSpace(SearchSpace):
         skill: str | None,
         specs: tuple[str, ...] = (),
         robot_type: int | None = None,
+        strict: bool = False,
     ) -> None:
         self.skill_path = Path(skill_path)
         self.param_files = tuple(Path(p) for p in param_files)
         self.skill = skill
         self._raw = decode_text(read_bytes(self.skill_path), self.skill_path)
         self._params = {name: p.value for name, p in load_param_values(self.param_files).items()}
-        base_motion = load_motion(self.skill_path, params=self.param_files, skill=skill, robot_type=robot_type)
+        base_motion = load_motion(
+            self.skill_path, fmt="ut", params=self.param_files, skill=skill, robot_type=robot_type, strict=strict
+        )
         self.robot_type = base_motion.robot_type
         self._skill_name = base_motion.name
         used = used_params(self._raw)
@@ -259,18 +263,19 @@ class FrameSpace(SearchSpace):
         }
 
 
-def space_for(
-    path: Path,
-    specs: tuple[str, ...],
-    param_files: tuple[Path, ...] = (),
-    skill: str | None = None,
-    robot_type: int | None = None,
-) -> SearchSpace:
-    """The search space of a keyframe file: UT ``$`` parameters for a ``.skl``, frames otherwise."""
-    path = Path(path)
-    if path.suffix.lower() == ".skl":
-        return UtSpace(path, param_files, skill, specs, robot_type)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        motion = load_motion(path, params=param_files, skill=skill, robot_type=robot_type)
+def space_for(path: Path, specs: tuple[str, ...], options: SourceOptions | None = None) -> SearchSpace:
+    """The search space of a keyframe file read under ``options`` (the commands' --from,
+    --params, --skill, --robot-type, --strict): UT ``$`` parameters for a UT skill file (``.skl``,
+    or ``--from ut``), frames otherwise. The file's warnings (clipped targets ...) are the caller's."""
+    path, options = Path(path), options or SourceOptions()
+    if options.fmt == "ut" or (options.fmt is None and path.suffix.lower() == ".skl"):
+        return UtSpace(path, options.params, options.skill, specs, options.robot_type, options.strict)
+    motion = load_motion(
+        path,
+        fmt=options.fmt,
+        params=options.params,
+        skill=options.skill,
+        robot_type=options.robot_type,
+        strict=options.strict,
+    )
     return FrameSpace(motion, specs, path)

@@ -25,6 +25,9 @@ from k2p.motion.errors import ConfigError
 from k2p.motion.formats import load_motion
 from k2p.motion.world import WorldConfig
 
+from ._options import add_source_options, source_options
+from ._warnings import call_collecting, print_warnings
+
 ACTIONS = ("query", "misses")
 
 
@@ -39,15 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--grid", help="build: strength=LO:HI:N,offset=LO:HI:N (metres),angle=LO:HI (degrees)")
     parser.add_argument("-o", "--out", type=Path, help="build: the table (.npz)")
-    parser.add_argument(
-        "--params",
-        nargs="+",
-        action="extend",
-        type=Path,
-        default=[],
-        help="build: UT parameter files for .skl sources; repeated --params add to the list",
-    )
-    parser.add_argument("--skill", help="build: UT skill (default: the first in the file)")
+    add_source_options(parser)
     parser.add_argument(
         "--kick-frames",
         metavar="F[-G]",
@@ -104,25 +99,49 @@ def _runner(
     )
 
 
+def _source_files(args: argparse.Namespace) -> list[dict]:
+    """Per source of a build, how it is read (kept in the table's header, so ``misses`` reads it
+    the same way): --from, --robot-type and --strict for every source, --params and --skill for
+    the UT skill files among them."""
+    options = source_options(args)
+    files = []
+    for p in args.items:
+        ut = options.fmt == "ut" or (options.fmt is None and p.lower().endswith(".skl"))
+        files.append(
+            {
+                "path": p,
+                "fmt": options.fmt,
+                "robot_type": options.robot_type,
+                "strict": options.strict,
+                "params": [str(x) for x in options.params] if ut else [],
+                "skill": options.skill if ut else None,
+            }
+        )
+    return files
+
+
 def _load_sources(files: list[dict]) -> list:
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return [load_motion(f["path"], params=tuple(f["params"]), skill=f["skill"]) for f in files]
+    """The motions of a table's sources (a header without fmt, robot_type or strict: the file's own)."""
+    return [
+        load_motion(
+            f["path"],
+            fmt=f.get("fmt"),
+            robot_type=f.get("robot_type"),
+            params=tuple(f["params"]),
+            skill=f["skill"],
+            strict=f.get("strict", False),
+        )
+        for f in files
+    ]
 
 
 def _build(args: argparse.Namespace) -> int:
     if args.grid is None or args.out is None:
         raise ConfigError("kick-table: building a table needs --grid SPEC and -o TABLE.npz")
     grid = GridSpec.parse(args.grid)
-    files = [
-        {
-            "path": str(p),
-            "params": [str(x) for x in args.params] if p.endswith(".skl") else [],
-            "skill": args.skill if p.endswith(".skl") else None,
-        }
-        for p in args.items
-    ]
-    motions = _load_sources(files)
+    files = _source_files(args)
+    motions, record = call_collecting(lambda: _load_sources(files))
+    print_warnings("kick-table", record)
     types = {m.robot_type for m in motions}
     if len(types) != 1:
         raise ConfigError(
@@ -172,7 +191,9 @@ def _query(args: argparse.Namespace) -> int:
 def _misses(args: argparse.Namespace) -> int:
     table = KickTable.load(Path(args.items[1]))
     query = TableQuery(table)
-    motions = _load_sources(table.header["source_files"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # said when the table was built
+        motions = _load_sources(table.header["source_files"])
     targets = random_targets(query, args.targets, args.seed)
     world = {k: v for k, v in table.header["world"].items() if k != "robot_type"}
     args.sim = table.header.get("sim", args.sim)

@@ -19,21 +19,13 @@ from k2p.finetune.search.tune import tune
 from k2p.motion.errors import ConfigError
 from k2p.motion.world import WorldConfig
 
+from ._options import add_source_options, source_options
 from ._warnings import call_collecting, print_warnings
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("source", type=Path, help="keyframe file: a UT .skl (with --params) or any format k2p reads")
-    parser.add_argument(
-        "--params",
-        nargs="+",
-        action="extend",
-        type=Path,
-        default=[],
-        help="UT parameter files, applied in order; repeated --params add to the list",
-    )
-    parser.add_argument("--skill", help="UT skill (default: the first in the file)")
-    parser.add_argument("--robot-type", type=int, choices=range(5), help="body type 0-4 (default: the file's)")
+    add_source_options(parser)
     parser.add_argument(
         "--search",
         nargs="+",
@@ -84,9 +76,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    space, record = call_collecting(
-        lambda: space_for(args.source, tuple(args.search), tuple(args.params), args.skill, args.robot_type)
-    )
+    space, record = call_collecting(lambda: space_for(args.source, tuple(args.search), source_options(args)))
     print_warnings("tune", record)
     if args.workers < 0:
         raise ConfigError(f"--workers must be >= 0, got {args.workers}")
