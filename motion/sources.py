@@ -128,6 +128,20 @@ def keyframe_source(motion: KeyframeMotion) -> PolicyFactory:
     return lambda: KeyframePlayer(motion)
 
 
+def load_keyframes(path: str | Path, options: SourceOptions = SourceOptions()) -> KeyframeMotion:
+    """The keyframe motion of a file of any format ``load_motion`` reads, under ``options``."""
+    from .formats import load_motion
+
+    return load_motion(
+        path,
+        fmt=options.fmt,
+        robot_type=options.robot_type,
+        params=options.params,
+        skill=options.skill,
+        strict=options.strict,
+    )
+
+
 def load_source(path: str | Path, options: SourceOptions = SourceOptions()) -> KickSource:
     """The kick source in a file: a registered kind by suffix, else a keyframe file of any
     format ``load_motion`` reads (played by the KeyframePlayer)."""
@@ -139,14 +153,5 @@ def load_source(path: str | Path, options: SourceOptions = SourceOptions()) -> K
     kind = kind_for(path)
     if kind is not None:
         return kind.load(path, options)
-    from .formats import load_motion
-
-    motion = load_motion(
-        path,
-        fmt=options.fmt,
-        robot_type=options.robot_type,
-        params=options.params,
-        skill=options.skill,
-        strict=options.strict,
-    )
+    motion = load_keyframes(path, options)
     return KickSource(motion.name or path.name, keyframe_source(motion), motion.robot_type)

@@ -30,7 +30,7 @@ from k2p.motion.episode import run_episode
 from k2p.motion.logs import LogWriteConfig, import_log, write_log
 from k2p.motion.logs.bodies import ss_part_order
 from k2p.motion.logs.recover import SS_TO_OURS, joint_map
-from k2p.motion.robot import mujoco_model
+from k2p.motion.robot import mujoco_model, mujoco_qpos_address
 from k2p.motion.sources import SourceOptions, load_source
 from k2p.motion.world import WorldConfig
 from k2p.motion.world.kick_world import KickWorld
@@ -76,12 +76,12 @@ def subtrees(robot_type: int) -> list[np.ndarray]:
     return out
 
 
-def slack(parts: Parts, qpos: np.ndarray, j: int, sign: float, sent: np.ndarray, sub: np.ndarray) -> float:
-    """The largest e (to 1e-6 rad, at most 0.05) with q_j + sign·e keeping ``sub`` inside the box."""
+def slack(parts: Parts, qpos: np.ndarray, adr: int, sign: float, sent: np.ndarray, sub: np.ndarray) -> float:
+    """The largest e (to 1e-6 rad, at most 0.05) with qpos[adr] + sign·e keeping ``sub`` inside the box."""
 
     def inside(e: float) -> bool:
         q = qpos.copy()
-        q[7 + j] += sign * e
+        q[adr] += sign * e
         return bool(np.max(np.abs(parts(q)[sub] - sent[sub])) <= THRESHOLD)
 
     lo, hi = 0.0, 0.05
@@ -110,7 +110,9 @@ def main() -> None:
     rows = np.arange(0, r.steps, every)
     qpos = np.asarray(r.qpos)[rows, : 7 + len(r.joint_names)]
     truth = np.asarray(r.q_rad)[rows]
-    assert np.allclose(qpos[:, 7:], truth), "qpos joint order is not q_rad's"
+    address = mujoco_qpos_address(t)
+    qadr = np.array([address[name] for name in r.joint_names])  # q_rad's joint i sits at qpos[qadr[i]]
+    assert np.allclose(qpos[:, qadr], truth)
     with tempfile.TemporaryDirectory() as tmp, warnings.catch_warnings():
         warnings.simplefilter("ignore")
         path = Path(tmp) / "server.log"
@@ -135,7 +137,7 @@ def main() -> None:
         sent[moved] = frames[k][moved]
         for j, sub in enumerate(subs):
             if not fresh[k, sub].any():
-                e = slack(parts, qpos[k], j, +1, sent, sub) + slack(parts, qpos[k], j, -1, sent, sub)
+                e = slack(parts, qpos[k], qadr[j], +1, sent, sub) + slack(parts, qpos[k], qadr[j], -1, sent, sub)
                 floor[k, j] = e / 2
     n_fresh = fresh[:, jm.parent].astype(int) + fresh[:, jm.child]
     print(f"type {t}, {len(rows)} frames at {a.step} s, {err.size} joint values; importer error [rad]:")

@@ -36,7 +36,7 @@ from k2p.motion.formats.ut import choose_skill, parse_skills, resolve_skill
 from k2p.motion.formats.ut_params import ParamValue, load_param_values, substitute_tracked, used_params
 from k2p.motion.joints import CYCLE_S, joint_info
 from k2p.motion.keyframe import KeyframeMotion
-from k2p.motion.sources import SourceOptions
+from k2p.motion.sources import SourceOptions, load_keyframes
 
 
 @dataclass(frozen=True)
@@ -270,12 +270,4 @@ def space_for(path: Path, specs: tuple[str, ...], options: SourceOptions | None 
     path, options = Path(path), options or SourceOptions()
     if options.fmt == "ut" or (options.fmt is None and path.suffix.lower() == ".skl"):
         return UtSpace(path, options.params, options.skill, specs, options.robot_type, options.strict)
-    motion = load_motion(
-        path,
-        fmt=options.fmt,
-        params=options.params,
-        skill=options.skill,
-        robot_type=options.robot_type,
-        strict=options.strict,
-    )
-    return FrameSpace(motion, specs, path)
+    return FrameSpace(load_keyframes(path, options), specs, path)

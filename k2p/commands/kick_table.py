@@ -22,7 +22,7 @@ from k2p.finetune.search.query import TableQuery
 from k2p.finetune.search.table import GridSpec, KickTable, build_table
 from k2p.finetune.search.variants import parse_frames
 from k2p.motion.errors import ConfigError
-from k2p.motion.formats import load_motion
+from k2p.motion.sources import SourceOptions, load_keyframes
 from k2p.motion.world import WorldConfig
 
 from ._options import add_source_options, source_options
@@ -123,13 +123,9 @@ def _source_files(args: argparse.Namespace) -> list[dict]:
 def _load_sources(files: list[dict]) -> list:
     """The motions of a table's sources (a header without fmt, robot_type or strict: the file's own)."""
     return [
-        load_motion(
+        load_keyframes(
             f["path"],
-            fmt=f.get("fmt"),
-            robot_type=f.get("robot_type"),
-            params=tuple(f["params"]),
-            skill=f["skill"],
-            strict=f.get("strict", False),
+            SourceOptions(f.get("fmt"), f.get("robot_type"), tuple(f["params"]), f["skill"], f.get("strict", False)),
         )
         for f in files
     ]
