@@ -17,11 +17,22 @@ import numpy as np
 from k2p.motion.episode import run_episode
 from k2p.motion.logs import ImportOptions, LogWriteConfig, import_log, write_log
 from k2p.motion.logs.kicks import find_kicks
+from k2p.motion.rollout import Rollout
 from k2p.motion.sources import SourceOptions, load_source
 from k2p.motion.world import WorldConfig
 from k2p.motion.world.kick_world import KickWorld
 
 UT = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes" / "utaustinvilla"
+
+
+def ut_kick_rollout(robot_type: int, seconds: float = 3.0) -> Rollout:
+    """UT's right-leg kick (kick.skl, defaultParams.txt + _t<T>) played in the kick world."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        params = (UT / "paramfiles" / "defaultParams.txt", UT / "paramfiles" / f"defaultParams_t{robot_type}.txt")
+        options = SourceOptions(robot_type=robot_type, params=params, skill="SKILL_KICK_RIGHT_LEG")
+        make = load_source(UT / "skills" / "kick.skl", options).make_policy
+    return run_episode(KickWorld(WorldConfig(robot_type=robot_type)), make(), max_time_s=seconds)
 
 
 def main() -> None:
@@ -35,13 +46,7 @@ def main() -> None:
     )
     print("|---|---|---|---|---|")
     for t in range(5):
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            params = (UT / "paramfiles" / "defaultParams.txt", UT / "paramfiles" / f"defaultParams_t{t}.txt")
-            make = load_source(
-                UT / "skills" / "kick.skl", SourceOptions(robot_type=t, params=params, skill="SKILL_KICK_RIGHT_LEG")
-            ).make_policy
-        r = run_episode(KickWorld(WorldConfig(robot_type=t)), make(), max_time_s=3.0)
+        r = ut_kick_rollout(t)
         every = int(round(a.step / r.dt_s))
         truth = r.q_rad[::every]
         with tempfile.TemporaryDirectory() as tmp:

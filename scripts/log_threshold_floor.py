@@ -25,17 +25,13 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
+from log_roundtrip import ut_kick_rollout  # scripts/ is on the path of a script run from it
 
-from k2p.motion.episode import run_episode
 from k2p.motion.logs import LogWriteConfig, import_log, write_log
 from k2p.motion.logs.bodies import ss_part_order
 from k2p.motion.logs.recover import SS_TO_OURS, joint_map
 from k2p.motion.robot import mujoco_model, mujoco_qpos_address
-from k2p.motion.sources import SourceOptions, load_source
-from k2p.motion.world import WorldConfig
-from k2p.motion.world.kick_world import KickWorld
 
-UT = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes" / "utaustinvilla"
 THRESHOLD = 0.005
 
 
@@ -99,13 +95,7 @@ def main() -> None:
     ap.add_argument("--step", type=float, default=0.02)
     a = ap.parse_args()
     t = a.robot_type
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        params = (UT / "paramfiles" / "defaultParams.txt", UT / "paramfiles" / f"defaultParams_t{t}.txt")
-        make = load_source(
-            UT / "skills" / "kick.skl", SourceOptions(robot_type=t, params=params, skill="SKILL_KICK_RIGHT_LEG")
-        ).make_policy
-    r = run_episode(KickWorld(WorldConfig(robot_type=t)), make(), max_time_s=3.0)
+    r = ut_kick_rollout(t)
     every = int(round(a.step / r.dt_s))
     rows = np.arange(0, r.steps, every)
     qpos = np.asarray(r.qpos)[rows, : 7 + len(r.joint_names)]
