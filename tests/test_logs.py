@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import bz2
+import dataclasses
 import gzip
 import json
 import tracemalloc
@@ -15,6 +16,7 @@ from k2p.cli import main
 from k2p.motion import FormatError, K2PError
 from k2p.motion.joints import joint_names
 from k2p.motion.logs import ImportOptions, LogWriteConfig, import_log, write_log
+from k2p.motion.logs.bodies import ss_part_order
 from k2p.motion.logs.kicks import KickConfig, find_kicks
 from k2p.motion.logs.reader import parse_line, read_messages
 from k2p.motion.logs.recover import recover_frame
@@ -134,6 +136,28 @@ def test_round_trip_per_type(robot_type, tmp_path):
         assert len(kicks) == (true_row is not None)
         for kick in kicks:
             assert kick.foot == "right" and abs(kick.frame - true_row) <= 1
+
+
+def test_the_threshold_hides_joint_changes_from_every_reader():
+    """The floor of the format (docs/logs.md): in a frame where the head was not resent, the head
+    pitch can differ by 2e-3 rad and the log stays the same, so no reader gets both within 1e-3."""
+    rollout = ut_kick_rollout(0)
+    head = ss_part_order(0).index("head")
+    adr = mujoco_qpos_address(0)["hj2"]
+    qpos = np.asarray(rollout.qpos)[:, : 7 + len(rollout.joint_names)]
+    parts = part_transforms_ss(0, qpos)[:, head]
+    sent, quiet = parts[0], []
+    for k in range(1, len(parts)):  # the writer's rule: resent once an entry moved more than 0.005
+        if np.abs(parts[k] - sent).max() > 0.005:
+            sent = parts[k]
+        else:
+            quiet.append((np.abs(parts[k] - sent).max(), k))
+    k = min(quiet)[1]  # the quietest frame of the head: the most room inside the threshold
+    changed = np.array(rollout.qpos, copy=True)
+    changed[k, adr] += 2e-3
+    assert np.abs(part_transforms_ss(0, changed[k : k + 1, : qpos.shape[1]])[0, head] - parts[k]).max() < 0.005
+    other = dataclasses.replace(rollout, qpos=changed)
+    assert list(log_lines(other)) == list(log_lines(rollout))
 
 
 def test_right_side_robot_and_coarse_step(tmp_path):
