@@ -24,6 +24,7 @@ import torch
 from k2p.imitation.network import CloneConfig, CloneNet
 from k2p.motion.errors import ConfigError, FormatError
 from k2p.motion.fileio import write_with
+from k2p.motion.joints import CYCLE_S
 from k2p.motion.world.stand import standing_pose_rad
 
 from .commands import action_size
@@ -37,7 +38,10 @@ SCHEMA_VERSION = 1
 _EXPECTED = "a .pt checkpoint written by `k2p finetune`"
 
 
-def build_model(config: FinetuneConfig, clone: CloneNet | None, n_joints: int) -> ActorCritic:
+def build_model(config: FinetuneConfig, clone: CloneNet | None, n_joints: int, kick_cycles: int = 0) -> ActorCritic:
+    """The run's actor-critic; episode noise spans ``kick_cycles`` (the reference kick's length)."""
+    if config.noise == "episode" and kick_cycles < 1:
+        raise ConfigError("episode noise needs the kick's length")
     spec = ModelSpec(
         actor=config.actor,
         obs_size=obs_size(config.obs, n_joints),
@@ -45,6 +49,9 @@ def build_model(config: FinetuneConfig, clone: CloneNet | None, n_joints: int) -
         action=config.action,
         hidden=config.hidden,
         init_std=config.init_std,
+        noise=config.noise,
+        noise_features=config.noise_features,
+        kick_s=kick_cycles * CYCLE_S,
     )
     assert spec.action_size == action_size(config.action, n_joints)
     stand = torch.as_tensor(standing_pose_rad(config.world.robot_type), dtype=torch.float32)
@@ -114,7 +121,9 @@ def load_checkpoint(path: str | Path) -> Checkpoint:
         clone_config = CloneConfig.from_json(payload["clone_config"]) if payload["clone_config"] else None
         targets = payload["reference_targets_rad"].numpy().astype(float)
         reference = Reference(config.world.robot_type, int(payload["kick_cycles"]), targets)
-        model = build_model(config, CloneNet(clone_config) if clone_config else None, targets.shape[1])
+        model = build_model(
+            config, CloneNet(clone_config) if clone_config else None, targets.shape[1], reference.kick_cycles
+        )
         model.load_state_dict(payload["model"])
         history = json.loads(payload.get("history", "[]"))
         meta = json.loads(payload.get("meta", "{}"))

@@ -19,6 +19,7 @@ ACTION_KINDS: tuple[str, ...] = ("reach", "pcontrol", "angle_speed")
 ACTORS: tuple[str, ...] = ("clone", "residual", "scratch", "curriculum")
 REWARD_TERMS: tuple[str, ...] = ("rnr", "rrr", "lateral", "height", "fall", "backswing")
 REWARD_MODIFIERS: tuple[str, ...] = ("risd", "ret")
+NOISE_KINDS: tuple[str, ...] = ("cycle", "episode")
 
 
 @dataclass(frozen=True)
@@ -87,6 +88,9 @@ class PPOConfig:
     """PPO's numbers (cleanrl's ppo_continuous_action names)."""
 
     learning_rate: float = 3e-4
+    value_learning_rate: float = 0.0
+    """The critic's learning rate (0: ``learning_rate``); a fine-tuned actor wants small steps,
+    a fresh critic large ones."""
     anneal_lr: bool = True
     gamma: float = 0.995
     gae_lambda: float = 0.95
@@ -100,6 +104,9 @@ class PPOConfig:
     norm_adv: bool = True
     target_kl: float = 0.0
     """Stop an update's epochs early once the approximate KL exceeds this (0: never)."""
+    value_warmup: int = 0
+    """Updates at the start that train the critic alone, so the first policy steps see a fitted
+    value instead of a random one."""
 
     def __post_init__(self) -> None:
         _positive(self, ("learning_rate", "clip_coef", "max_grad_norm"))
@@ -109,7 +116,9 @@ class PPOConfig:
         for name in ("update_epochs", "minibatches"):
             if not (isinstance(getattr(self, name), int) and getattr(self, name) >= 1):
                 raise ConfigError(f"ppo {name} must be an integer >= 1, got {getattr(self, name)!r}")
-        for name in ("ent_coef", "vf_coef", "target_kl"):
+        if not (isinstance(self.value_warmup, int) and self.value_warmup >= 0):
+            raise ConfigError(f"ppo value_warmup must be an integer >= 0, got {self.value_warmup!r}")
+        for name in ("ent_coef", "vf_coef", "target_kl", "value_learning_rate"):
             if not (math.isfinite(getattr(self, name)) and getattr(self, name) >= 0):
                 raise ConfigError(f"ppo {name} must be >= 0, got {getattr(self, name)!r}")
 
@@ -141,7 +150,12 @@ class FinetuneConfig:
     bootstrapped with the value)."""
     seed: int = 0
     init_std: float = 0.03
-    """Initial standard deviation of the actions [rad] (and of the speed fraction)."""
+    """Initial standard deviation of the actions [rad] (and of the speed fraction), per cycle."""
+    noise: str = "cycle"
+    """Exploration (exploration.py): ``cycle``, white noise drawn every cycle; ``episode``, a smooth
+    change of the kick over its phase, drawn once per episode (gSDE on phase features)."""
+    noise_features: int = 8
+    """K, the phase features of ``episode`` noise."""
     hidden: tuple[int, ...] = (64, 64)
     """Critic, residual and scratch nets: tanh layers."""
     hold_s: float = 1.0
@@ -152,7 +166,7 @@ class FinetuneConfig:
     """Updates between checkpoints."""
 
     def __post_init__(self) -> None:
-        for name, valid in (("obs", OBS_KINDS), ("action", ACTION_KINDS), ("actor", ACTORS)):
+        for name, valid in (("obs", OBS_KINDS), ("action", ACTION_KINDS), ("actor", ACTORS), ("noise", NOISE_KINDS)):
             if getattr(self, name) not in valid:
                 raise ConfigError(f"{name} {getattr(self, name)!r} is not known; valid: {', '.join(valid)}")
         if self.actor == "clone" and self.action == "angle_speed":
@@ -164,7 +178,7 @@ class FinetuneConfig:
                 "the clone sees time only: with obs 'state' use actor residual (clone + correction) or scratch"
             )
         object.__setattr__(self, "hidden", tuple(int(h) for h in self.hidden))
-        for name in ("samples", "workers", "envs_per_worker", "steps_per_env", "checkpoint_every"):
+        for name in ("samples", "workers", "envs_per_worker", "steps_per_env", "checkpoint_every", "noise_features"):
             if not (isinstance(getattr(self, name), int) and getattr(self, name) >= 1):
                 raise ConfigError(f"{name} must be an integer >= 1, got {getattr(self, name)!r}")
         if not self.hidden or min(self.hidden) < 1:

@@ -3,7 +3,8 @@
     mean(obs) = clone(t)            (actor "clone": the cloned net's own weights, trained)
               = clone(t) + R(ô)     (actor "residual": the clone frozen, R's last layer zero at start)
               = stand + S(ô)        (actors "scratch"/"curriculum": a fresh tanh net S)
-    action ~ N(mean, exp(log_std)),  log_std a learned vector (state-independent)
+    action ~ N(mean, exp(log_std)),  log_std a learned vector (state-independent), or with episode
+             noise mean + φ(t)ᵀ(exp(log_std) ⊙ Z), log_std a (K, A) matrix (exploration.py)
     value(obs) = V(ô)
 
 t is the observation's element 0 (the time the action aims at, observation.py), which the clone
@@ -23,6 +24,8 @@ from torch.distributions import Normal
 
 from k2p.imitation.network import CloneNet
 
+from .exploration import episode_noise, episode_noise_std, phase_features
+
 
 @dataclass(frozen=True)
 class ModelSpec:
@@ -32,6 +35,11 @@ class ModelSpec:
     action: str
     hidden: tuple[int, ...]
     init_std: float
+    noise: str = "cycle"
+    noise_features: int = 8
+    """K, the phase features of episode noise."""
+    kick_s: float = 0.0
+    """The span of the phase features [s] (the kick's length)."""
 
     @property
     def action_size(self) -> int:
@@ -103,7 +111,8 @@ class ActorCritic(nn.Module):
         stand = torch.zeros(j) if stand_rad is None else torch.as_tensor(stand_rad, dtype=torch.float32)
         self.register_buffer("stand_rad", stand)
         self.speed_bias = nn.Parameter(torch.ones(j)) if spec.action == "angle_speed" else None
-        self.log_std = nn.Parameter(torch.full((a,), float(torch.log(torch.tensor(spec.init_std)))))
+        shape = (spec.noise_features, a) if spec.noise == "episode" else (a,)
+        self.log_std = nn.Parameter(torch.full(shape, float(torch.log(torch.tensor(spec.init_std)))))
         self.critic = mlp((spec.obs_size, *spec.hidden), 1, out_gain=1.0)
 
     def action_mean(self, obs: torch.Tensor) -> torch.Tensor:
@@ -125,8 +134,28 @@ class ActorCritic(nn.Module):
         return self.stand_rad + out
 
     def distribution(self, obs: torch.Tensor) -> Normal:
+        """The per-cycle action density (for episode noise the marginal of one cycle)."""
         mean = self.action_mean(obs)
+        if self.spec.noise == "episode":
+            return Normal(mean, episode_noise_std(self.features(obs), self.log_std.exp()))
         return Normal(mean, self.log_std.exp().expand_as(mean))
+
+    def features(self, obs: torch.Tensor) -> torch.Tensor:
+        """Episode noise's phase features of the observation's time (element 0): (B, n) -> (B, K)."""
+        return phase_features(obs[..., 0], self.spec.kick_s, self.spec.noise_features)
+
+    def draw_episode_noise(self, n: int, generator: torch.Generator) -> torch.Tensor:
+        """Z for ``n`` new episodes: (n, K, A) standard normals."""
+        return torch.randn((n, *self.log_std.shape), generator=generator)
+
+    def sample(self, obs: torch.Tensor, z: torch.Tensor | None, generator: torch.Generator):
+        """(action, log-probability) of one cycle: white noise from ``generator``, or the episodes' Z."""
+        dist = self.distribution(obs)
+        if self.spec.noise == "episode":
+            action = dist.mean + episode_noise(self.features(obs), self.log_std.exp(), z)
+        else:
+            action = dist.mean + dist.stddev * torch.randn(dist.mean.shape, generator=generator)
+        return action, dist.log_prob(action).sum(-1)
 
     def value(self, obs: torch.Tensor) -> torch.Tensor:
         return self.critic(self.normaliser(obs)).squeeze(-1)

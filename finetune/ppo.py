@@ -16,7 +16,10 @@ from .model import ActorCritic
 from .storage import Batch, minibatches
 
 
-def ppo_loss(model: ActorCritic, mb: Batch, config: PPOConfig) -> tuple[torch.Tensor, dict[str, float]]:
+def ppo_loss(
+    model: ActorCritic, mb: Batch, config: PPOConfig, policy: bool = True
+) -> tuple[torch.Tensor, dict[str, float]]:
+    """The loss of one minibatch; ``policy=False``: the value loss alone (the critic's warm-up)."""
     dist = model.distribution(mb.obs)
     log_prob = dist.log_prob(mb.actions).sum(-1)
     entropy = dist.entropy().sum(-1).mean()
@@ -32,7 +35,9 @@ def ppo_loss(model: ActorCritic, mb: Batch, config: PPOConfig) -> tuple[torch.Te
         v_loss = 0.5 * torch.max((value - mb.returns) ** 2, (clipped - mb.returns) ** 2).mean()
     else:
         v_loss = 0.5 * ((value - mb.returns) ** 2).mean()
-    loss = pg_loss - config.ent_coef * entropy + config.vf_coef * v_loss
+    loss = config.vf_coef * v_loss
+    if policy:
+        loss = loss + pg_loss - config.ent_coef * entropy
     with torch.no_grad():
         approx_kl = ((ratio - 1) - log_ratio).mean()
         clipfrac = ((ratio - 1).abs() > config.clip_coef).float().mean()
@@ -50,18 +55,21 @@ class PPO:
     def __init__(self, model: ActorCritic, config: PPOConfig, grad_hook=None) -> None:
         self.model = model
         self.config = config
-        self.optimizer = torch.optim.Adam(
-            [p for p in model.parameters() if p.requires_grad], lr=config.learning_rate, eps=1e-5
-        )
+        critic = [p for p in model.critic.parameters() if p.requires_grad]
+        actor = [p for p in model.parameters() if p.requires_grad and all(p is not q for q in critic)]
+        self.rates = (config.learning_rate, config.value_learning_rate or config.learning_rate)
+        groups = [{"params": actor, "lr": self.rates[0]}, {"params": critic, "lr": self.rates[1]}]
+        self.optimizer = torch.optim.Adam(groups, eps=1e-5)
         self.grad_hook = grad_hook
         """Called after backward, before clipping (torch.distributed averages gradients there)."""
 
     def set_learning_rate(self, fraction_left: float) -> None:
-        lr = self.config.learning_rate * (fraction_left if self.config.anneal_lr else 1.0)
-        for group in self.optimizer.param_groups:
-            group["lr"] = lr
+        scale = fraction_left if self.config.anneal_lr else 1.0
+        for group, rate in zip(self.optimizer.param_groups, self.rates, strict=True):
+            group["lr"] = rate * scale
 
-    def update(self, batch: Batch, generator: torch.Generator) -> dict[str, float]:
+    def update(self, batch: Batch, generator: torch.Generator, policy: bool = True) -> dict[str, float]:
+        """``c.update_epochs`` epochs over ``batch``; ``policy=False`` trains the critic alone."""
         c = self.config
         sums: dict[str, float] = {}
         steps = skipped = 0
@@ -69,7 +77,7 @@ class PPO:
         for _epoch in range(c.update_epochs):
             kl_stop = False
             for mb in minibatches(batch, c.minibatches, generator):
-                loss, stats = ppo_loss(self.model, mb, c)
+                loss, stats = ppo_loss(self.model, mb, c, policy)
                 self.optimizer.zero_grad()
                 finite = bool(torch.isfinite(loss))
                 if finite:

@@ -68,7 +68,7 @@ class Runner:
             base = clone if config.actor in ("clone", "residual") else None
             with torch.random.fork_rng(devices=[]):
                 torch.manual_seed(config.seed)
-                model = build_model(config, base, clone.config.n_joints)
+                model = build_model(config, base, clone.config.n_joints, reference.kick_cycles)
             self.ckpt = Checkpoint(config, clone.config if base is not None else None, reference, model)
         self.config = config
         self.model = self.ckpt.model.train()
@@ -87,7 +87,7 @@ class Runner:
         self.run_dir, self.dist, self.config = Path(run_dir), None, config
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(config.seed)
-            model = build_model(config, None, reference.targets_rad.shape[1])
+            model = build_model(config, None, reference.targets_rad.shape[1], reference.kick_cycles)
         self.ckpt = Checkpoint(config, None, reference, model)
         self.model = model.train()
         self.ppo = PPO(self.model, config.ppo)
@@ -163,15 +163,17 @@ class Runner:
         self.ppo.set_learning_rate(1.0 - update / c.updates)
         storage = RolloutStorage(c.steps_per_env, envs.n_envs, self.model.spec.obs_size, self.model.spec.action_size)
         obs = torch.from_numpy(envs.reset(update))
+        episodic = c.noise == "episode"
+        z = self.model.draw_episode_noise(envs.n_envs, generator) if episodic else None
         episodes = []
         for _ in range(c.steps_per_env):
             with torch.no_grad():
-                dist = self.model.distribution(obs)
-                noise = torch.randn(dist.mean.shape, generator=generator)
-                action = dist.mean + dist.stddev * noise
-                log_prob = dist.log_prob(action).sum(-1)
+                action, log_prob = self.model.sample(obs, z, generator)
                 value = self.model.value(obs)
             result = envs.step(action.numpy())
+            if episodic and result.dones.any():  # the envs that restarted draw their episode's noise
+                ended = torch.from_numpy(result.dones)
+                z[ended] = self.model.draw_episode_noise(int(ended.sum()), generator)
             storage.add(
                 obs, action, log_prob, value, torch.from_numpy(result.rewards).float(), torch.from_numpy(result.dones)
             )
@@ -181,7 +183,7 @@ class Runner:
             last_value = self.model.value(obs)
         collect_s = time.perf_counter() - t0
         batch = storage.batch(last_value, c.ppo.gamma, c.ppo.gae_lambda)
-        losses = self.ppo.update(batch, generator)
+        losses = self.ppo.update(batch, generator, policy=update >= c.ppo.value_warmup)
         self.model.normaliser.update(self._all_obs(storage.obs))
         samples = storage.obs.shape[0] * storage.obs.shape[1] * (1 if self.dist is None else self.dist.world_size)
         wall = time.perf_counter() - t0

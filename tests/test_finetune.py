@@ -17,12 +17,14 @@ import torch
 from k2p.finetune.checkpoint import Checkpoint, build_model, load_checkpoint
 from k2p.finetune.config import FinetuneConfig, PPOConfig, RewardSpec
 from k2p.finetune.env import KickEnv
+from k2p.finetune.exploration import phase_features
 from k2p.finetune.model import ObsNormaliser
 from k2p.finetune.policy import FinetunedPolicy
+from k2p.finetune.ppo import PPO
 from k2p.finetune.reference import clone_reference
 from k2p.finetune.rewards import StepState, backswing, fall, height, lateral, rnr, rrr
 from k2p.finetune.runner import Runner
-from k2p.finetune.storage import compute_gae
+from k2p.finetune.storage import Batch, compute_gae
 from k2p.imitation.network import CloneNet
 from k2p.imitation.policy import ClonePolicy, torch_evaluator
 from k2p.motion.errors import ConfigError
@@ -66,6 +68,73 @@ def test_normaliser_matches_numpy_statistics():
         norm.update(chunk)
     assert torch.allclose(norm.mean.float(), x.mean(0), atol=1e-4)
     assert torch.allclose(norm.var.float(), x.var(0, unbiased=False), rtol=1e-3)
+
+
+def _scratch_model(**kw):
+    config = FinetuneConfig(actor="scratch", **kw)
+    return build_model(config, None, 22, kick_cycles=25)
+
+
+def test_phase_features_have_unit_norm_and_peak_at_their_centres():
+    t = torch.linspace(-0.1, 0.6, 71, dtype=torch.float64)
+    phi = phase_features(t, 0.5, 6)
+    assert torch.allclose(phi.norm(dim=-1), torch.ones(71, dtype=torch.float64))
+    centres = torch.linspace(0, 0.5, 6, dtype=torch.float64)
+    assert torch.equal(phase_features(centres, 0.5, 6).argmax(-1), torch.arange(6))
+
+
+def test_episode_noise_log_prob_is_the_gaussian_density_of_its_draws():
+    model = _scratch_model(noise="episode", noise_features=4, init_std=0.02)
+    with torch.no_grad():
+        model.log_std.add_(0.5 * torch.randn(model.log_std.shape, generator=torch.Generator().manual_seed(1)))
+    n = 40_000
+    obs = torch.full((n, 1), 0.31)
+    generator = torch.Generator().manual_seed(0)
+    with torch.no_grad():
+        action, log_prob = model.sample(obs, model.draw_episode_noise(n, generator), generator)
+        noise = (action - model.action_mean(obs)).double()
+    # σ_j(t) = sqrt(Σ_k φ_k(t)² σ_kj²), by hand
+    phi = phase_features(torch.tensor(0.31, dtype=torch.float64), 0.5, 4)
+    std = torch.sqrt((phi[:, None] ** 2 * model.log_std.detach().double().exp() ** 2).sum(0))
+    assert torch.allclose(noise.mean(0), torch.zeros(22, dtype=torch.float64), atol=4 * float(std.max()) / n**0.5)
+    assert torch.allclose(noise.std(0), std, rtol=0.02)  # the draws have the density's spread
+    density = (-0.5 * (noise / std) ** 2 - torch.log(std) - 0.5 * math.log(2 * math.pi)).sum(-1)
+    assert torch.allclose(log_prob.double(), density, atol=2e-3)
+
+
+def test_episode_noise_is_one_smooth_change_per_episode_and_cycle_noise_is_white():
+    times = torch.tensor([[0.20], [0.22]]).repeat(20_000, 1)  # two consecutive cycles, many episodes
+    generator = torch.Generator().manual_seed(0)
+    correlations = {}
+    for noise in ("cycle", "episode"):
+        model = _scratch_model(noise=noise, init_std=0.01)
+        z = model.draw_episode_noise(times.shape[0] // 2, generator).repeat_interleave(2, 0)
+        with torch.no_grad():
+            action, _ = model.sample(times, z, generator)
+            d = (action - model.action_mean(times)).reshape(-1, 2, 22)
+        correlations[noise] = float(torch.corrcoef(torch.stack([d[:, 0, 5], d[:, 1, 5]]))[0, 1])
+        assert float(d.std()) == pytest.approx(0.01, rel=0.02)  # |φ(t)| = 1: the per-cycle std is init_std
+    assert correlations["episode"] > 0.9 and abs(correlations["cycle"]) < 0.05
+
+
+def test_value_warmup_trains_the_critic_alone_at_its_own_rate():
+    model = _scratch_model(noise="episode")
+    ppo = PPO(model, PPOConfig(learning_rate=1e-4, value_learning_rate=1e-3, minibatches=2, update_epochs=2))
+    assert [g["lr"] for g in ppo.optimizer.param_groups] == [1e-4, 1e-3]
+    generator = torch.Generator().manual_seed(0)
+    obs = torch.rand(64, 1) * 0.5
+    with torch.no_grad():
+        actions, log_probs = model.sample(obs, model.draw_episode_noise(64, generator), generator)
+        values = model.value(obs)
+    returns = torch.rand(64) * 3
+    batch = Batch(obs, actions, log_probs, values, returns - values, returns)
+    before = {k: v.clone() for k, v in model.state_dict().items()}
+    ppo.update(batch, generator, policy=False)
+    after = model.state_dict()
+    changed = {k for k in before if not torch.equal(before[k], after[k])}
+    assert changed and all(k.startswith("critic.") for k in changed)
+    ppo.update(batch, generator)
+    assert not torch.equal(before["log_std"], model.state_dict()["log_std"])
 
 
 # ---- rewards ----------------------------------------------------------------------------------
@@ -164,10 +233,11 @@ def small_config(**kw) -> FinetuneConfig:
     return FinetuneConfig(**base)
 
 
-def test_hybrid_start_sends_the_clones_commands_cycle_by_cycle(clone):
-    config = small_config()
+@pytest.mark.parametrize("noise", ["cycle", "episode"])
+def test_hybrid_start_sends_the_clones_commands_cycle_by_cycle(clone, noise):
+    config = small_config(noise=noise)
     reference = clone_reference(clone)
-    model = build_model(config, clone, 22)
+    model = build_model(config, clone, 22, reference.kick_cycles)
     ours = FinetunedPolicy(Checkpoint(config, clone.config, reference, model))
     theirs = ClonePolicy(clone.config, torch_evaluator(clone))
     commands = []

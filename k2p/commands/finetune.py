@@ -44,6 +44,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--steps-per-env", type=int, default=128, help="cycles per env and update (default 128)")
     parser.add_argument("--ball-offset", type=float, default=None, help="training ball offset ± m (default 0.02)")
     parser.add_argument("--lr", type=float, default=3e-4, help="Adam learning rate (default 3e-4)")
+    parser.add_argument("--value-lr", type=float, default=0.0, help="the critic's Adam learning rate (default: --lr)")
     parser.add_argument("--init-std", type=float, default=None, help="initial action std (default 0.03; scratch 0.3)")
     parser.add_argument(
         "--target-kl",
@@ -51,6 +52,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=0.02,
         help="stop an update's epochs once the approximate KL exceeds this (default 0.02; 0: never)",
     )
+    parser.add_argument(
+        "--noise",
+        choices=("cycle", "episode"),
+        default="cycle",
+        help="exploration: white noise every cycle, or a smooth change of the kick drawn once per episode "
+        "(default cycle)",
+    )
+    parser.add_argument("--noise-features", type=int, default=8, help="phase features of episode noise (default 8)")
+    parser.add_argument(
+        "--value-warmup", type=int, default=0, help="first updates that train the critic alone (default 0)"
+    )
+    parser.add_argument("--gamma", type=float, default=0.995, help="discount (default 0.995)")
+    parser.add_argument("--gae-lambda", type=float, default=0.95, help="GAE lambda (default 0.95)")
     parser.add_argument("--epochs", type=int, default=8, help="PPO epochs per update (default 8)")
     parser.add_argument("--checkpoint-every", type=int, default=10, help="updates between checkpoints (default 10)")
     parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
@@ -75,13 +89,23 @@ def build_config(args: argparse.Namespace, robot_type: int):
         actor=actor,
         reward=RewardSpec.parse(args.reward),
         world=WorldConfig(**world),
-        ppo=PPOConfig(learning_rate=args.lr, update_epochs=args.epochs, target_kl=args.target_kl),
+        ppo=PPOConfig(
+            learning_rate=args.lr,
+            value_learning_rate=args.value_lr,
+            update_epochs=args.epochs,
+            target_kl=args.target_kl,
+            value_warmup=args.value_warmup,
+            gamma=args.gamma,
+            gae_lambda=args.gae_lambda,
+        ),
         samples=args.samples,
         workers=args.workers,
         envs_per_worker=args.envs_per_worker,
         steps_per_env=args.steps_per_env,
         seed=args.seed,
         init_std=init_std,
+        noise=args.noise,
+        noise_features=args.noise_features,
         checkpoint_every=args.checkpoint_every,
     )
 
