@@ -149,10 +149,10 @@ class KickEnv(gym.Env):
         kick_over = self.commander.done(self._step)
         reward, terminated = self._reward(obs, self._obs, terminal=kick_over and self._hold_cycles == 0)
         if not terminated and kick_over:
-            reward_hold, terminated = self._hold()
+            reward_hold, obs = self._hold(obs)
             reward += reward_hold
             terminated = True
-        self._obs = self.world.observe()
+        self._obs = obs
         info = {}
         if terminated:
             info = {
@@ -168,16 +168,16 @@ class KickEnv(gym.Env):
         v, _ = self.commander.command(self._step, action, self._obs.q_rad)
         return self.world.step(v)
 
-    def _hold(self) -> tuple[float, bool]:
-        total, prev = 0.0, self.world.observe()
+    def _hold(self, obs):
+        """The hold after the kick, from percept ``obs``: (its reward, the last percept)."""
+        total = 0.0
         for k in range(self._hold_cycles):
-            obs = self._cycle(None)
+            prev, obs = obs, self._cycle(None)
             r, end = self._reward(obs, prev, terminal=k == self._hold_cycles - 1)
             total += r
-            prev = obs
             if end:
-                return total, True
-        return total, True
+                break
+        return total, obs
 
     # ---- rewards ----------------------------------------------------------------------------
 

@@ -135,14 +135,14 @@ class ActorCritic(nn.Module):
 
     def distribution(self, obs: torch.Tensor) -> Normal:
         """The per-cycle action density (for episode noise the marginal of one cycle)."""
-        mean = self.action_mean(obs)
-        if self.spec.noise == "episode":
-            return Normal(mean, episode_noise_std(self.features(obs), self.log_std.exp()))
-        return Normal(mean, self.log_std.exp().expand_as(mean))
+        return self._distribution(obs)[0]
 
-    def features(self, obs: torch.Tensor) -> torch.Tensor:
-        """Episode noise's phase features of the observation's time (element 0): (B, n) -> (B, K)."""
-        return phase_features(obs[..., 0], self.spec.kick_s, self.spec.noise_features)
+    def _distribution(self, obs: torch.Tensor) -> tuple[Normal, torch.Tensor | None]:
+        mean = self.action_mean(obs)
+        if self.spec.noise != "episode":
+            return Normal(mean, self.log_std.exp().expand_as(mean)), None
+        features = phase_features(obs[..., 0], self.spec.kick_s, self.spec.noise_features)
+        return Normal(mean, episode_noise_std(features, self.log_std.exp())), features
 
     def draw_episode_noise(self, n: int, generator: torch.Generator) -> torch.Tensor:
         """Z for ``n`` new episodes: (n, K, A) standard normals."""
@@ -150,9 +150,9 @@ class ActorCritic(nn.Module):
 
     def sample(self, obs: torch.Tensor, z: torch.Tensor | None, generator: torch.Generator):
         """(action, log-probability) of one cycle: white noise from ``generator``, or the episodes' Z."""
-        dist = self.distribution(obs)
-        if self.spec.noise == "episode":
-            action = dist.mean + episode_noise(self.features(obs), self.log_std.exp(), z)
+        dist, features = self._distribution(obs)
+        if features is not None:
+            action = dist.mean + episode_noise(features, self.log_std.exp(), z)
         else:
             action = dist.mean + dist.stddev * torch.randn(dist.mean.shape, generator=generator)
         return action, dist.log_prob(action).sum(-1)
