@@ -45,6 +45,7 @@ def build_model(config: FinetuneConfig, clone: CloneNet | None, n_joints: int, k
     spec = ModelSpec(
         actor=config.actor,
         obs_size=obs_size(config.obs, n_joints),
+        critic_obs_size=obs_size(config.env_obs, n_joints),
         n_joints=n_joints,
         action=config.action,
         hidden=config.hidden,

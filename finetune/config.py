@@ -20,6 +20,7 @@ ACTORS: tuple[str, ...] = ("clone", "residual", "scratch", "curriculum")
 REWARD_TERMS: tuple[str, ...] = ("rnr", "rrr", "lateral", "height", "fall", "backswing")
 REWARD_MODIFIERS: tuple[str, ...] = ("risd", "ret")
 NOISE_KINDS: tuple[str, ...] = ("cycle", "episode")
+CRITIC_KINDS: tuple[str, ...] = ("actor", "state")
 
 
 @dataclass(frozen=True)
@@ -156,6 +157,10 @@ class FinetuneConfig:
     change of the kick over its phase, drawn once per episode (gSDE on phase features)."""
     noise_features: int = 8
     """K, the phase features of ``episode`` noise."""
+    critic: str = "actor"
+    """What the critic sees: ``actor``, the actor's observation; ``state``, the state observation
+    even when the actor sees the phase alone (an asymmetric actor-critic, Pinto et al. 2018: the
+    value then knows where the ball lies, which the phase does not tell)."""
     hidden: tuple[int, ...] = (64, 64)
     """Critic, residual and scratch nets: tanh layers."""
     hold_s: float = 1.0
@@ -166,7 +171,13 @@ class FinetuneConfig:
     """Updates between checkpoints."""
 
     def __post_init__(self) -> None:
-        for name, valid in (("obs", OBS_KINDS), ("action", ACTION_KINDS), ("actor", ACTORS), ("noise", NOISE_KINDS)):
+        for name, valid in (
+            ("obs", OBS_KINDS),
+            ("action", ACTION_KINDS),
+            ("actor", ACTORS),
+            ("noise", NOISE_KINDS),
+            ("critic", CRITIC_KINDS),
+        ):
             if getattr(self, name) not in valid:
                 raise ConfigError(f"{name} {getattr(self, name)!r} is not known; valid: {', '.join(valid)}")
         if self.actor == "clone" and self.action == "angle_speed":
@@ -187,6 +198,12 @@ class FinetuneConfig:
         for name in ("hold_s", "scratch_duration_s"):
             if not (math.isfinite(getattr(self, name)) and getattr(self, name) >= 0):
                 raise ConfigError(f"{name} must be >= 0, got {getattr(self, name)!r}")
+
+    @property
+    def env_obs(self) -> str:
+        """The observation kind the envs emit: the actor's, or the state for a state critic (the
+        phase vector is the state vector's first element, so the actor reads a prefix)."""
+        return "state" if self.critic == "state" else self.obs
 
     @property
     def n_envs(self) -> int:

@@ -37,6 +37,8 @@ FALL_TORSO_HEIGHT_M: float = 0.2
 BALL_GONE_M: float = 1.0
 TOUCH_M: float = 0.003
 _ROLL_SPEEDS = np.linspace(0.0, 20.0, 81)
+_TARGET_DIR = np.array([1.0, 0.0])
+_NO_ROLL = np.zeros(2)
 
 
 def joint_weights(robot_type: int) -> np.ndarray:
@@ -62,7 +64,7 @@ class KickEnv(gym.Env):
             lower, upper = np.concatenate([lower, np.zeros_like(lower)]), np.concatenate([upper, np.ones_like(upper)])
         self.action_space = gym.spaces.Box(lower.astype(np.float32), upper.astype(np.float32), dtype=np.float32)
         assert self.action_space.shape == (action_size(config.action, self.n_joints),)
-        n = obs_size(config.obs, self.n_joints)
+        n = obs_size(config.env_obs, self.n_joints)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (n,), dtype=np.float32)
         self.weights = dict(zip(config.reward.terms, config.reward.weights, strict=True))
         if config.actor == "curriculum":
@@ -97,7 +99,7 @@ class KickEnv(gym.Env):
         self._foot_prev = self.world.data.xpos[self._foot].copy()
         self._terms = dict.fromkeys(self.weights, 0.0)
         self._return = 0.0
-        return observation_vector(self.config.obs, obs), {}
+        return observation_vector(self.config.env_obs, obs), {}
 
     def _reference_state_start(self):
         """Jump to a random cycle of the reference kick before its ball contact (RISD)."""
@@ -162,7 +164,7 @@ class KickEnv(gym.Env):
                 "length": self._step,
             }
         self._return += reward
-        return observation_vector(self.config.obs, self._obs), float(reward), terminated, False, info
+        return observation_vector(self.config.env_obs, self._obs), float(reward), terminated, False, info
 
     def _cycle(self, action: np.ndarray | None):
         v, _ = self.commander.command(self._step, action, self._obs.q_rad)
@@ -200,28 +202,29 @@ class KickEnv(gym.Env):
         )
         ret = self.config.reward.ret
         terminal = terminal or (ret and (fell or gone))
-        if np.linalg.norm(obs.ball_pos_world - self._ball_start) > TOUCH_M:
+        moved = obs.ball_pos_world - self._ball_start
+        if float(moved @ moved) > TOUCH_M**2:
             self._touched = True
-        foot = w.data.xpos[self._foot]
+        foot = w.data.xpos[self._foot].copy()
         n = min(self._step, self.reference.kick_cycles - 1)
         state = StepState(
             ball_prev_world=prev.ball_pos_world,
             ball_world=obs.ball_pos_world,
             ball_start_world=self._ball_start,
-            target_dir=np.array([1.0, 0.0]),
+            target_dir=_TARGET_DIR,
             q_rad=obs.q_rad,
             q_ref_rad=self.reference.targets_rad[n],
             joint_weights=self._joint_weights,
             torso_height_m=float(obs.torso_pos_world[2]),
             stand_height_m=self._stand_height_m,
             foot_prev_world=self._foot_prev,
-            foot_world=foot.copy(),
+            foot_world=foot,
             ball_touched=self._touched,
             fell=fell,
             terminal=terminal,
-            roll_left_m=self._roll_left(obs.ball_vel_world),
+            roll_left_m=self._roll_left(obs.ball_vel_world) if terminal else _NO_ROLL,
         )
-        self._foot_prev = foot.copy()
+        self._foot_prev = foot
         total = 0.0
         for name, weight in self.weights.items():
             if weight == 0.0:

@@ -5,7 +5,7 @@
               = stand + S(ô)        (actors "scratch"/"curriculum": a fresh tanh net S)
     action ~ N(mean, exp(log_std)),  log_std a learned vector (state-independent), or with episode
              noise mean + φ(t)ᵀ(exp(log_std) ⊙ Z), log_std a (K, A) matrix (exploration.py)
-    value(obs) = V(ô)
+    value(obs) = V(ô)          (the critic may see more than the actor: the actor reads a prefix)
 
 t is the observation's element 0 (the time the action aims at, observation.py), which the clone
 reads as it always does; ô is the observation normalised by running statistics kept as buffers
@@ -40,6 +40,13 @@ class ModelSpec:
     """K, the phase features of episode noise."""
     kick_s: float = 0.0
     """The span of the phase features [s] (the kick's length)."""
+    critic_obs_size: int = 0
+    """The critic's observation (0: the actor's); the actor's is its first ``obs_size`` elements."""
+
+    @property
+    def input_size(self) -> int:
+        """The observation the model is fed in training (the critic's, which holds the actor's)."""
+        return max(self.obs_size, self.critic_obs_size)
 
     @property
     def action_size(self) -> int:
@@ -68,7 +75,9 @@ class ObsNormaliser(nn.Module):
         self.count.fill_(float(total))
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        z = (x - self.mean.to(x.dtype)) / torch.sqrt(self.var.to(x.dtype) + 1e-8)
+        """Normalise ``x``, which may be a prefix of the observation the statistics are of."""
+        n = x.shape[-1]
+        z = (x - self.mean[:n].to(x.dtype)) / torch.sqrt(self.var[:n].to(x.dtype) + 1e-8)
         return z.clamp(-self.clip, self.clip)
 
 
@@ -96,7 +105,7 @@ class ActorCritic(nn.Module):
         super().__init__()
         self.spec = spec
         j, a = spec.n_joints, spec.action_size
-        self.normaliser = ObsNormaliser(spec.obs_size)
+        self.normaliser = ObsNormaliser(spec.input_size)
         self.base: CloneNet | None = None
         self.correction: nn.Sequential | None = None
         if spec.actor in ("clone", "residual"):
@@ -113,11 +122,12 @@ class ActorCritic(nn.Module):
         self.speed_bias = nn.Parameter(torch.ones(j)) if spec.action == "angle_speed" else None
         shape = (spec.noise_features, a) if spec.noise == "episode" else (a,)
         self.log_std = nn.Parameter(torch.full(shape, float(torch.log(torch.tensor(spec.init_std)))))
-        self.critic = mlp((spec.obs_size, *spec.hidden), 1, out_gain=1.0)
+        self.critic = mlp((spec.input_size, *spec.hidden), 1, out_gain=1.0)
 
     def action_mean(self, obs: torch.Tensor) -> torch.Tensor:
+        """The actor's mean of the actor's observation (or of a longer one it is the prefix of)."""
         j = self.spec.n_joints
-        z = self.normaliser(obs)
+        z = self.normaliser(obs[..., : self.spec.obs_size])
         if self.base is not None:
             target = self.base(obs[..., :1])[..., :j]
             mean = (

@@ -161,7 +161,7 @@ class Runner:
         t0 = time.perf_counter()
         generator = torch.Generator().manual_seed(update_seed(c.seed, update))
         self.ppo.set_learning_rate(1.0 - update / c.updates)
-        storage = RolloutStorage(c.steps_per_env, envs.n_envs, self.model.spec.obs_size, self.model.spec.action_size)
+        storage = RolloutStorage(c.steps_per_env, envs.n_envs, self.model.spec.input_size, self.model.spec.action_size)
         obs = torch.from_numpy(envs.reset(update))
         episodic = c.noise == "episode"
         z = self.model.draw_episode_noise(envs.n_envs, generator) if episodic else None

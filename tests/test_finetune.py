@@ -233,9 +233,9 @@ def small_config(**kw) -> FinetuneConfig:
     return FinetuneConfig(**base)
 
 
-@pytest.mark.parametrize("noise", ["cycle", "episode"])
-def test_hybrid_start_sends_the_clones_commands_cycle_by_cycle(clone, noise):
-    config = small_config(noise=noise)
+@pytest.mark.parametrize(("noise", "critic"), [("cycle", "actor"), ("episode", "state")])
+def test_hybrid_start_sends_the_clones_commands_cycle_by_cycle(clone, noise, critic):
+    config = small_config(noise=noise, critic=critic)
     reference = clone_reference(clone)
     model = build_model(config, clone, 22, reference.kick_cycles)
     ours = FinetunedPolicy(Checkpoint(config, clone.config, reference, model))
@@ -262,6 +262,20 @@ def test_residual_start_is_the_clone_too(clone):
     obs = torch.randn(5, model.spec.obs_size)
     obs[:, 0] = torch.linspace(0, 0.5, 5)
     assert torch.equal(model.action_mean(obs), clone(obs[:, :1])[:, :22])
+
+
+def test_a_state_critic_sees_the_ball_where_the_phase_actor_sees_time_alone(clone):
+    config = small_config(critic="state")
+    reference = clone_reference(clone)
+    obs, _ = KickEnv(config, reference).reset(seed=0)
+    assert obs.shape == (57,) and obs[0] == pytest.approx(0.04)
+    model = build_model(config, clone, 22, reference.kick_cycles)
+    model.normaliser.update(torch.randn(64, 57))
+    x = torch.from_numpy(obs).repeat(4, 1)
+    x[1:, 1:] += torch.randn(3, 56)  # other joint states and ball positions at the same time
+    mean = model.action_mean(x)
+    assert torch.equal(mean, model.action_mean(x[:, :1])) and torch.equal(mean[0], mean[3])
+    assert len(set(model.value(x).tolist())) == 4
 
 
 def test_env_passes_gymnasiums_and_sb3s_checkers(clone):

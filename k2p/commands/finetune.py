@@ -61,6 +61,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--noise-features", type=int, default=8, help="phase features of episode noise (default 8)")
     parser.add_argument(
+        "--critic",
+        choices=("actor", "state"),
+        default="actor",
+        help="what the critic sees: the actor's observation, or the state (with the ball) even for a "
+        "phase actor (default actor)",
+    )
+    parser.add_argument(
         "--value-warmup", type=int, default=0, help="first updates that train the critic alone (default 0)"
     )
     parser.add_argument("--gamma", type=float, default=0.995, help="discount (default 0.995)")
@@ -106,6 +113,7 @@ def build_config(args: argparse.Namespace, robot_type: int):
         init_std=init_std,
         noise=args.noise,
         noise_features=args.noise_features,
+        critic=args.critic,
         checkpoint_every=args.checkpoint_every,
     )
 
