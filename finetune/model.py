@@ -150,9 +150,9 @@ class ActorCritic(nn.Module):
     def _distribution(self, obs: torch.Tensor) -> tuple[Normal, torch.Tensor | None]:
         mean = self.action_mean(obs)
         if self.spec.noise != "episode":
-            return Normal(mean, self.log_std.exp().expand_as(mean)), None
+            return Normal(mean, self.log_std.exp().expand_as(mean), validate_args=False), None
         features = phase_features(obs[..., 0], self.spec.kick_s, self.spec.noise_features)
-        return Normal(mean, episode_noise_std(features, self.log_std.exp())), features
+        return Normal(mean, episode_noise_std(features, self.log_std.exp()), validate_args=False), features
 
     def draw_episode_noise(self, n: int, generator: torch.Generator) -> torch.Tensor:
         """Z for ``n`` new episodes: (n, K, A) standard normals."""
