@@ -1,0 +1,93 @@
+"""Where a fine-tuning update's time goes: MuJoCo, the kick world's Python, the env's Python, the learner.
+
+Runs PPO updates of the hybrid model (clone actor, episode noise) with the envs in this process
+(``--workers 1``), so every part is timed on one clock, and prints each part's share of the wall
+time. Timing wrappers go around ``mujoco.mj_step`` (as the kick world calls it), ``KickWorld.step``,
+``KickEnv.step`` and ``PPO.update``; the rest of the update is the learner's per-cycle work
+(batched inference, storage, GAE, the observation statistics).
+
+    .venv/bin/python scripts/profile_finetune.py CLONE.pt [--envs 16] [--updates 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+import types
+from collections import defaultdict
+
+import mujoco
+
+import k2p.finetune.env as env_module
+import k2p.finetune.ppo as ppo_module
+import k2p.motion.world.kick_world as world_module
+from k2p.finetune.config import FinetuneConfig, PPOConfig
+from k2p.finetune.runner import Runner
+from k2p.imitation.checkpoint import load_checkpoint
+
+SECONDS: dict[str, float] = defaultdict(float)
+
+
+def timed(key: str, fn):
+    def wrapper(*args, **kwargs):
+        t0 = time.perf_counter()
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            SECONDS[key] += time.perf_counter() - t0
+
+    return wrapper
+
+
+def instrument() -> None:
+    shim = types.SimpleNamespace(**{k: getattr(mujoco, k) for k in dir(mujoco) if not k.startswith("__")})
+    shim.mj_step = timed("mj_step", mujoco.mj_step)
+    world_module.mujoco = shim
+    world_module.KickWorld.step = timed("world", world_module.KickWorld.step)
+    env_module.KickEnv.step = timed("env", env_module.KickEnv.step)
+    ppo_module.PPO.update = timed("update", ppo_module.PPO.update)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("clone", help="clone checkpoint (k2p clone)")
+    parser.add_argument("--envs", type=int, default=16)
+    parser.add_argument("--updates", type=int, default=2, help="updates timed (after one untimed)")
+    args = parser.parse_args()
+    clone = load_checkpoint(args.clone).net
+    instrument()
+    steps = 141
+    config = FinetuneConfig(
+        workers=1,
+        envs_per_worker=args.envs,
+        steps_per_env=steps,
+        samples=args.envs * steps * (args.updates + 1),
+        noise="episode",
+        init_std=0.01,
+        ppo=PPOConfig(learning_rate=1e-4, value_learning_rate=1e-3, gamma=1.0, gae_lambda=1.0),
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        updates = Runner(config, clone, tmp).iterate()
+        next(updates)
+        SECONDS.clear()
+        t0 = time.perf_counter()
+        for _ in range(args.updates):
+            next(updates)
+        wall = time.perf_counter() - t0
+    s = SECONDS
+    parts = (
+        ("MuJoCo (mj_step)", s["mj_step"]),
+        ("kick world Python (KickWorld.step minus mj_step)", s["world"] - s["mj_step"]),
+        ("env Python (KickEnv.step minus the world)", s["env"] - s["world"]),
+        ("learner per cycle (inference, storage, GAE, statistics)", wall - s["env"] - s["update"]),
+        ("learner PPO update", s["update"]),
+    )
+    samples = args.updates * args.envs * steps
+    print(f"{samples} samples in {wall:.2f} s ({samples / wall:,.0f} samples/s, one process)")
+    for name, seconds in parts:
+        print(f"  {name:58s} {seconds:7.2f} s {100 * seconds / wall:5.1f} %")
+
+
+if __name__ == "__main__":
+    main()
