@@ -23,7 +23,7 @@ def bench_reference(motion) -> Reference:
 
 
 def training_samples_per_s(
-    world_config, motion, *, seconds: float = 10.0, workers: int = 2, envs_per_worker: int = 4
+    world_config, motion, *, seconds: float = 10.0, workers: int = 2, envs_per_worker: int = 16
 ) -> float:
     """Run PPO updates (scratch actor, RNR+RET) for about ``seconds``; samples per wall second,
     worker start-up excluded."""
