@@ -162,6 +162,8 @@ class ActorCritic(nn.Module):
         """(action, log-probability) of one cycle: white noise from ``generator``, or the episodes' Z."""
         dist, features = self._distribution(obs)
         if features is not None:
+            if z is None:
+                raise ValueError("episode noise needs the episodes' draws (draw_episode_noise)")
             action = dist.mean + episode_noise(features, self.log_std.exp(), z)
         else:
             action = dist.mean + dist.stddev * torch.randn(dist.mean.shape, generator=generator)
