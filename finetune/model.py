@@ -3,8 +3,9 @@
     mean(obs) = clone(t)            (actor "clone": the cloned net's own weights, trained)
               = clone(t) + R(ô)     (actor "residual": the clone frozen, R's last layer zero at start)
               = stand + S(ô)        (actors "scratch"/"curriculum": a fresh tanh net S)
-    action ~ N(mean, exp(log_std)),  log_std a learned vector (state-independent)
-    value(obs) = V(ô)
+    action ~ N(mean, exp(log_std)),  log_std a learned vector (state-independent), or with episode
+             noise mean + φ(t)ᵀ(exp(log_std) ⊙ Z), log_std a (K, A) matrix (exploration.py)
+    value(obs) = V(ô)          (the critic may see more than the actor: the actor reads a prefix)
 
 t is the observation's element 0 (the time the action aims at, observation.py), which the clone
 reads as it always does; ô is the observation normalised by running statistics kept as buffers
@@ -23,6 +24,8 @@ from torch.distributions import Normal
 
 from k2p.imitation.network import CloneNet
 
+from .exploration import episode_noise, episode_noise_std, phase_features
+
 
 @dataclass(frozen=True)
 class ModelSpec:
@@ -32,6 +35,18 @@ class ModelSpec:
     action: str
     hidden: tuple[int, ...]
     init_std: float
+    noise: str = "cycle"
+    noise_features: int = 8
+    """K, the phase features of episode noise."""
+    kick_s: float = 0.0
+    """The span of the phase features [s] (the kick's length)."""
+    critic_obs_size: int = 0
+    """The critic's observation (0: the actor's); the actor's is its first ``obs_size`` elements."""
+
+    @property
+    def input_size(self) -> int:
+        """The observation the model is fed in training (the critic's, which holds the actor's)."""
+        return max(self.obs_size, self.critic_obs_size)
 
     @property
     def action_size(self) -> int:
@@ -60,7 +75,9 @@ class ObsNormaliser(nn.Module):
         self.count.fill_(float(total))
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        z = (x - self.mean.to(x.dtype)) / torch.sqrt(self.var.to(x.dtype) + 1e-8)
+        """Normalise ``x``, which may be a prefix of the observation the statistics are of."""
+        n = x.shape[-1]
+        z = (x - self.mean[:n].to(x.dtype)) / torch.sqrt(self.var[:n].to(x.dtype) + 1e-8)
         return z.clamp(-self.clip, self.clip)
 
 
@@ -88,7 +105,7 @@ class ActorCritic(nn.Module):
         super().__init__()
         self.spec = spec
         j, a = spec.n_joints, spec.action_size
-        self.normaliser = ObsNormaliser(spec.obs_size)
+        self.normaliser = ObsNormaliser(spec.input_size)
         self.base: CloneNet | None = None
         self.correction: nn.Sequential | None = None
         if spec.actor in ("clone", "residual"):
@@ -103,12 +120,14 @@ class ActorCritic(nn.Module):
         stand = torch.zeros(j) if stand_rad is None else torch.as_tensor(stand_rad, dtype=torch.float32)
         self.register_buffer("stand_rad", stand)
         self.speed_bias = nn.Parameter(torch.ones(j)) if spec.action == "angle_speed" else None
-        self.log_std = nn.Parameter(torch.full((a,), float(torch.log(torch.tensor(spec.init_std)))))
-        self.critic = mlp((spec.obs_size, *spec.hidden), 1, out_gain=1.0)
+        shape = (spec.noise_features, a) if spec.noise == "episode" else (a,)
+        self.log_std = nn.Parameter(torch.full(shape, float(torch.log(torch.tensor(spec.init_std)))))
+        self.critic = mlp((spec.input_size, *spec.hidden), 1, out_gain=1.0)
 
     def action_mean(self, obs: torch.Tensor) -> torch.Tensor:
+        """The actor's mean of the actor's observation (or of a longer one it is the prefix of)."""
         j = self.spec.n_joints
-        z = self.normaliser(obs)
+        z = self.normaliser(obs[..., : self.spec.obs_size])
         if self.base is not None:
             target = self.base(obs[..., :1])[..., :j]
             mean = (
@@ -125,8 +144,30 @@ class ActorCritic(nn.Module):
         return self.stand_rad + out
 
     def distribution(self, obs: torch.Tensor) -> Normal:
+        """The per-cycle action density (for episode noise the marginal of one cycle)."""
+        return self._distribution(obs)[0]
+
+    def _distribution(self, obs: torch.Tensor) -> tuple[Normal, torch.Tensor | None]:
         mean = self.action_mean(obs)
-        return Normal(mean, self.log_std.exp().expand_as(mean))
+        if self.spec.noise != "episode":
+            return Normal(mean, self.log_std.exp().expand_as(mean), validate_args=False), None
+        features = phase_features(obs[..., 0], self.spec.kick_s, self.spec.noise_features)
+        return Normal(mean, episode_noise_std(features, self.log_std.exp()), validate_args=False), features
+
+    def draw_episode_noise(self, n: int, generator: torch.Generator) -> torch.Tensor:
+        """Z for ``n`` new episodes: (n, K, A) standard normals."""
+        return torch.randn((n, *self.log_std.shape), generator=generator)
+
+    def sample(self, obs: torch.Tensor, z: torch.Tensor | None, generator: torch.Generator):
+        """(action, log-probability) of one cycle: white noise from ``generator``, or the episodes' Z."""
+        dist, features = self._distribution(obs)
+        if features is not None:
+            if z is None:
+                raise ValueError("episode noise needs the episodes' draws (draw_episode_noise)")
+            action = dist.mean + episode_noise(features, self.log_std.exp(), z)
+        else:
+            action = dist.mean + dist.stddev * torch.randn(dist.mean.shape, generator=generator)
+        return action, dist.log_prob(action).sum(-1)
 
     def value(self, obs: torch.Tensor) -> torch.Tensor:
         return self.critic(self.normaliser(obs)).squeeze(-1)
