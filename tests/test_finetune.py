@@ -498,3 +498,33 @@ def test_exports_onnx_with_normalisation_and_keyframes_that_replay_the_policy(cl
             obs = world.step(action)
         rows.append(np.array(out))
     assert np.allclose(rows[0], rows[1], atol=1e-9)
+
+
+def test_default_steps_per_env_hold_two_whole_kicks(clone, tmp_path):
+    """Without --steps-per-env an update holds two of the clone's kicks per env, so every update
+    ends episodes (a fixed 128 would never end one of the default kick's 141 cycles)."""
+    from k2p.cli import main
+    from k2p.imitation.checkpoint import save_checkpoint
+
+    save_checkpoint(tmp_path / "clone.pt", clone)
+    kick = clone_reference(clone).kick_cycles
+    code = main(
+        [
+            "finetune",
+            str(tmp_path / "clone.pt"),
+            "-o",
+            str(tmp_path / "run"),
+            "--samples",
+            str(2 * kick),
+            "--workers",
+            "1",
+            "--envs-per-worker",
+            "1",
+            "--epochs",
+            "1",
+        ]
+    )
+    assert code == 0
+    ckpt = load_checkpoint(tmp_path / "run" / "checkpoint.pt")
+    assert ckpt.config.steps_per_env == 2 * kick
+    assert ckpt.update == 1

@@ -41,7 +41,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--samples", type=int, default=200_000, help="agent samples to train on (default 200000)")
     parser.add_argument("--workers", type=int, default=2, help="sampling processes (default 2)")
     parser.add_argument("--envs-per-worker", type=int, default=4, help="kick worlds per worker (default 4)")
-    parser.add_argument("--steps-per-env", type=int, default=128, help="cycles per env and update (default 128)")
+    parser.add_argument(
+        "--steps-per-env",
+        type=int,
+        default=None,
+        help="cycles per env and update (default: two of the clone's kicks, so every update ends episodes)",
+    )
     parser.add_argument("--ball-offset", type=float, default=None, help="training ball offset ± m (default 0.02)")
     parser.add_argument("--lr", type=float, default=3e-4, help="Adam learning rate (default 3e-4)")
     parser.add_argument("--value-lr", type=float, default=0.0, help="the critic's Adam learning rate (default: --lr)")
@@ -126,6 +131,10 @@ def run(args: argparse.Namespace) -> int:
     from k2p.imitation.checkpoint import load_checkpoint
 
     clone = load_checkpoint(args.clone)
+    if args.steps_per_env is None:
+        from k2p.finetune.reference import clone_reference
+
+        args.steps_per_env = 2 * clone_reference(clone.net).kick_cycles
     config = build_config(args, clone.config.robot_type)
     dist = None
     if Distributed.requested():  # under torchrun
