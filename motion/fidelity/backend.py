@@ -106,14 +106,13 @@ class MujocoSimulator:
 
     def __init__(self, config: WorldConfig | None = None) -> None:
         self.config = config or WorldConfig()
-        self._worlds: dict[tuple[int, bool], KickWorld] = {}
+        self._worlds: dict[int, KickWorld] = {}
 
-    def world(self, robot_type: int = 0, in_air: bool = False) -> KickWorld:
-        key = (robot_type, False)
-        if key not in self._worlds:
+    def world(self, robot_type: int = 0) -> KickWorld:
+        if robot_type not in self._worlds:
             config = WorldConfig(**{**self.config.__dict__, "robot_type": robot_type})
-            self._worlds[key] = KickWorld(config)
-        return self._worlds[key]
+            self._worlds[robot_type] = KickWorld(config)
+        return self._worlds[robot_type]
 
     def ball_track(self, pos_world: np.ndarray, vel_world: np.ndarray, cycles: int) -> np.ndarray:
         world = self.world()
