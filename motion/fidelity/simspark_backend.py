@@ -2,10 +2,8 @@
 ``backend.Simulator`` over ``simspark.SimSparkWorld`` (one local server for every body type,
 one world on it at a time, all stopped by ``close``).
 
-The server cannot weld a torso in the air; the in-the-air probes move the robot (trainer
-``move``, upright, torso centre at 1 m) with every cycle's command instead. A move zeroes every
-body's velocity; the motors take the commanded velocity up again in the next step (below the
-cap the motor reaches it within one 20 ms step). The ball is placed by the trainer
+The in-the-air probes put the robot upright at rest ``AIR_TORSO_HEIGHT_M`` up with one trainer
+``move`` and run while it falls, as the MuJoCo side does (backend.py). The ball is placed by the trainer
 (``SimSparkWorld.set_ball``: no spin) and its track starts in the cycle it is seen there.
 """
 
