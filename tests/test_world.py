@@ -293,3 +293,42 @@ def test_config_validation_names_choices():
         WorldConfig(robot_solref=(0.004, 1.0))  # 2 timesteps at 8 substeps: 0.005 s
     with pytest.raises(ConfigError, match="robot type"):
         WorldConfig(robot_type=7)
+
+
+def test_cycle_torque_rule_moves_like_the_servers_one_step():
+    """In free fall, the server's joint moves v × 20 ms in the first cycle a velocity reaches its
+    motor (ODE reaches it within its one step). Under ``torque_cap_rule="cycle"`` the motor may
+    spend the cycle's impulse (10 N·m × 20 ms) as early as it needs: the hip's first cycle moves
+    within 10 % of 4 rad/s × 20 ms = 0.08 rad. Capped at 10 N·m in every substep it ramps and
+    moves less (fidelity.md: 0.066 rad)."""
+    from k2p.motion.fidelity.backend import MujocoSimulator
+
+    command = np.array([0.0, 4.0, 4.0, 4.0])  # cycle 1 puts 4 rad/s in flight, cycle 2 moves
+    step = {}
+    for rule in ("cycle", "substep"):
+        trace = MujocoSimulator(WorldConfig(torque_cap_rule=rule)).joint_trace("rlj3", command, in_air=True)
+        step[rule] = np.diff(trace)
+    assert step["cycle"][1] == pytest.approx(0.08, rel=0.1)
+    assert step["cycle"][2] == pytest.approx(0.08, rel=0.02)
+    assert step["substep"][1] < 0.9 * step["cycle"][1]
+
+
+def test_cycle_torque_rule_keeps_each_cycles_impulse_under_the_cap(monkeypatch):
+    """Under ``torque_cap_rule="cycle"`` no motor's impulse over a cycle exceeds 10 N·m × 20 ms
+    (its torque may exceed 10 N·m within a substep), through the bench kick."""
+    from k2p.motion.bench import bench_motion
+    from k2p.motion.player import KeyframePlayer
+
+    world = KickWorld(WorldConfig(torque_cap_rule="cycle"))
+    obs = world.reset()
+    record = _substep_torques(world, monkeypatch)
+    player = KeyframePlayer(bench_motion(0))
+    player.reset(obs)
+    for _ in range(100):
+        obs = world.step(player.act(obs))
+    starts = np.array(sorted(record))
+    tau = np.abs(np.array([record[t] for t in starts]))
+    cycle = np.floor(starts / 0.02 + 1e-6).astype(int)
+    impulse = np.array([tau[cycle == c].sum(axis=0) * world.model.opt.timestep for c in np.unique(cycle)])
+    assert impulse.max() <= 10.0 * 0.02 * (1 + 1e-9)
+    assert tau.max() > 10.0, "no motor used the early impulse"

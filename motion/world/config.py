@@ -22,6 +22,11 @@ BALL_CONTACTS: tuple[str, ...] = ("server", "mujoco")
 """``server``: the ball meets the robot as in the server's one 20 ms ODE step per cycle
 (ball_contact.py); ``mujoco``: MuJoCo contact pairs every substep (``ball_robot_friction``,
 ``ball_robot_solref``)."""
+TORQUE_CAP_RULES: tuple[str, ...] = ("cycle", "substep")
+"""``cycle``: a motor's impulse over each 20 ms cycle is at most cap × 20 ms, spent as early in
+the cycle as the joint needs it (ODE's motor in the server's one step: the velocity is reached at
+the start of the cycle, the torque averaged over the cycle is ≤ cap); ``substep``: |torque| ≤ cap
+in every substep."""
 SERVOS: tuple[str, ...] = ("capped", "mujoco")
 """``capped``: the server's motor, per substep: the commanded velocity unless that needs more
 than the torque cap, then exactly ± the cap (kick_world.py); ``mujoco``: the command goes to
@@ -48,6 +53,7 @@ class WorldConfig:
     ``torque_limit_nm`` (the server's ODE motor, dParamFMax = 10)."""
     torque_limit_nm: float = MAX_TORQUE_NM
     servo: str = "capped"
+    torque_cap_rule: str = "substep"
     joint_armature: float = 0.01
     """Rotor inertia added to every hinge [kg·m²]. The server has none, but without it the
     servo on the model's near-massless links (hip1/hip2/ankle, 5e-6 kg·m²) chatters and the
@@ -96,6 +102,8 @@ class WorldConfig:
             raise ConfigError(f"integrator {self.integrator!r}; valid: {', '.join(INTEGRATORS)}")
         if self.servo not in SERVOS:
             raise ConfigError(f"servo {self.servo!r}; valid: {', '.join(SERVOS)}")
+        if self.torque_cap_rule not in TORQUE_CAP_RULES:
+            raise ConfigError(f"torque_cap_rule {self.torque_cap_rule!r}; valid: {', '.join(TORQUE_CAP_RULES)}")
         if self.ball_contact not in BALL_CONTACTS:
             raise ConfigError(f"ball_contact {self.ball_contact!r}; valid: {', '.join(BALL_CONTACTS)}")
         if self.cone not in CONES:

@@ -217,12 +217,21 @@ class KickWorld:
             self.servo_torque_max_nm = np.abs(d.actuator_force[self._act])
             return
         peak = np.zeros(len(motor))
-        self._reach = m.opt.timestep * self.config.torque_limit_nm / self._qM[self._madr]
+        cap_nm = self.config.torque_limit_nm
+        dt = m.opt.timestep
+        per_cycle = self.config.torque_cap_rule == "cycle"
+        budget = np.full(len(motor), cap_nm * CYCLE_S)  # impulse left this cycle [N·m·s]
+        speed_per_nm = dt / self._qM[self._madr]  # joint speed change per N·m in one substep
         for _ in range(self.substeps):
-            peak = np.maximum(peak, np.abs(self._capped_substep(motor)))
+            # "cycle": whatever impulse is left this cycle, as early as the joint needs it.
+            cap = budget / dt if per_cycle else np.full(len(motor), cap_nm)
+            self._reach = speed_per_nm * cap
+            torque = np.abs(self._capped_substep(motor, cap))
+            budget = np.maximum(0.0, budget - torque * dt)
+            peak = np.maximum(peak, torque)
         self.servo_torque_max_nm = peak
 
-    def _capped_substep(self, motor: np.ndarray) -> np.ndarray:
+    def _capped_substep(self, motor: np.ndarray, cap: np.ndarray) -> np.ndarray:
         """One substep of the server's motor: the joint reaches ``motor`` unless that takes more
         than the cap, and then the motor pushes with exactly ±cap (ODE's velocity motor with
         FMax). A free joint is MuJoCo's implicit velocity servo (stiff gain kv, unclamped: its
@@ -233,7 +242,7 @@ class KickWorld:
         cap (it saturates) or a saturated joint passed its target (it is freed). Returns the
         applied torques."""
         m, d = self.model, self.data
-        cap, kv = self.config.torque_limit_nm, self.config.actuator_kv
+        kv = self.config.actuator_kv
         act, jv = self._act_s, self._jv_s
         qd0 = self._qvel[jv].copy()
         # First guess of the set: a joint saturates when one substep at the cap does not reach
