@@ -109,15 +109,21 @@ def test_friction_is_unbounded_and_slips_by_the_force():
     assert v_after[0] == pytest.approx(2.0 * soft / (1 / BALL_MASS_KG + soft))  # 0.56 m/s: the ball's slip is large
 
 
-def test_the_impulse_conserves_momentum_between_ball_and_robot():
-    """A ball set into the standing robot's right shin: the robot gains what the ball loses."""
-    world = KickWorld()
+def _ball_into_shin(world: KickWorld) -> None:
+    m, d = world.model, world.data
+    mujoco.mj_forward(m, d)
+    centre = d.xpos[m.body("rshank").id] + np.array([0.035 + R - 0.01, 0.0, 0.0])  # 1 cm into the shin's front
+    world.set_ball(centre, (-2.0, 0.0, 0.0))
+
+
+@pytest.mark.parametrize("motors", ["hold", "free"])
+def test_the_impulse_conserves_momentum_between_ball_and_robot(motors):
+    """A ball set into the standing robot's right shin: the robot gains what the ball loses,
+    whether its motors hold its joints during the contact or not."""
+    world = KickWorld(WorldConfig(ball_contact_motors=motors))
     world.reset(seed=0)
     m, d = world.model, world.data
-    shin = m.body("rshank").id
-    mujoco.mj_forward(m, d)
-    centre = d.xpos[shin] + np.array([0.035 + R - 0.01, 0.0, 0.0])  # 1 cm into the shin's front
-    world.set_ball(centre, (-2.0, 0.0, 0.0))
+    _ball_into_shin(world)
     total = m.body_subtreemass[m.body("torso").id]
 
     def momenta():
@@ -141,3 +147,22 @@ def test_mujoco_pairs_only_in_mujoco_mode():
     mj = KickWorld(replace(WorldConfig(), ball_contact="mujoco"))
     assert server.model.npair == 1 and server.ball_contact is not None
     assert mj.model.npair > 1 and mj.ball_contact is None
+
+
+def test_held_motors_keep_the_joints_and_the_ball_meets_the_whole_robot():
+    """With the motors holding (ODE solves the contact with their velocity constraints) the
+    impulse leaves every joint's velocity as it was and moves the robot as one body, so the ball
+    comes off the shin faster than off a free leg that gives way."""
+    exit_speed = {}
+    for motors in ("hold", "free"):
+        world = KickWorld(WorldConfig(ball_contact_motors=motors))
+        world.reset(seed=0)
+        _ball_into_shin(world)
+        joints = world.data.qvel[world._jv].copy()
+        world.ball_contact.apply(world.data)
+        if motors == "hold":
+            np.testing.assert_array_equal(world.data.qvel[world._jv], joints)
+        else:
+            assert np.abs(world.data.qvel[world._jv] - joints).max() > 1e-3
+        exit_speed[motors] = float(world.data.qvel[world._bv])
+    assert exit_speed["hold"] > exit_speed["free"] > 0.0

@@ -158,12 +158,29 @@ def contact_impulse(
 class ServerBallContact:
     """The rule above for one kick world: call ``apply`` at the start of every cycle."""
 
-    def __init__(self, model: mujoco.MjModel, ball_body: int, ball_geom: int, robot_geoms: np.ndarray) -> None:
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        ball_body: int,
+        ball_geom: int,
+        robot_geoms: np.ndarray,
+        held_dofs: np.ndarray | None = None,
+    ) -> None:
+        """``held_dofs``: the robot's joint dofs that its motors hold during the contact (ODE
+        solves the contact together with the motors' velocity constraints: a motor below its cap
+        keeps its joint's velocity, so the ball meets the whole robot, not a free chain); None:
+        every dof moves freely under the impulse."""
         self.model = model
         self.ball_body, self.ball_geom = ball_body, ball_geom
         self.geoms = np.asarray(robot_geoms, dtype=int)
         self.surface = SERVER_SURFACE
         nv = model.nv
+        held = np.zeros(nv, dtype=bool)
+        if held_dofs is not None:
+            held[np.asarray(held_dofs, dtype=int)] = True
+        self._free = np.flatnonzero(~held)
+        self._held = bool(held.any())
+        self._m_full = np.zeros((nv, nv))
         self._jb, self._jr = np.zeros((3, nv)), np.zeros((3, nv))
         self._jrot = np.zeros((3, nv))
         self._minv = np.zeros((3, nv))
@@ -179,13 +196,22 @@ class ServerBallContact:
             return contacts
         mujoco.mj_comPos(m, data)
         mujoco.mj_crb(m, data)
-        mujoco.mj_factorM(m, data)
+        if self._held:
+            mujoco.mj_fullM(m, self._m_full, data.qM)
+            free = self._free
+            m_free_inv = np.linalg.inv(self._m_full[np.ix_(free, free)])
+        else:
+            mujoco.mj_factorM(m, data)
         for c in contacts:
             body = int(m.geom_bodyid[c.geom])
             mujoco.mj_jac(m, data, self._jb, self._jrot, c.point_world, self.ball_body)
             mujoco.mj_jac(m, data, self._jr, self._jrot, c.point_world, body)
             j = self._jb - self._jr  # the ball's contact point relative to the robot's
-            mujoco.mj_solveM(m, data, self._minv, j)
+            if self._held:  # the held joints keep their velocities: only the free dofs respond
+                self._minv[:] = 0.0
+                self._minv[:, free] = j[:, free] @ m_free_inv
+            else:
+                mujoco.mj_solveM(m, data, self._minv, j)
             inv_mass = j @ self._minv.T
             rows = tangent_basis(c.normal_world)
             p = contact_impulse(rows, inv_mass, j @ data.qvel, c.depth_m, self.surface, CYCLE_S)

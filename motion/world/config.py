@@ -70,6 +70,10 @@ class WorldConfig:
     first and second apexes within 4 % of the server's (0.391 and 0.162 m against 0.390 and
     0.156 m; the damping that matches depends on the substep)."""
     ball_contact: str = "server"
+    ball_contact_motors: str = "hold"
+    """``hold``: during a server ball contact the robot's motors hold its joints' velocities (ODE
+    solves the contact with the motors' constraints), the ball meets the whole robot; ``free``:
+    the impulse moves the joints too (the ball meets a free chain)."""
     ball_robot_friction: float = 0.3
     """Sliding friction of the ball against robot parts (``ball_contact="mujoco"``)."""
     ball_robot_solref: tuple[float, float] = (0.062, 0.1)
@@ -104,6 +108,8 @@ class WorldConfig:
             raise ConfigError(f"servo {self.servo!r}; valid: {', '.join(SERVOS)}")
         if self.torque_cap_rule not in TORQUE_CAP_RULES:
             raise ConfigError(f"torque_cap_rule {self.torque_cap_rule!r}; valid: {', '.join(TORQUE_CAP_RULES)}")
+        if self.ball_contact_motors not in ("hold", "free"):
+            raise ConfigError(f"ball_contact_motors {self.ball_contact_motors!r}; valid: hold, free")
         if self.ball_contact not in BALL_CONTACTS:
             raise ConfigError(f"ball_contact {self.ball_contact!r}; valid: {', '.join(BALL_CONTACTS)}")
         if self.cone not in CONES:
