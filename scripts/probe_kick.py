@@ -4,14 +4,17 @@ timestep and ball–robot contact rows).
 
     .venv/bin/python scripts/probe_kick.py "UT t0" --sim mujoco
     .venv/bin/python scripts/probe_kick.py "UT t0" --sim simspark   # K2P_SIMSPARK_PREFIX set
+    .venv/bin/python scripts/probe_kick.py "UT t0" --set torque_cap_rule=cycle   # a WorldConfig field changed
 """
 
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 
 import numpy as np
 
+from k2p.commands.fidelity import world_config
 from k2p.motion.evaluate import Protocol, run_trial
 from k2p.motion.fidelity.kicks import DEFAULT_EXTERNAL, SHARED_KICKS
 from k2p.motion.world.config import WorldConfig
@@ -44,9 +47,10 @@ def main() -> None:
     p.add_argument("kick", choices=[k.label for k in SHARED_KICKS])
     p.add_argument("--sim", choices=("mujoco", "simspark"), default="mujoco")
     p.add_argument("--offset", type=float, nargs=2, default=(0.0, 0.0), metavar=("X", "Y"))
+    p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE", help="a WorldConfig field (repeatable)")
     args = p.parse_args()
     kick = next(k for k in SHARED_KICKS if k.label == args.kick)
-    config = WorldConfig(robot_type=kick.robot_type)
+    config = replace(world_config(args.set), robot_type=kick.robot_type)
     world, feet = (_mujoco if args.sim == "mujoco" else _simspark)(config)
     rows = []
 
@@ -66,7 +70,7 @@ def main() -> None:
         f"height {result.height_max_m:.2f} m, fell {result.fell}"
     )
     ball = np.array([r[5] for r in rows])
-    moved = np.flatnonzero(np.linalg.norm(ball - ball[0], axis=1) > 1e-3)
+    moved = np.flatnonzero(np.linalg.norm(ball[:, :2] - ball[0, :2], axis=1) > 1e-3)  # (the server's ball settles in z)
     first = int(moved[0]) if moved.size else len(rows) - 1
     for n in (0, 10, 20, 60):
         if n < len(rows):

@@ -3,6 +3,7 @@ its contact-joint impulse, and the effect in the kick world."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import mujoco
@@ -166,3 +167,32 @@ def test_held_motors_keep_the_joints_and_the_ball_meets_the_whole_robot():
             assert np.abs(world.data.qvel[world._jv] - joints).max() > 1e-3
         exit_speed[motors] = float(world.data.qvel[world._bv])
     assert exit_speed["hold"] > exit_speed["free"] > 0.0
+
+
+def test_the_field_holds_a_ball_pressed_into_it_in_the_same_step():
+    """A face pushing the ball forward and down (normal 30° below the horizontal, 2 m/s into it)
+    while the ball rests on the field: solved alone the ball is driven into the field; solved
+    with the field contact (ODE's one LCP) the field pushes back in the same step: the ball keeps
+    less than half of that downward speed (the face's unbounded but soft friction holds it against
+    sliding up the face) and leaves faster along the field."""
+    from k2p.motion.world.ball_contact import FIELD_SURFACE, UP, joint_impulses
+
+    n = np.array([math.cos(math.radians(30)), 0.0, -math.sin(math.radians(30))])
+    face = tangent_basis(n)
+    field = tangent_basis(UP)
+    point_vel = 2.0 * n  # the face's point, into the resting ball (a heavy robot: only the ball moves)
+    inv_m = 1.0 / BALL_MASS_KG
+
+    def ball_velocity(with_field: bool) -> np.ndarray:
+        rows = np.vstack([face, field]) if with_field else face
+        w = inv_m * rows @ rows.T
+        v = np.concatenate([face @ -point_vel, field @ np.zeros(3)]) if with_field else face @ -point_vel
+        depths = [0.01, 0.0] if with_field else [0.01]
+        surfaces = [SERVER_SURFACE, FIELD_SURFACE] if with_field else [SERVER_SURFACE]
+        p = joint_impulses(w, v, depths, surfaces, 0.02)
+        return inv_m * rows.T @ p
+
+    alone, together = ball_velocity(False), ball_velocity(True)
+    assert alone[2] < -0.5  # driven into the field
+    assert together[2] > 0.5 * alone[2]
+    assert together[0] > alone[0] > 0.0

@@ -32,6 +32,10 @@ from ..joints import CYCLE_S
 BALL_ERP, BALL_CFM, BALL_SLIP = 0.5, 0.05, 0.6
 BALL_BOUNCE, BALL_BOUNCE_MIN_M_S = 0.8, 0.8
 ROBOT_ERP, ROBOT_CFM, ROBOT_SLIP = 0.6, 1e-4, 5e-3
+# The field's handler (soccer.rsg's PlaneCollider): soft ERP 0.2; its CFM value is set but its CFM
+# mode never switched on, and its slip mode is on with the handler's default 5e-3 (setContactSlip
+# takes one value; the two given leave the default).
+FIELD_ERP, FIELD_SLIP = 0.2, 5e-3
 
 
 @dataclass(frozen=True)
@@ -47,6 +51,9 @@ class Surface:
 
 
 SERVER_SURFACE = Surface()
+FIELD_SURFACE = Surface(erp=(BALL_ERP + FIELD_ERP) / 2, cfm=BALL_CFM, slip=(BALL_SLIP + FIELD_SLIP) / 2)
+"""The ball–field contact's mixed parameters (ERP 0.35, the ball's CFM 0.05, slip 0.3025)."""
+UP = np.array([0.0, 0.0, 1.0])
 
 
 @dataclass(frozen=True)
@@ -135,24 +142,41 @@ def contact_impulse(
     rows: np.ndarray, inv_mass: np.ndarray, rel_vel: np.ndarray, depth_m: float, surface: Surface, dt_s: float
 ) -> np.ndarray:
     """The impulses [N·s] along ``rows`` (normal, tangent, tangent) of one ODE contact joint
-    over a step of ``dt_s``: ``(A + CFM/dt) P = c − J v`` with A = ``rows · inv_mass · rowsᵀ``
-    (``inv_mass``: the 3×3 inverse effective mass of the relative motion at the contact point),
-    the normal's c the ERP's push-out ``erp·depth/dt`` or the bounce, whichever is faster, the
-    friction rows' c zero and their CFM the slip; μ = ∞, so only the normal impulse is bounded
-    (≥ 0), as in ODE without ``dContactApprox1``."""
-    v = rows @ rel_vel
-    target = surface.erp * depth_m / dt_s
-    approach = -v[0]
-    if approach > surface.bounce_min_m_s:
-        target = max(target, surface.bounce * approach)
-    a = rows @ inv_mass @ rows.T
-    soft = a + np.diag([surface.cfm, surface.slip, surface.slip]) / dt_s
-    b = np.array([target, 0.0, 0.0]) - v
-    p = np.linalg.solve(soft, b)
-    if p[0] < 0.0:  # separating: the normal row is at its bound, the friction rows still act
-        p = np.zeros(3)
-        p[1:] = np.linalg.solve(soft[1:, 1:], b[1:])
-    return p
+    over a step of ``dt_s`` (``inv_mass``: the 3×3 inverse effective mass of the relative motion
+    at the contact point); ``joint_impulses`` for one contact."""
+    return joint_impulses(rows @ inv_mass @ rows.T, rows @ rel_vel, [depth_m], [surface], dt_s)
+
+
+def joint_impulses(
+    w: np.ndarray, v: np.ndarray, depths_m: list[float], surfaces: list[Surface], dt_s: float
+) -> np.ndarray:
+    """The impulses [N·s] of K ODE contact joints solved together over a step of ``dt_s``, rows
+    (normal, tangent, tangent) per contact: ``(W + CFM/dt) P = c − v`` with W the 3K×3K inverse
+    effective mass of the rows and ``v`` their velocities; a normal's c is the ERP's push-out
+    ``erp·depth/dt`` or the bounce, whichever is faster, the friction rows' c zero and their CFM
+    the slip. μ = ∞, so only the normal impulses are bounded (≥ 0), as in ODE without
+    ``dContactApprox1``: a normal that would pull is set free (at its bound 0) and the rest solved
+    again; the friction rows still act."""
+    k = len(depths_m)
+    target, soft = np.zeros(3 * k), np.zeros(3 * k)
+    for i, (depth, surface) in enumerate(zip(depths_m, surfaces, strict=True)):
+        t = surface.erp * depth / dt_s
+        approach = -v[3 * i]
+        if approach > surface.bounce_min_m_s:
+            t = max(t, surface.bounce * approach)
+        target[3 * i] = t
+        soft[3 * i : 3 * i + 3] = np.array([surface.cfm, surface.slip, surface.slip]) / dt_s
+    a = w + np.diag(soft)
+    b = target - v
+    active = np.ones(3 * k, dtype=bool)
+    while True:
+        rows = np.flatnonzero(active)
+        p = np.zeros(3 * k)
+        p[rows] = np.linalg.solve(a[np.ix_(rows, rows)], b[rows])
+        pulling = [i for i in range(k) if active[3 * i] and p[3 * i] < 0.0]
+        if not pulling:
+            return p
+        active[3 * min(pulling, key=lambda i: p[3 * i])] = False  # separating: free the strongest pull
 
 
 class ServerBallContact:
@@ -165,12 +189,16 @@ class ServerBallContact:
         ball_geom: int,
         robot_geoms: np.ndarray,
         held_dofs: np.ndarray | None = None,
+        with_field: bool = True,
     ) -> None:
         """``held_dofs``: the robot's joint dofs that its motors hold during the contact (ODE
         solves the contact together with the motors' velocity constraints: a motor below its cap
         keeps its joint's velocity, so the ball meets the whole robot, not a free chain); None:
-        every dof moves freely under the impulse."""
+        every dof moves freely under the impulse. ``with_field``: a ball on the field has its field
+        contact solved in the same step (ODE's one LCP: a foot that presses the ball down meets
+        the field's reaction in the same step); else only the robot contacts are solved."""
         self.model = model
+        self.with_field = with_field
         self.ball_body, self.ball_geom = ball_body, ball_geom
         self.geoms = np.asarray(robot_geoms, dtype=int)
         self.surface = SERVER_SURFACE
@@ -183,39 +211,50 @@ class ServerBallContact:
         self._m_full = np.zeros((nv, nv))
         self._jb, self._jr = np.zeros((3, nv)), np.zeros((3, nv))
         self._jrot = np.zeros((3, nv))
-        self._minv = np.zeros((3, nv))
         self.impulses: list[np.ndarray] = []
-        """The ball impulses [N·s, world] applied in the last call (for tests and probes)."""
+        """The ball impulses [N·s, world] of the robot contacts in the last call (tests, probes)."""
+        self.field_impulse = np.zeros(3)
+        """The ball's field impulse [N·s, world] of the last call (zero if it was not solved)."""
 
     def apply(self, data: mujoco.MjData) -> list[Contact]:
         m = self.model
         mujoco.mj_kinematics(m, data)
         contacts = find_contacts(m, data, self.ball_geom, self.geoms)
         self.impulses = []
+        self.field_impulse = np.zeros(3)
         if not contacts:
             return contacts
         mujoco.mj_comPos(m, data)
         mujoco.mj_crb(m, data)
-        if self._held:
+        # One row block (normal, tangent, tangent) per contact: the ball's contact point relative
+        # to the robot's, and (a ball on the field) the ball's lowest point against the field.
+        blocks, depths, surfaces = [], [], []
+        for c in contacts:
+            mujoco.mj_jac(m, data, self._jb, self._jrot, c.point_world, self.ball_body)
+            mujoco.mj_jac(m, data, self._jr, self._jrot, c.point_world, int(m.geom_bodyid[c.geom]))
+            blocks.append(tangent_basis(c.normal_world) @ (self._jb - self._jr))
+            depths.append(c.depth_m)
+            surfaces.append(self.surface)
+        centre = data.geom_xpos[self.ball_geom]
+        radius = float(m.geom_size[self.ball_geom, 0])
+        on_field = self.with_field and float(centre[2]) <= radius
+        if on_field:
+            mujoco.mj_jac(m, data, self._jb, self._jrot, centre - radius * UP, self.ball_body)
+            blocks.append(tangent_basis(UP) @ self._jb)
+            depths.append(radius - float(centre[2]))
+            surfaces.append(FIELD_SURFACE)
+        rows = np.vstack(blocks)
+        minv_rows = np.zeros_like(rows)  # M⁻¹ rowsᵀ, one row per constraint row
+        if self._held:  # the held joints keep their velocities: only the free dofs respond
             mujoco.mj_fullM(m, self._m_full, data.qM)
             free = self._free
-            m_free_inv = np.linalg.inv(self._m_full[np.ix_(free, free)])
+            minv_rows[:, free] = np.linalg.solve(self._m_full[np.ix_(free, free)], rows[:, free].T).T
         else:
             mujoco.mj_factorM(m, data)
-        for c in contacts:
-            body = int(m.geom_bodyid[c.geom])
-            mujoco.mj_jac(m, data, self._jb, self._jrot, c.point_world, self.ball_body)
-            mujoco.mj_jac(m, data, self._jr, self._jrot, c.point_world, body)
-            j = self._jb - self._jr  # the ball's contact point relative to the robot's
-            if self._held:  # the held joints keep their velocities: only the free dofs respond
-                self._minv[:] = 0.0
-                self._minv[:, free] = j[:, free] @ m_free_inv
-            else:
-                mujoco.mj_solveM(m, data, self._minv, j)
-            inv_mass = j @ self._minv.T
-            rows = tangent_basis(c.normal_world)
-            p = contact_impulse(rows, inv_mass, j @ data.qvel, c.depth_m, self.surface, CYCLE_S)
-            impulse = rows.T @ p
-            data.qvel += self._minv.T @ impulse
-            self.impulses.append(impulse)
+            mujoco.mj_solveM(m, data, minv_rows, rows)
+        p = joint_impulses(rows @ minv_rows.T, rows @ data.qvel, depths, surfaces, CYCLE_S)
+        data.qvel += minv_rows.T @ p
+        for i, c in enumerate(contacts):
+            self.impulses.append(tangent_basis(c.normal_world).T @ p[3 * i : 3 * i + 3])
+        self.field_impulse = tangent_basis(UP).T @ p[-3:] if on_field else np.zeros(3)
         return contacts

@@ -74,6 +74,11 @@ class WorldConfig:
     """``hold``: during a server ball contact the robot's motors hold its joints' velocities (ODE
     solves the contact with the motors' constraints), the ball meets the whole robot; ``free``:
     the impulse moves the joints too (the ball meets a free chain)."""
+    ball_contact_field: bool = False
+    """Solve a ball's field contact in the same step as its robot contacts (ODE's one LCP per
+    step: a foot that presses the ball into the field meets the field's reaction at once). Off:
+    the shared kicks agree one figure less with it (30 of 50) and UT t0/t1 go 13 % too far
+    (docs/fidelity.md)."""
     ball_robot_friction: float = 0.3
     """Sliding friction of the ball against robot parts (``ball_contact="mujoco"``)."""
     ball_robot_solref: tuple[float, float] = (0.062, 0.1)

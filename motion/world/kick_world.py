@@ -81,7 +81,9 @@ class KickWorld:
         if self.config.ball_contact == "server":
             colliders = [g for g in range(m.ngeom) if m.body_rootid[m.geom_bodyid[g]] == torso and m.geom_contype[g]]
             held = self._jv if self.config.ball_contact_motors == "hold" else None
-            self.ball_contact = ServerBallContact(m, self._ball_body, m.geom(BALL_GEOM).id, np.array(colliders), held)
+            self.ball_contact = ServerBallContact(
+                m, self._ball_body, m.geom(BALL_GEOM).id, np.array(colliders), held, self.config.ball_contact_field
+            )
         self._sole_body_geoms = (m.geom("lfoot_geom").id, m.geom("rfoot_geom").id)
         self.stand_pose_rad = standing_pose_rad(self.robot_type)
         self._madr = m.dof_Madr[self._jv]
