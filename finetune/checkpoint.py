@@ -3,6 +3,7 @@
     {"kind": "k2p-finetune", "schema_version": 1,
      "config": FinetuneConfig as JSON, "clone_config": CloneConfig as JSON (or ""),
      "kick_cycles": int, "reference_targets_rad": tensor (K, J),
+     "reference_start_rad": tensor (J,) (a PD robot's only: where its first PD slope starts),
      "model": state_dict, "optimizer": state_dict, "update": int, "samples": int,
      "history": JSON list of per-update figures, "meta": JSON}
 
@@ -80,6 +81,11 @@ def save_checkpoint(path: str | Path, ckpt: Checkpoint, optimizer: torch.optim.O
         "clone_config": ckpt.clone_config.to_json() if ckpt.clone_config is not None else "",
         "kick_cycles": int(ckpt.reference.kick_cycles),
         "reference_targets_rad": torch.from_numpy(np.ascontiguousarray(ckpt.reference.targets_rad)),
+        **(
+            {}
+            if ckpt.reference.start_rad is None
+            else {"reference_start_rad": torch.from_numpy(np.ascontiguousarray(ckpt.reference.start_rad))}
+        ),
         "model": {k: v.detach().clone() for k, v in ckpt.model.state_dict().items()},
         "optimizer": optimizer.state_dict() if optimizer is not None else (ckpt.optimizer_state or {}),
         "update": int(ckpt.update),
@@ -121,7 +127,13 @@ def load_checkpoint(path: str | Path) -> Checkpoint:
         config = FinetuneConfig.from_json(payload["config"])
         clone_config = CloneConfig.from_json(payload["clone_config"]) if payload["clone_config"] else None
         targets = payload["reference_targets_rad"].numpy().astype(float)
-        reference = Reference(config.world.robot_type, int(payload["kick_cycles"]), targets)
+        start = payload.get("reference_start_rad")
+        reference = Reference(
+            config.world.robot_type,
+            int(payload["kick_cycles"]),
+            targets,
+            None if start is None else start.numpy().astype(float),
+        )
         model = build_model(
             config, CloneNet(clone_config) if clone_config else None, targets.shape[1], reference.kick_cycles
         )

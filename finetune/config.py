@@ -12,7 +12,10 @@ import math
 from dataclasses import asdict, dataclass, field, fields, replace
 
 from k2p.motion.errors import ConfigError
+from k2p.motion.joints import actuation_kind
 from k2p.motion.world.config import WorldConfig
+
+from .worlds import world_config_from_dict
 
 OBS_KINDS: tuple[str, ...] = ("phase", "state")
 ACTION_KINDS: tuple[str, ...] = ("reach", "pcontrol", "angle_speed")
@@ -135,13 +138,16 @@ class FinetuneConfig:
     action: str = "reach"
     """How the action's joint targets become velocity commands (commands.py): ``reach`` (the
     clone's law: the hybrid start reproduces the clone exactly), ``pcontrol`` (the keyframe
-    player's UT P-control), ``angle_speed`` (target and maximum speed per joint)."""
+    player's UT P-control), ``angle_speed`` (target and maximum speed per joint). A PD robot
+    (the T1) takes ``reach`` only: the action is the PD target q* (commands.py)."""
     actor: str = "clone"
     """``clone``: PPO on the clone's own weights; ``residual``: the clone frozen plus a learned
     correction (zero at the start); ``scratch``: a fresh 64-64 tanh net; ``curriculum``: scratch
     with the three-phase back-swing curriculum."""
     reward: RewardSpec = field(default_factory=RewardSpec)
     world: WorldConfig = field(default_factory=WorldConfig)
+    """The kick world of the robot (worlds.py): the Nao's ``WorldConfig``, or the T1's
+    ``T1WorldConfig``."""
     ppo: PPOConfig = field(default_factory=PPOConfig)
     samples: int = 200_000
     workers: int = 2
@@ -188,6 +194,16 @@ class FinetuneConfig:
             raise ConfigError(
                 "the clone sees time only: with obs 'state' use actor residual (clone + correction) or scratch"
             )
+        if actuation_kind(self.world.robot_type) == "pd":
+            if self.action != "reach":
+                raise ConfigError(
+                    f"action {self.action!r} is a velocity law; robot {self.world.robot_type!r} takes PD commands: "
+                    "valid: reach"
+                )
+            if self.reward.risd:
+                raise ConfigError(
+                    f"reward modifier risd is implemented for the Nao's world only, not robot {self.world.robot_type!r}"
+                )
         object.__setattr__(self, "hidden", tuple(int(h) for h in self.hidden))
         for name in ("samples", "workers", "envs_per_worker", "steps_per_env", "checkpoint_every", "noise_features"):
             if not (isinstance(getattr(self, name), int) and getattr(self, name) >= 1):
@@ -223,13 +239,15 @@ class FinetuneConfig:
     @classmethod
     def from_json(cls, text: str) -> FinetuneConfig:
         data = json.loads(text)
-        nested = {"reward": RewardSpec, "world": WorldConfig, "ppo": PPOConfig}
+        nested = {"reward": RewardSpec, "ppo": PPOConfig}
         kw = {}
         for f in fields(cls):
             if f.name not in data:
                 continue
             value = data[f.name]
-            if f.name in nested:
+            if f.name == "world":
+                value = world_config_from_dict(value)
+            elif f.name in nested:
                 value = nested[f.name](**{k: tuple(v) if isinstance(v, list) else v for k, v in value.items()})
             elif isinstance(value, list):
                 value = tuple(value)

@@ -1,4 +1,5 @@
-"""KickEnv: the kick world as a Gymnasium environment (``k2p/Kick-v0``).
+"""KickEnv: the kick world as a Gymnasium environment (``k2p/Kick-v0``), the world of the config's
+robot (worlds.py: the Nao's kick world, or the T1's).
 
 One episode is one kick: the ball is placed with a random offset (± the world's
 ``ball_offset_range_m`` in x and y, drawn from the env's seeded generator), the agent chooses
@@ -22,15 +23,16 @@ import mujoco
 import numpy as np
 
 from k2p.motion.joints import CYCLE_S, joint_names, limits_rad
+from k2p.motion.policy import Action
 from k2p.motion.world.ball import rolling_stop_distance_m
-from k2p.motion.world.kick_world import KickWorld
 
 from . import ENV_ID, register  # noqa: F401 (re-exported: the id and its registration live in the package)
 from .commands import Commander, action_size
 from .config import FinetuneConfig
-from .observation import obs_size, observation_vector
+from .observation import aim_cycles, obs_size, observation_vector
 from .reference import Reference
 from .rewards import TERMS, StepState
+from .worlds import robot_world, world_config
 
 FALL_TILT_RAD: float = math.radians(45.0)
 FALL_TORSO_HEIGHT_M: float = 0.2
@@ -42,9 +44,9 @@ _NO_ROLL = np.zeros(2)
 
 
 def joint_weights(robot_type: int) -> np.ndarray:
-    """RRR's per-joint weights: legs 1, arms 0.2, head 0.1, times 2 (so a 0.1 rad error on every
-    leg joint gives exp(−0.24))."""
-    w = {"h": 0.1, "l": 1.0, "r": 1.0}
+    """RRR's per-joint weights: legs (and the T1's waist) 1, arms 0.2, head 0.1, times 2 (so a
+    0.1 rad error on every leg joint gives exp(−0.24))."""
+    w = {"h": 0.1, "l": 1.0, "r": 1.0, "t": 1.0}
     names = joint_names(robot_type)
     return 2.0 * np.array([0.2 if n[1] == "a" else w[n[0]] for n in names])
 
@@ -55,10 +57,12 @@ class KickEnv(gym.Env):
     def __init__(self, config: FinetuneConfig, reference: Reference, *, curriculum_progress: float = 0.0) -> None:
         self.config = config
         self.reference = reference
-        self.world = KickWorld(config.world)
         rt = config.world.robot_type
+        robot = robot_world(rt)
+        self.world = robot.make(config.world)
         self.n_joints = len(self.world.joint_names)
-        self.commander = Commander(config.action, rt, reference.kick_cycles)
+        self._aim = aim_cycles(rt)
+        self.commander = Commander(config.action, rt, reference.kick_cycles, reference.start_rad)
         lower, upper = limits_rad(rt)
         if config.action == "angle_speed":
             lower, upper = np.concatenate([lower, np.zeros_like(lower)]), np.concatenate([upper, np.ones_like(upper)])
@@ -72,10 +76,10 @@ class KickEnv(gym.Env):
 
             self.weights.update(curriculum_weights(curriculum_progress))
         self._joint_weights = joint_weights(rt)
-        self._foot = self.world.model.body("rfoot").id
+        self._foot = robot.right_foot_body(self.world)
         self._roll_table = np.array([rolling_stop_distance_m(v) for v in _ROLL_SPEEDS])
         self.world.reset()
-        self._stand_height_m = float(self.world.data.qpos[2])
+        self._stand_height_m = self.world.torso_height_m()
         self._snapshots: list | None = None
         self._hold_cycles = round(config.hold_s / CYCLE_S)
         self._step = 0
@@ -99,7 +103,7 @@ class KickEnv(gym.Env):
         self._foot_prev = self.world.data.xpos[self._foot].copy()
         self._terms = dict.fromkeys(self.weights, 0.0)
         self._return = 0.0
-        return observation_vector(self.config.env_obs, obs), {}
+        return observation_vector(self.config.env_obs, obs, self._aim), {}
 
     def _reference_state_start(self):
         """Jump to a random cycle of the reference kick before its ball contact (RISD)."""
@@ -164,11 +168,11 @@ class KickEnv(gym.Env):
                 "length": self._step,
             }
         self._return += reward
-        return observation_vector(self.config.env_obs, self._obs), float(reward), terminated, False, info
+        return observation_vector(self.config.env_obs, self._obs, self._aim), float(reward), terminated, False, info
 
     def _cycle(self, action: np.ndarray | None):
-        v, _ = self.commander.command(self._step, action, self._obs.q_rad)
-        return self.world.step(v)
+        v, target = self.commander.command(self._step, action, self._obs.q_rad)
+        return self.world.step(Action(v, target))
 
     def _hold(self, obs):
         """The hold after the kick, from percept ``obs``: (its reward, the last percept)."""
@@ -192,7 +196,7 @@ class KickEnv(gym.Env):
 
     def _reward(self, obs, prev, terminal: bool) -> tuple[float, bool]:
         w = self.world
-        fell = w.torso_tilt_rad() > FALL_TILT_RAD or float(w.data.qpos[2]) < FALL_TORSO_HEIGHT_M
+        fell = w.torso_tilt_rad() > FALL_TILT_RAD or w.torso_height_m() < FALL_TORSO_HEIGHT_M
         away = obs.ball_pos_world[:2] - obs.torso_pos_world[:2]
         # The ball counts as gone only once the kick is over, so the recovery is still learnt.
         gone = (
@@ -253,5 +257,5 @@ def make_kick_env(clone: str, config: FinetuneConfig | None = None) -> KickEnv:
     from .reference import clone_reference
 
     net = load_checkpoint(clone).net
-    config = config or FinetuneConfig(world=FinetuneConfig().world.__class__(robot_type=net.config.robot_type))
+    config = config or FinetuneConfig(world=world_config(net.config.robot_type))
     return KickEnv(config, clone_reference(net))

@@ -1,8 +1,9 @@
 """The policy's observation vector, built from a ``k2p.motion.policy.Observation``.
 
-Element 0 is always the time the action aims at, t + 2 cycles [s] (the clone's input under its
-reach law: a command sent after the percept of cycle n acts in cycle n + 1 and the pose is
-reached at its end), so the clone inside a hybrid actor reads it unchanged.
+Element 0 is always the time the action aims at, so the clone inside a hybrid actor reads it
+unchanged: for a Nao t + 2 cycles [s] (the clone's input under its reach law: a command sent
+after the percept of cycle n acts in cycle n + 1 and the pose is reached at its end), for a PD
+robot (the T1) t + 1 cycle (the PD target is the clone's pose at the end of this cycle).
 
 * ``phase`` (as published): that time alone, 1 value;
 * ``state``: that time, the joint angles (J) and velocities (J), gravity in the torso frame (3),
@@ -18,18 +19,23 @@ from __future__ import annotations
 
 import numpy as np
 
-from k2p.motion.joints import CYCLE_S
+from k2p.motion.joints import CYCLE_S, actuation_kind
 from k2p.motion.policy import Observation
 
-AIM_CYCLES: int = 2
+AIM_CYCLES: dict[str, int] = {"velocity": 2, "pd": 1}
+"""Cycles from the percept to the pose the action aims at, per actuation kind."""
 
 
 def obs_size(kind: str, n_joints: int) -> int:
     return 1 if kind == "phase" else 2 * n_joints + 13
 
 
-def aim_time_s(time_s: float) -> float:
-    return time_s + AIM_CYCLES * CYCLE_S
+def aim_cycles(robot_type) -> int:
+    return AIM_CYCLES[actuation_kind(robot_type)]
+
+
+def aim_time_s(time_s: float, cycles: int = AIM_CYCLES["velocity"]) -> float:
+    return time_s + cycles * CYCLE_S
 
 
 def torso_rotation(quat_wxyz: np.ndarray) -> np.ndarray:
@@ -44,9 +50,10 @@ def torso_rotation(quat_wxyz: np.ndarray) -> np.ndarray:
     )
 
 
-def observation_vector(kind: str, obs: Observation) -> np.ndarray:
-    """The float32 vector of ``kind`` for one percept (see the module docstring)."""
-    t = np.array([aim_time_s(obs.time_s)])
+def observation_vector(kind: str, obs: Observation, aim: int = AIM_CYCLES["velocity"]) -> np.ndarray:
+    """The float32 vector of ``kind`` for one percept, aiming ``aim`` cycles ahead (see the
+    module docstring)."""
+    t = np.array([aim_time_s(obs.time_s, aim)])
     if kind == "phase":
         return t.astype(np.float32)
     r_wt = torso_rotation(obs.torso_quat_wxyz)

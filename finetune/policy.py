@@ -1,5 +1,7 @@
 """A fine-tuned kick as a ``k2p.motion.policy.Policy``: the actor's mean action each cycle,
-turned into commands by the run's own ``Commander`` (the env's, so eval and training agree)."""
+turned into commands by the run's own ``Commander`` (the env's, so eval and training agree): a
+Nao's velocity commands, or a PD robot's q* and dq* (``Action.q_target_rad``,
+``joint_velocity_rad_s``)."""
 
 from __future__ import annotations
 
@@ -13,7 +15,7 @@ from k2p.motion.policy import Action, Observation
 
 from .checkpoint import Checkpoint, load_checkpoint
 from .commands import Commander
-from .observation import observation_vector
+from .observation import aim_cycles, observation_vector
 
 
 class FinetunedPolicy:
@@ -25,7 +27,10 @@ class FinetunedPolicy:
         self.joint_names = joint_names(self.robot_type)
         self.name = name
         self.model = ckpt.model.eval()
-        self.commander = Commander(ckpt.config.action, self.robot_type, ckpt.reference.kick_cycles)
+        self.commander = Commander(
+            ckpt.config.action, self.robot_type, ckpt.reference.kick_cycles, ckpt.reference.start_rad
+        )
+        self._aim = aim_cycles(self.robot_type)
 
     def reset(self, obs: Observation) -> None:
         self.commander.reset()
@@ -38,7 +43,7 @@ class FinetunedPolicy:
             # Two identical rows: the clone's policy evaluates its net on two rows, and torch's
             # float32 kernels round a one-row batch differently; so the hybrid start's commands
             # are bit-identical to the clone's.
-            x = torch.from_numpy(np.repeat(observation_vector(self.config.obs, obs)[None], 2, axis=0))
+            x = torch.from_numpy(np.repeat(observation_vector(self.config.obs, obs, self._aim)[None], 2, axis=0))
             action = self.model(x)[0].numpy().astype(float)
         v, target = self.commander.command(step, action, np.asarray(obs.q_rad, dtype=float))
         return Action(joint_velocity_rad_s=v, q_target_rad=np.array(target), done=self.commander.done(step))
@@ -50,6 +55,6 @@ def finetune_source(path: str | Path, robot_type: int | None = None):
     ckpt = load_checkpoint(path)
     rt = ckpt.config.world.robot_type
     if robot_type is not None and robot_type != rt:
-        raise ConfigError(f"{path} is a fine-tuned kick for robot type {rt}, not type {robot_type}")
+        raise ConfigError(f"{path} is a fine-tuned kick for robot {rt!r}, not {robot_type!r}")
     name = path.parent.name if path.name == "checkpoint.pt" else path.name
     return name, (lambda: FinetunedPolicy(load_checkpoint(path), name=name)), rt

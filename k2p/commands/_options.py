@@ -107,8 +107,18 @@ def say_foot(command: str, name: str, setup: TrialSetup, protocol: Protocol) -> 
     note(command, f"{name}: ball in front of the {setup.foot} foot ({how})")
 
 
-def add_robot_option(parser: argparse.ArgumentParser) -> None:
-    """--robot nao|t1: which robot kicks (a Nao kick file with --robot t1 is retargeted to the T1)."""
+def add_robot_option(parser: argparse.ArgumentParser, derived: str | None = None) -> None:
+    """--robot nao|t1: which robot kicks (a Nao kick file with --robot t1 is retargeted to the T1);
+    ``derived``: the input that records its robot (``--robot`` then defaults to it and must agree)."""
+    if derived is not None:
+        parser.add_argument(
+            "--robot",
+            choices=ROBOT_CHOICES,
+            default=None,
+            help=f"robot that kicks (default: {derived}; nao or t1, RCSSServerMJ's Booster T1, which needs the "
+            "extra .[rcssmj], docs/t1.md); a different one is an error",
+        )
+        return
     parser.add_argument(
         "--robot",
         choices=ROBOT_CHOICES,
@@ -116,6 +126,21 @@ def add_robot_option(parser: argparse.ArgumentParser) -> None:
         help="robot that kicks (default: nao, its body type from --robot-type or the file); t1: RCSSServerMJ's "
         "Booster T1 (needs the extra .[rcssmj]): a Nao kick is retargeted to it (docs/t1.md)",
     )
+
+
+def robot_choice(robot_type) -> str:
+    """The ``--robot`` value of a robot id (a Nao body type is ``nao``)."""
+    from k2p.motion.joints import is_nao
+
+    return "nao" if is_nao(robot_type) else str(robot_type)
+
+
+def check_robot_agrees(robot: str | None, robot_type, what: str) -> None:
+    """A one-line error when ``--robot`` names another robot than the input's ``robot_type``."""
+    if robot is not None and robot != robot_choice(robot_type):
+        from k2p.motion.errors import ConfigError
+
+        raise ConfigError(f"{what} for robot {robot_choice(robot_type)}, not --robot {robot}")
 
 
 def add_sim_options(parser: argparse.ArgumentParser, sims: tuple[str, ...] = SIMS) -> None:

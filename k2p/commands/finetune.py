@@ -8,6 +8,8 @@ import json
 import sys
 from pathlib import Path
 
+from ._options import add_robot_option, check_robot_agrees
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
@@ -16,6 +18,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "-o", "--output", type=Path, required=True, help="run folder (checkpoint.pt, tb/, learning_curve.png)"
     )
+    add_robot_option(parser, derived="the clone's")
     parser.add_argument(
         "--reward",
         default="rnr+lateral+fall+ret",
@@ -50,7 +53,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--ball-offset", type=float, default=None, help="training ball offset ± m (default 0.02)")
     parser.add_argument("--lr", type=float, default=3e-4, help="Adam learning rate (default 3e-4)")
     parser.add_argument("--value-lr", type=float, default=0.0, help="the critic's Adam learning rate (default: --lr)")
-    parser.add_argument("--init-std", type=float, default=None, help="initial action std (default 0.03; scratch 0.3)")
+    parser.add_argument(
+        "--init-std", type=float, default=None, help="initial action std (default 0.03, the T1 0.01; scratch 0.3)"
+    )
     parser.add_argument(
         "--target-kl",
         type=float,
@@ -84,23 +89,25 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the final figures as JSON")
 
 
-def build_config(args: argparse.Namespace, robot_type: int):
+def build_config(args: argparse.Namespace, robot_type):
     from k2p.finetune.config import FinetuneConfig, PPOConfig, RewardSpec
-    from k2p.motion.world import WorldConfig
+    from k2p.finetune.worlds import robot_world, world_config
 
-    world = {"robot_type": robot_type}
+    world = {}
     if args.ball_offset is not None:
         world["ball_offset_range_m"] = args.ball_offset
     actor = "residual" if args.residual or (args.obs == "state" and not args.scratch) else "clone"
     if args.scratch:
         actor = "scratch" if args.scratch == "mlp" else "curriculum"
-    init_std = args.init_std if args.init_std is not None else (0.3 if args.scratch else 0.03)
+    init_std = args.init_std
+    if init_std is None:
+        init_std = 0.3 if args.scratch else robot_world(robot_type).clone_init_std
     return FinetuneConfig(
         obs=args.obs,
         action=args.action,
         actor=actor,
         reward=RewardSpec.parse(args.reward),
-        world=WorldConfig(**world),
+        world=world_config(robot_type, **world),
         ppo=PPOConfig(
             learning_rate=args.lr,
             value_learning_rate=args.value_lr,
@@ -131,6 +138,7 @@ def run(args: argparse.Namespace) -> int:
     from k2p.imitation.checkpoint import load_checkpoint
 
     clone = load_checkpoint(args.clone)
+    check_robot_agrees(args.robot, clone.config.robot_type, f"{args.clone} is a clone")
     if args.steps_per_env is None:
         from k2p.finetune.reference import clone_reference
 

@@ -203,6 +203,10 @@ class T1Sim:
     def torso_height_m(self) -> float:
         return float(self.data.qpos[self._rq + 2])
 
+    def foot_body_id(self, side: str) -> int:
+        """The model body id of the ``left`` or ``right`` foot (its sole box's body)."""
+        return int(self.model.geom_bodyid[self._feet[side]])
+
     def ball_angvel_world(self) -> np.ndarray:
         rot = np.empty(9)
         mujoco.mju_quat2Mat(rot, self.data.qpos[self._bq + 3 : self._bq + 7])
