@@ -3,13 +3,27 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any, Protocol
 
 import numpy as np
 
 from .joints import CYCLE_S
 from .policy import Action, Observation, Policy
 from .rollout import Rollout
+from .simulator import KickSimulator
 from .world.kick_world import KickWorld
+
+
+class RecordedWorld(KickSimulator, Protocol):
+    """A MuJoCo simulator a Recorder reads (the Nao's kick world, the T1's): its full state and
+    the feet's contacts with the field."""
+
+    data: Any
+    """The ``mujoco.MjData`` (``qpos`` is recorded)."""
+
+    def foot_contacts(self) -> np.ndarray:
+        """(left, right): does a sole touch the field?"""
+        ...
 
 
 class Recorder:
@@ -32,7 +46,7 @@ class Recorder:
             )
         }
 
-    def add(self, world: KickWorld, obs: Observation, action: Action) -> None:
+    def add(self, world: RecordedWorld, obs: Observation, action: Action) -> None:
         r = self.rows
         r["time_s"].append(obs.time_s)
         r["qpos"].append(world.data.qpos.copy())
@@ -45,7 +59,7 @@ class Recorder:
         r["ball_vel_world"].append(obs.ball_vel_world)
         r["foot_contacts"].append(world.foot_contacts())
 
-    def rollout(self, world: KickWorld, source: str, seed: int | None, extra: dict) -> Rollout:
+    def rollout(self, world: RecordedWorld, source: str, seed: int | None, extra: dict) -> Rollout:
         arrays = {k: np.array(v) for k, v in self.rows.items()}
         return Rollout(
             **arrays,

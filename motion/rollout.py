@@ -12,7 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import ConfigError, FormatError
+from .errors import ConfigError, FormatError, K2PError
+from .joints import RobotId, check_robot
 from .npz_file import read_npz, write_npz
 
 ROLLOUT_SCHEMA_VERSION = 1
@@ -46,7 +47,7 @@ class Rollout:
     ball_pos_world: np.ndarray
     ball_vel_world: np.ndarray
     foot_contacts: np.ndarray
-    robot_type: int
+    robot_type: RobotId
     joint_names: tuple[str, ...]
     dt_s: float
     source: str = ""
@@ -91,12 +92,12 @@ class Rollout:
         try:
             return cls(
                 **arrays,
-                robot_type=int(header["robot_type"]),
+                robot_type=check_robot(header["robot_type"]),
                 joint_names=tuple(header["joint_names"]),
                 dt_s=float(header["dt_s"]),
                 source=header.get("source", ""),
                 seed=header.get("seed"),
                 extra=header.get("extra", {}),
             )
-        except (KeyError, ValueError) as exc:
+        except (KeyError, ValueError, K2PError) as exc:
             raise FormatError(path, None, f"inconsistent rollout ({exc})") from None

@@ -258,26 +258,29 @@ def world_config_from(args: argparse.Namespace, robot_type):
     return WorldConfig(robot_type=robot_type, ball_offset_range_m=args.ball_offset)
 
 
-def robot_kick_source(args: argparse.Namespace, command: str, source: KickSource) -> KickSource:
-    """The source for ``--robot``: as loaded for the Nao; for the T1 a T1 file as it is, a Nao
-    keyframe file retargeted to the T1 (its retarget figures noted)."""
+def robot_kick_source(
+    args: argparse.Namespace, command: str, source: KickSource, path: Path | None = None
+) -> KickSource:
+    """The source of ``path`` (default ``args.source``) for ``--robot``: as loaded for the Nao; for
+    the T1 a T1 file as it is, a Nao keyframe file retargeted to the T1 (its retarget figures noted)."""
     from k2p.motion.errors import ConfigError
 
+    path = args.source if path is None else path
     if getattr(args, "robot", "nao") == "nao":
         if source.robot_type == "t1":
-            raise ConfigError(f"{args.source} is a T1 kick: add --robot t1")
+            raise ConfigError(f"{path} is a T1 kick: add --robot t1")
         return source
     if source.robot_type == "t1":
         return source
     if source.kind != "keyframes":
-        raise ConfigError(f"--robot t1 retargets Nao keyframe files; {args.source} is a {source.kind} source of a Nao")
+        raise ConfigError(f"--robot t1 retargets Nao keyframe files; {path} is a {source.kind} source of a Nao")
     from k2p.motion.formats import load_motion
     from k2p.motion.sources import keyframe_source
     from k2p.motion.t1.retarget import retarget_to_t1
 
     motion = call_collecting(
         lambda: load_motion(
-            args.source,
+            path,
             fmt=args.fmt,
             robot_type=args.robot_type,
             params=tuple(args.params),

@@ -22,10 +22,12 @@ from k2p.motion.viewer.layout import CAMERA_PRESETS, LAYOUTS
 from ._options import (
     SOURCE_HELP,
     add_protocol_options,
+    add_robot_option,
     add_sim_options,
     add_source_options,
     load_kick_source,
     protocol_from,
+    robot_kick_source,
     say_foot,
     world_config_from,
 )
@@ -53,11 +55,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--port", type=int, default=8080, help="port (default 8080; 0: any free port)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the start and of evaluations (default 0)")
     add_source_options(parser, robot_type_help="body type 0-4 (default: each file's)")
-    add_sim_options(parser, sims=("mujoco",))  # the viewer simulates in the kick world
+    add_robot_option(parser)
+    add_sim_options(parser, sims=("mujoco",))  # the viewer simulates in the robot's kick world
     add_protocol_options(parser)
     parser.add_argument("--layout", choices=LAYOUTS, default="lanes", help="side by side or overlaid (default lanes)")
     parser.add_argument("--camera", choices=CAMERA_PRESETS, default="side", help="camera preset (default side)")
-    parser.add_argument("--joint", default="rlj3", help="joint shown in the plots (default rlj3)")
+    parser.add_argument(
+        "--joint", default=None, help="joint shown in the plots (default: the right hip pitch, rlj3; the T1's rle1)"
+    )
     parser.add_argument("--step", type=int, default=0, help="timeline step shown first (default 0)")
     parser.add_argument(
         "--screenshot",
@@ -95,7 +100,7 @@ def load_sources(args: argparse.Namespace) -> list:
         elif is_log_path(path):
             loaded += [(s.name, s, path) for s in log_sources(path, args.team, args.unum)]
         else:
-            source = load_kick_source(args, "view", path)
+            source = robot_kick_source(args, "view", load_kick_source(args, "view", path), path)
             loaded.append((source.name, source, path))
     names = distinct_names([name for name, _, _ in loaded], [path for _, _, path in loaded])
     out = []

@@ -96,6 +96,7 @@ class T1Sim:
         ball = model.joint("ball-root")
         self._bq, self._bv = int(ball.qposadr[0]), int(ball.dofadr[0])
         self._feet = {side: model.geom(prefix + g).id for side, g in FOOT_GEOMS.items()}
+        self._floor = np.flatnonzero(model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE)
 
     def set_pd(self, q_target_rad: np.ndarray, dq_target_rad_s: np.ndarray) -> None:
         """The PD command of every joint for the coming cycle (the server's ctrl_motor, vectorised)."""
@@ -202,6 +203,19 @@ class T1Sim:
 
     def torso_height_m(self) -> float:
         return float(self.data.qpos[self._rq + 2])
+
+    def foot_contacts(self) -> np.ndarray:
+        """(left, right): does a sole box touch the field plane?"""
+        d = self.data
+        out = np.zeros(2, dtype=bool)
+        pairs = d.contact.geom[: d.ncon]
+        for k, side in enumerate(("left", "right")):
+            foot = self._feet[side]
+            hit = ((pairs[:, 0] == foot) & np.isin(pairs[:, 1], self._floor)) | (
+                (pairs[:, 1] == foot) & np.isin(pairs[:, 0], self._floor)
+            )
+            out[k] = bool(hit.any())
+        return out
 
     def foot_body_id(self, side: str) -> int:
         """The model body id of the ``left`` or ``right`` foot (its sole box's body)."""

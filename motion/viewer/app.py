@@ -5,7 +5,8 @@ The server owns the state (current step, play/pause, speed, layout, camera prese
 or a script moves the timeline with ``show_step`` and every connected browser follows. One
 update draws every source at one step inside ``server.atomic()``: per source, two batched
 meshes (the boxes: a unit cube scaled per geom; the spheres: a unit sphere scaled per geom),
-one mesh per capsule, the ball and the trail.
+one mesh per capsule and per mesh geom (a robot drawn from meshes, the T1), the ball and the
+trail. Each source's robot comes in its own scene (robots.py: the Nao's kick world, the T1's).
 """
 
 from __future__ import annotations
@@ -25,15 +26,16 @@ from ..errors import ConfigError, K2PError
 from ..joints import CYCLE_S
 from ..ports import free_port
 from ..report import KickReport
-from ..world.scene import build_model
 from .geometry import (
     BOX,
     CAPSULE,
+    MESH,
     SPHERE,
     GeomTrack,
     box_scales_m,
     capsule_mesh,
     field_boxes,
+    geom_mesh,
     robot_shapes,
     sphere_scales_m,
     track_geoms,
@@ -51,10 +53,10 @@ from .layout import (
     source_color,
 )
 from .plots import kick_window_s, padded_range
-from .sources import EpisodeStats, ViewerSource, world_config_for
+from .robots import robot_scene
+from .sources import EpisodeStats, ViewerSource
 
 SPEEDS = (0.1, 2.0)
-DEFAULT_JOINT = "rlj3"
 CAMERA_FOV_RAD = math.radians(45.0)
 TICK_S = 1.0 / 100.0
 """Playback thread period: twice per 20 ms cycle, so every step shows at 1× (50 updates/s)
@@ -68,20 +70,21 @@ class _Lane:
         self.source = source
         self.color = source_color(index)
         rollout = source.rollout
-        config = world_config_for(rollout)
-        if config.robot_type not in model_cache:
-            model_cache[config.robot_type] = build_model(config)
-        self.model = model = model_cache[config.robot_type]
+        robot = robot_scene(rollout.robot_type)
+        if rollout.robot_type not in model_cache:
+            model_cache[rollout.robot_type] = robot.build(rollout.robot_type)
+        self.model = model = model_cache[rollout.robot_type]
         if rollout.qpos.ndim != 2 or rollout.qpos.shape[1] != model.nq:
             raise K2PError(
                 f"source {source.name!r}: qpos has {rollout.qpos.shape[-1]} values per step, the kick world "
-                f"of robot type {config.robot_type} has {model.nq}"
+                f"of robot {rollout.robot_type!r} has {model.nq}"
             )
-        self.shapes = shapes = robot_shapes(model)
+        self.shapes = shapes = robot_shapes(model, robot.ball_body, robot.torso_body)
         self.track: GeomTrack = track_geoms(model, shapes, rollout.qpos)
         self.boxes = shapes.of_type(BOX)
         self.spheres = shapes.of_type(SPHERE)
-        self.capsules = shapes.of_type(CAPSULE)
+        self.singles = np.concatenate([shapes.of_type(CAPSULE), shapes.of_type(MESH)])
+        """Geoms drawn as a mesh node each: capsules and the model's own meshes."""
         scene = server.scene
         self.root = scene.add_frame(f"/sources/{index}", show_axes=False)
         self._scene, self._index = scene, index
@@ -139,12 +142,15 @@ class _Lane:
             lod="off",
             opacity=opacity,
         )
-        self.capsule_meshes = []
-        for k, i in enumerate(self.capsules):
-            v, f = capsule_mesh(shapes.sizes_m[i, 0], shapes.sizes_m[i, 1])
-            self.capsule_meshes.append(
+        self.single_meshes = []
+        for k, i in enumerate(self.singles):
+            if shapes.types[i] == CAPSULE:
+                v, f = capsule_mesh(shapes.sizes_m[i, 0], shapes.sizes_m[i, 1])
+            else:
+                v, f = geom_mesh(self.model, int(shapes.robot[i]))
+            self.single_meshes.append(
                 scene.add_mesh_simple(
-                    f"/sources/{index}/capsule_{k}",
+                    f"/sources/{index}/geom_{k}",
                     v,
                     f,
                     color=self.color,
@@ -181,7 +187,7 @@ class _Lane:
         self.box_mesh.batched_wxyzs = wxyz[self.boxes]
         self.sphere_mesh.batched_positions = pos[self.spheres]
         self.sphere_mesh.batched_wxyzs = wxyz[self.spheres]
-        for mesh, i in zip(self.capsule_meshes, self.capsules, strict=True):
+        for mesh, i in zip(self.single_meshes, self.singles, strict=True):
             mesh.position = pos[i]
             mesh.wxyz = wxyz[i]
         self.ball.position = self.track.ball_pos_world[t]
@@ -196,7 +202,7 @@ class _Lane:
         if opacity != self.opacity:
             # viser 1.1.1's client loses a batched mesh whose opacity changes after creation:
             # draw the bodies anew instead.
-            for handle in (self.box_mesh, self.sphere_mesh, *self.capsule_meshes, self.ball):
+            for handle in (self.box_mesh, self.sphere_mesh, *self.single_meshes, self.ball):
                 handle.remove()
             self.opacity = opacity
             self._add_bodies()
@@ -213,7 +219,7 @@ class KickViewer:
         port: int = 8080,
         layout: str = "lanes",
         camera: str = "side",
-        joint: str = DEFAULT_JOINT,
+        joint: str | None = None,
     ) -> None:
         if not sources:
             raise ConfigError("the viewer needs at least one source")
@@ -221,6 +227,8 @@ class KickViewer:
         camera_pose(camera, np.zeros((1, 3)))  # a bad preset fails here, before a server starts
         self.sources = tuple(sources)
         names = _joint_names(self.sources)
+        if joint is None:
+            joint = robot_scene(self.sources[0].rollout.robot_type).plot_joint
         if joint not in names:
             raise ConfigError(f"joint {joint!r}; valid: {' '.join(names)}")
         if port == 0:
@@ -367,7 +375,8 @@ class KickViewer:
             client.camera.look_at = look
 
     def _field(self) -> None:
-        model = build_model(world_config_for(self.sources[0].rollout))
+        robot = self.sources[0].rollout.robot_type
+        model = robot_scene(robot).build(robot)
         for i, (pos, wxyz, size, rgba) in enumerate(field_boxes(model)):
             color = (int(255 * rgba[0]), int(255 * rgba[1]), int(255 * rgba[2]))
             self.server.scene.add_box(

@@ -1,10 +1,12 @@
 """What the viewer draws, read from the kick world's compiled MuJoCo model: true size by construction.
 
-`robot_shapes(model)` lists the robot's and the ball's geoms (MuJoCo type, size, group);
+`robot_shapes(model)` lists the robot's and the ball's geoms (MuJoCo type, size, group): those
+MuJoCo's own viewer shows by default (groups 0-2; a model's collision-only copies sit in group 3);
 `track_geoms(model, shapes, qpos)` replays a rollout's ``qpos`` through ``mj_kinematics`` and
 returns every geom's world position and wxyz orientation per step. The meshes are unit shapes
-(a 1 m cube, a unit sphere) scaled per instance by the model's sizes, and one capsule mesh per
-capsule geom; nothing here knows which policy produced the motion.
+(a 1 m cube, a unit sphere) scaled per instance by the model's sizes, one capsule mesh per
+capsule geom, and a model's own mesh per mesh geom (the T1's); nothing here knows which policy
+or which robot produced the motion.
 """
 
 from __future__ import annotations
@@ -21,7 +23,10 @@ BOX = int(mujoco.mjtGeom.mjGEOM_BOX)
 SPHERE = int(mujoco.mjtGeom.mjGEOM_SPHERE)
 CAPSULE = int(mujoco.mjtGeom.mjGEOM_CAPSULE)
 PLANE = int(mujoco.mjtGeom.mjGEOM_PLANE)
-DRAWN_TYPES: tuple[int, ...] = (BOX, SPHERE, CAPSULE)
+MESH = int(mujoco.mjtGeom.mjGEOM_MESH)
+DRAWN_TYPES: tuple[int, ...] = (BOX, SPHERE, CAPSULE, MESH)
+DRAWN_GROUPS: tuple[int, ...] = (0, 1, 2)
+"""The geom groups MuJoCo's viewer shows by default; the viewer draws these."""
 
 
 @dataclass(frozen=True)
@@ -45,14 +50,15 @@ class Shapes:
 
 
 def robot_shapes(model: mujoco.MjModel, ball_body: str = "ball", torso_body: str = "torso") -> Shapes:
-    """The robot's geoms (everything under the torso) and the ball geom of a kick-world model."""
+    """The robot's shown geoms (everything under the torso, groups ``DRAWN_GROUPS``) and the ball
+    geom of a kick-world model."""
     torso = model.body(torso_body).id
     ball = model.body(ball_body).id
     roots = model.body_rootid[model.geom_bodyid]
-    robot = np.flatnonzero(roots == torso)
+    robot = np.flatnonzero((roots == torso) & np.isin(model.geom_group, DRAWN_GROUPS))
     bad = [model.geom(g).name for g in robot if model.geom_type[g] not in DRAWN_TYPES]
     if bad:
-        raise ConfigError(f"robot geoms of a type the viewer cannot draw: {bad}; valid: box, sphere, capsule")
+        raise ConfigError(f"robot geoms of a type the viewer cannot draw: {bad}; valid: box, sphere, capsule, mesh")
     ball_geoms = np.flatnonzero(model.geom_bodyid == ball)
     if len(ball_geoms) != 1 or model.geom_type[ball_geoms[0]] != SPHERE:
         raise ConfigError(f"body {ball_body!r} must carry exactly one sphere geom")
@@ -164,6 +170,20 @@ def capsule_mesh(radius_m: float, half_length_m: float) -> tuple[np.ndarray, np.
     v = np.asarray(mesh.vertices, dtype=float)
     v -= (v.max(axis=0) + v.min(axis=0)) / 2  # centred on the geom frame whatever trimesh's origin
     return v.astype(np.float32), np.asarray(mesh.faces, dtype=np.uint32)
+
+
+def geom_mesh(model: mujoco.MjModel, geom: int) -> tuple[np.ndarray, np.ndarray]:
+    """A mesh geom's own mesh in the geom's frame (the compiled model stores it there):
+    (vertices [m], faces)."""
+    mesh = int(model.geom_dataid[geom])
+    if model.geom_type[geom] != MESH or mesh < 0:
+        raise ConfigError(f"geom {model.geom(geom).name!r} is not a mesh geom")
+    v0, nv = int(model.mesh_vertadr[mesh]), int(model.mesh_vertnum[mesh])
+    f0, nf = int(model.mesh_faceadr[mesh]), int(model.mesh_facenum[mesh])
+    return (
+        np.asarray(model.mesh_vert[v0 : v0 + nv], dtype=np.float32),
+        np.asarray(model.mesh_face[f0 : f0 + nf], dtype=np.uint32),
+    )
 
 
 def field_boxes(model: mujoco.MjModel) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:

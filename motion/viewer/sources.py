@@ -20,15 +20,16 @@ from pathlib import Path
 
 import numpy as np
 
-from ..episode import Recorder
+from ..episode import RecordedWorld, Recorder
 from ..errors import ConfigError
 from ..evaluate import Protocol, TrialSetup, evaluate, prepare, run_trial, trial_ball_offset, trial_policy
 from ..policy import Policy
 from ..report import KickReport, TrialResult
 from ..rollout import Rollout
+from ..simulator import WorldSettings
 from ..world.ball import BALL_RADIUS_M
 from ..world.config import WorldConfig
-from ..world.kick_world import KickWorld
+from .robots import robot_scene
 
 Evaluator = Callable[[int, Callable[[int], None]], KickReport]
 """``evaluate(trials, progress)``: the protocol over ``trials`` kicks, ``progress(1)`` per kick."""
@@ -84,18 +85,20 @@ class EpisodeStats:
 def simulate_source(
     name: str,
     make_policy: Callable[[], Policy],
-    world_config: WorldConfig | None = None,
+    world_config: WorldSettings | None = None,
     *,
     seed: int = 0,
     protocol: Protocol | None = None,
     setup: TrialSetup | None = None,
 ) -> ViewerSource:
     """Run trial 0 of the protocol (default: ``Protocol()``) under ``seed`` with a fresh policy and
-    record it (``setup``: ``evaluate.prepare``'s, computed here when not given)."""
+    record it (``setup``: ``evaluate.prepare``'s, computed here when not given), in the world of
+    ``world_config``'s robot (default: the Nao's ``WorldConfig()``; the T1's ``T1WorldConfig``)."""
     protocol = protocol or Protocol()
     config = world_config or WorldConfig()
     setup = setup or prepare(make_policy, protocol)
-    world = KickWorld(config)
+    make_world = robot_scene(config.robot_type).make_world
+    world = make_world(config)
     policy = trial_policy(make_policy(), setup)
     offset = trial_ball_offset(seed, 0, config.ball_offset_range_m)
     recorder = Recorder()
@@ -115,12 +118,13 @@ def simulate_source(
             source=name,
             protocol=protocol,
             setup=setup,
+            make_world=make_world,
         )
 
     return ViewerSource(name=name, rollout=rollout, evaluate=run_protocol, trial=trial)
 
 
-def _follow_ball_to_rest(world: KickWorld, policy: Policy, recorder: Recorder, protocol: Protocol) -> None:
+def _follow_ball_to_rest(world: RecordedWorld, policy: Policy, recorder: Recorder, protocol: Protocol) -> None:
     """Keep recording after the protocol's end until the ball rests (the protocol may finish a
     free roll by the drag law instead of simulating it) or the protocol's time cap."""
     obs = world.observe()
