@@ -25,6 +25,10 @@ class RecordedWorld(KickSimulator, Protocol):
         """(left, right): does a sole touch the field?"""
         ...
 
+    def observe(self) -> Observation:
+        """The current percept."""
+        ...
+
 
 class Recorder:
     """Collects the per-cycle arrays of a Rollout."""

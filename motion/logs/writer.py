@@ -26,6 +26,7 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..fileio import atomic_path
+from ..joints import nao_type
 from ..robot import mujoco_model
 from ..rollout import Rollout
 from ..simspark.wire import parse_sexp
@@ -190,7 +191,7 @@ def part_transforms_ss(robot_type: int, qpos_robot: np.ndarray) -> np.ndarray:
 def _robot_frames(rollout: Rollout, config: LogWriteConfig, rows: np.ndarray) -> np.ndarray:
     """(T, P, 4, 4) world part transforms of ``rollout`` at ``rows`` on ``config``'s side."""
     qpos = np.asarray(rollout.qpos)[rows, : 7 + len(rollout.joint_names)]
-    return _side_turn(config) @ part_transforms_ss(rollout.robot_type, qpos)
+    return _side_turn(config) @ part_transforms_ss(nao_type(rollout.robot_type, "a SimSpark log"), qpos)
 
 
 def _side_turn(config: LogWriteConfig) -> np.ndarray:
@@ -214,7 +215,10 @@ def log_lines(
         raise ConfigError(f"two robots of the log have the same side and number: {keys}")
     steps = min([rollout.steps] + [r.steps for r, _ in others])
     rows = np.arange(0, steps, int(round(every)))
-    robots = [(_robot_frames(r, c, rows), _Tree(r.robot_type, c.side, c.unum)) for r, c in ((rollout, config), *others)]
+    robots = [
+        (_robot_frames(r, c, rows), _Tree(nao_type(r.robot_type, "a SimSpark log"), c.side, c.unum))
+        for r, c in ((rollout, config), *others)
+    ]
     ball = np.tile(np.eye(4), (len(rows), 1, 1))
     ball[:, :3, 3] = np.asarray(rollout.ball_pos_world)[rows]
     ball = _side_turn(config) @ ball

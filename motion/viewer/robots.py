@@ -15,7 +15,7 @@ from typing import Any
 
 import mujoco
 
-from ..joints import RobotId, check_robot, is_nao
+from ..joints import RobotId, check_robot, is_nao, nao_type
 
 
 @dataclass(frozen=True)
@@ -37,7 +37,7 @@ def _nao_scene(robot: RobotId) -> mujoco.MjModel:
     from ..world.config import WorldConfig
     from ..world.scene import build_model
 
-    return build_model(WorldConfig(robot_type=robot, field_lines=True))
+    return build_model(WorldConfig(robot_type=nao_type(robot), field_lines=True))
 
 
 def _nao_world(config):

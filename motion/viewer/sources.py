@@ -23,6 +23,7 @@ import numpy as np
 from ..episode import RecordedWorld, Recorder
 from ..errors import ConfigError
 from ..evaluate import Protocol, TrialSetup, evaluate, prepare, run_trial, trial_ball_offset, trial_policy
+from ..joints import nao_type
 from ..policy import Policy
 from ..report import KickReport, TrialResult
 from ..rollout import Rollout
@@ -144,8 +145,9 @@ def rollout_source(path: str | Path) -> ViewerSource:
 
 def world_config_for(rollout: Rollout, base: WorldConfig | None = None) -> WorldConfig:
     """The kick-world configuration the viewer draws ``rollout`` with (field lines on)."""
-    base = base or WorldConfig(robot_type=rollout.robot_type)
-    return replace(base, robot_type=rollout.robot_type, field_lines=True)
+    robot = nao_type(rollout.robot_type, "the Nao's kick world")
+    base = base or WorldConfig(robot_type=robot)
+    return replace(base, robot_type=robot, field_lines=True)
 
 
 def log_sources(path: str | Path, team: str | None = None, unum: int | None = None) -> list[ViewerSource]:
