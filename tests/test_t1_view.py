@@ -104,3 +104,15 @@ def test_view_command_retargets_a_nao_kick_with_robot_t1_and_refuses_a_t1_kick_w
     save_motion(retarget_to_t1(load_motion(KICK)).motion, t1_file)
     with pytest.raises(ConfigError, match="add --robot t1"):
         load_sources(parser.parse_args([str(t1_file)]))
+
+
+def test_the_t1_pitch_is_the_packages_own_picture():
+    from k2p.motion.viewer.geometry import field_textures
+    from k2p.motion.viewer.robots import robot_scene
+
+    ((centre, wxyz, size_m, image),) = field_textures(robot_scene("t1").build("t1"))
+    assert np.array_equal(centre, np.zeros(3)) and np.allclose(wxyz, [1, 0, 0, 0])
+    assert np.array_equal(size_m, [64.0, 48.0])  # world.xml's pitch plane, size 32 24
+    red, green, blue = image.reshape(-1, 3).mean(0)
+    assert image.shape == (839, 1281, 3) and green > 2 * red and green > 2 * blue  # grass
+    assert field_textures(robot_scene(0).build(0)) == []  # the Nao's field is boxes of colour

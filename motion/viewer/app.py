@@ -35,6 +35,7 @@ from .geometry import (
     box_scales_m,
     capsule_mesh,
     field_boxes,
+    field_textures,
     geom_mesh,
     robot_shapes,
     sphere_scales_m,
@@ -58,6 +59,8 @@ from .sources import EpisodeStats, ViewerSource
 
 SPEEDS = (0.1, 2.0)
 CAMERA_FOV_RAD = math.radians(45.0)
+FIELD_TEXTURE_LIFT_M = 0.001
+"""A textured field's picture lies this far above its slab (no depth fight)."""
 TICK_S = 1.0 / 100.0
 """Playback thread period: twice per 20 ms cycle, so every step shows at 1× (50 updates/s)
 and at 2× (100 updates/s) despite clock jitter."""
@@ -387,6 +390,18 @@ class KickViewer:
                 wxyz=wxyz,
                 cast_shadow=False,
                 receive_shadow=0.4 if i == 0 else False,
+            )
+        for i, (pos, wxyz, size, image) in enumerate(field_textures(model)):
+            self.server.scene.add_image(
+                f"/field/texture_{i}",
+                image,
+                float(size[0]),
+                float(size[1]),
+                format="jpeg",
+                position=pos + np.array([0.0, 0.0, FIELD_TEXTURE_LIFT_M]),
+                wxyz=wxyz,
+                cast_shadow=False,
+                receive_shadow=0.4,
             )
 
     def _playback(self) -> None:

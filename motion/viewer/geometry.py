@@ -188,7 +188,8 @@ def geom_mesh(model: mujoco.MjModel, geom: int) -> tuple[np.ndarray, np.ndarray]
 
 def field_boxes(model: mujoco.MjModel) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
     """The world body's static geoms as boxes (centre, wxyz, full size, rgba): the field plane as
-    a thin slab whose top is the plane, the field lines as they are."""
+    a thin slab whose top is the plane, the field lines as they are (a textured plane's picture:
+    ``field_textures``)."""
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
     out = []
@@ -205,4 +206,22 @@ def field_boxes(model: mujoco.MjModel) -> list[tuple[np.ndarray, np.ndarray, np.
         else:
             continue
         out.append((pos, wxyz, size, model.geom_rgba[g].copy()))
+    return out
+
+
+def field_textures(model: mujoco.MjModel) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+    """The world body's planes that carry a 2D texture (the T1 scene's pitch): (centre, wxyz,
+    full size (x, y) [m], the texture as an (H, W, 3) uint8 image spread once over the plane)."""
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    out = []
+    for g in np.flatnonzero((model.geom_bodyid == 0) & (model.geom_type == PLANE)):
+        mat = int(model.geom_matid[g])
+        tex = int(model.mat_texid[mat, int(mujoco.mjtTextureRole.mjTEXROLE_RGB)]) if mat >= 0 else -1
+        if tex < 0 or model.tex_type[tex] != int(mujoco.mjtTexture.mjTEXTURE_2D) or model.tex_nchannel[tex] != 3:
+            continue
+        w, h, a = int(model.tex_width[tex]), int(model.tex_height[tex]), int(model.tex_adr[tex])
+        image = np.asarray(model.tex_data[a : a + w * h * 3], dtype=np.uint8).reshape(h, w, 3)
+        size = 2 * model.geom_size[g][:2].copy()
+        out.append((data.geom_xpos[g].copy(), mat_to_wxyz(data.geom_xmat[g].reshape(3, 3)), size, image))
     return out
