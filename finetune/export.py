@@ -22,11 +22,11 @@ from k2p.imitation.onnx_export import export_module_onnx
 from k2p.motion.errors import ConfigError
 from k2p.motion.joints import joint_names
 from k2p.motion.keyframe import Execution, Keyframe, KeyframeMotion
-from k2p.motion.world.kick_world import KickWorld
 
 from .checkpoint import Checkpoint
 from .model import DeterministicActor
 from .policy import FinetunedPolicy
+from .worlds import robot_world
 
 CONFIG_KEY = "k2p_finetune_config"
 KICK_CYCLES_KEY = "k2p_finetune_kick_cycles"
@@ -47,7 +47,7 @@ def to_motion(ckpt: Checkpoint, name: str = "finetuned", source: str = "") -> Ke
     runtimes = {"reach": Execution.REACH, "pcontrol": Execution.PCONTROL}
     if ckpt.config.action not in runtimes:
         raise ConfigError(f"a kick with action {ckpt.config.action!r} has no keyframe runtime; export it as ONNX")
-    world = KickWorld(ckpt.config.world)
+    world = robot_world(ckpt.config.world.robot_type).make(ckpt.config.world)
     policy = FinetunedPolicy(ckpt)
     obs = world.reset(ball_offset_m=(0.0, 0.0))
     policy.reset(obs)

@@ -148,12 +148,19 @@ def load_keyframes(path: str | Path, options: SourceOptions = SourceOptions()) -
     )
 
 
+RUN_CHECKPOINT = "checkpoint.pt"
+"""The checkpoint a ``k2p finetune`` run folder holds (``finetune.runner.CHECKPOINT``)."""
+
+
 def load_source(path: str | Path, options: SourceOptions = SourceOptions()) -> KickSource:
     """The kick source in a file: a registered kind by suffix, else a keyframe file of any
-    format ``load_motion`` reads (played by the KeyframePlayer)."""
+    format ``load_motion`` reads (played by the KeyframePlayer). A ``k2p finetune`` run folder
+    stands for its ``checkpoint.pt``."""
     path = Path(path)
     if path.is_dir():
-        raise FormatError(path, None, "is a folder", "a kick source file")
+        if (path / RUN_CHECKPOINT).is_file():
+            return load_source(path / RUN_CHECKPOINT, options)
+        raise FormatError(path, None, f"is a folder without a {RUN_CHECKPOINT}", "a kick source file or a run folder")
     if not path.exists():
         raise FormatError(path, None, "no such file", "a kick source file")
     kind = kind_for(path)

@@ -158,7 +158,7 @@ def test_t1_finetune_runs_resumes_and_evaluates_in_both_t1_simulators(tmp_path):
     )
     assert resumed["updates"] >= 3 and resumed["samples"] > first["samples"]  # went on from update 1
     own = json.loads(_k2p("eval", "run/checkpoint.pt", *trials, "--sim", "mujoco", cwd=tmp_path).stdout)
-    official = json.loads(_k2p("eval", "run/checkpoint.pt", *trials, "--sim", "rcssmj", cwd=tmp_path).stdout)
+    official = json.loads(_k2p("eval", "run", *trials, "--sim", "rcssmj", cwd=tmp_path).stdout)  # the run folder
     for report in (own, official):
         assert report["trials"] == 2 and report["robot_type"] == "t1"
     assert official["distance_mean_m"] == pytest.approx(own["distance_mean_m"], rel=0.1)
