@@ -25,9 +25,9 @@ class RobotWorld:
     right_foot_body: Callable[[Any], int]
     """The model body id of the right foot (the kicking foot the env puts the ball before)."""
     clone_init_std: float
-    """The initial action std of a run from a clone [rad]: the most the standing kick takes.
-    The T1's PD targets at 0.03 rad of white noise make the default kick fall in 6 of 6 kicks
-    in its world, at 0.01 in none (docs/t1.md)."""
+    """The initial action std of a run from a clone [rad] (``--init-std``'s default). White noise
+    on the T1's PD targets makes the default kick's clone fall in 16 of 16 kicks at 0.03 rad, in
+    2 of 16 at 0.01 (``scripts/noise_sensitivity.py``, docs/t1.md)."""
 
 
 def _nao_config() -> type:

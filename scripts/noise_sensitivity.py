@@ -19,8 +19,9 @@ import torch
 from k2p.finetune.config import FinetuneConfig
 from k2p.finetune.env import KickEnv
 from k2p.finetune.exploration import phase_features
-from k2p.finetune.observation import aim_time_s
+from k2p.finetune.observation import aim_cycles, aim_time_s
 from k2p.finetune.reference import clone_reference
+from k2p.finetune.worlds import world_config
 from k2p.imitation.checkpoint import load_checkpoint
 from k2p.motion.joints import CYCLE_S
 
@@ -42,9 +43,10 @@ def main() -> None:
     parser.add_argument("--features", type=int, default=8)
     args = parser.parse_args()
     reference = clone_reference(load_checkpoint(args.clone).net)
-    env = KickEnv(FinetuneConfig(), reference)
+    env = KickEnv(FinetuneConfig(world=world_config(reference.robot_type)), reference)  # the clone's robot
     cycles, joints = reference.targets_rad.shape
-    times = torch.tensor([aim_time_s(n * CYCLE_S) for n in range(cycles)], dtype=torch.float64)
+    aim = aim_cycles(reference.robot_type)
+    times = torch.tensor([aim_time_s(n * CYCLE_S, aim) for n in range(cycles)], dtype=torch.float64)
     phi = phase_features(times, cycles * CYCLE_S, args.features).numpy()
     rng = np.random.default_rng(0)
     draws = {"none": lambda s: np.zeros((cycles, joints))}
