@@ -79,6 +79,11 @@ def test_a_recorded_t1_rollout_is_viewed_as_it_was(t1_source, tmp_path):
     t1_source.rollout.save(path)
     loaded = rollout_source(path)
     assert loaded.rollout.robot_type == "t1"
+    # Measured on the recording, from the T1 ball's bottom (radius 0.11 m), as the protocol measures.
+    from k2p.motion.viewer.sources import EpisodeStats
+
+    stats = EpisodeStats.of(loaded.rollout)
+    assert stats.height_max_m == pytest.approx(t1_source.trial.height_max_m, abs=0.01) and stats.counted
     assert np.array_equal(loaded.rollout.qpos, t1_source.rollout.qpos)
     with KickViewer([loaded, t1_source], port=0) as viewer:
         a, b = viewer.lanes

@@ -16,6 +16,8 @@ from typing import Any
 import mujoco
 
 from ..joints import RobotId, check_robot, is_nao, nao_type
+from ..t1.sim import BALL_RADIUS_M as T1_BALL_RADIUS_M
+from ..world.ball import BALL_RADIUS_M as NAO_BALL_RADIUS_M
 
 
 @dataclass(frozen=True)
@@ -30,6 +32,8 @@ class RobotScene:
     """The simulator (``KickSimulator``) of a world config."""
     plot_joint: str
     """The joint plotted unless told otherwise: the right hip pitch (the kicking leg's swing)."""
+    ball_radius_m: float
+    """The scene's ball (a recording's ball height is measured from its bottom)."""
     ball_body: str = "ball"
 
 
@@ -58,8 +62,8 @@ def _t1_world(config):
     return T1KickWorld(config)
 
 
-NAO = RobotScene(_nao_scene, "torso", _nao_world, "rlj3")
-T1 = RobotScene(_t1_scene, "r-1-1-torso", _t1_world, "rle1")
+NAO = RobotScene(_nao_scene, "torso", _nao_world, "rlj3", ball_radius_m=NAO_BALL_RADIUS_M)
+T1 = RobotScene(_t1_scene, "r-1-1-torso", _t1_world, "rle1", ball_radius_m=T1_BALL_RADIUS_M)
 """The T1's torso: ``t1.world.PREFIX`` + ``torso``, the server's name for player 1's."""
 
 

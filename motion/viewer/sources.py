@@ -28,7 +28,6 @@ from ..policy import Policy
 from ..report import KickReport, TrialResult
 from ..rollout import Rollout
 from ..simulator import WorldSettings
-from ..world.ball import BALL_RADIUS_M
 from ..world.config import WorldConfig
 from .robots import robot_scene
 
@@ -73,7 +72,7 @@ class EpisodeStats:
         return cls(
             distance_m=float(end[0] - start[0]),
             lateral_m=float(end[1] - start[1]),
-            height_max_m=max(0.0, float(ball[:, 2].max() - BALL_RADIUS_M)),
+            height_max_m=max(0.0, float(ball[:, 2].max() - robot_scene(rollout.robot_type).ball_radius_m)),
             launch_speed_m_s=launch,
             counted=launch > counted_speed_m_s,
         )
