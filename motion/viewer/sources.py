@@ -20,15 +20,16 @@ from pathlib import Path
 
 import numpy as np
 
-from ..episode import Recorder
+from ..episode import RecordedWorld, Recorder
 from ..errors import ConfigError
 from ..evaluate import Protocol, TrialSetup, evaluate, prepare, run_trial, trial_ball_offset, trial_policy
+from ..joints import nao_type
 from ..policy import Policy
 from ..report import KickReport, TrialResult
 from ..rollout import Rollout
-from ..world.ball import BALL_RADIUS_M
+from ..simulator import WorldSettings
 from ..world.config import WorldConfig
-from ..world.kick_world import KickWorld
+from .robots import robot_scene
 
 Evaluator = Callable[[int, Callable[[int], None]], KickReport]
 """``evaluate(trials, progress)``: the protocol over ``trials`` kicks, ``progress(1)`` per kick."""
@@ -71,7 +72,7 @@ class EpisodeStats:
         return cls(
             distance_m=float(end[0] - start[0]),
             lateral_m=float(end[1] - start[1]),
-            height_max_m=max(0.0, float(ball[:, 2].max() - BALL_RADIUS_M)),
+            height_max_m=max(0.0, float(ball[:, 2].max() - robot_scene(rollout.robot_type).ball_radius_m)),
             launch_speed_m_s=launch,
             counted=launch > counted_speed_m_s,
         )
@@ -84,18 +85,20 @@ class EpisodeStats:
 def simulate_source(
     name: str,
     make_policy: Callable[[], Policy],
-    world_config: WorldConfig | None = None,
+    world_config: WorldSettings | None = None,
     *,
     seed: int = 0,
     protocol: Protocol | None = None,
     setup: TrialSetup | None = None,
 ) -> ViewerSource:
     """Run trial 0 of the protocol (default: ``Protocol()``) under ``seed`` with a fresh policy and
-    record it (``setup``: ``evaluate.prepare``'s, computed here when not given)."""
+    record it (``setup``: ``evaluate.prepare``'s, computed here when not given), in the world of
+    ``world_config``'s robot (default: the Nao's ``WorldConfig()``; the T1's ``T1WorldConfig``)."""
     protocol = protocol or Protocol()
     config = world_config or WorldConfig()
     setup = setup or prepare(make_policy, protocol)
-    world = KickWorld(config)
+    make_world = robot_scene(config.robot_type).make_world
+    world = make_world(config)
     policy = trial_policy(make_policy(), setup)
     offset = trial_ball_offset(seed, 0, config.ball_offset_range_m)
     recorder = Recorder()
@@ -115,12 +118,13 @@ def simulate_source(
             source=name,
             protocol=protocol,
             setup=setup,
+            make_world=make_world,
         )
 
     return ViewerSource(name=name, rollout=rollout, evaluate=run_protocol, trial=trial)
 
 
-def _follow_ball_to_rest(world: KickWorld, policy: Policy, recorder: Recorder, protocol: Protocol) -> None:
+def _follow_ball_to_rest(world: RecordedWorld, policy: Policy, recorder: Recorder, protocol: Protocol) -> None:
     """Keep recording after the protocol's end until the ball rests (the protocol may finish a
     free roll by the drag law instead of simulating it) or the protocol's time cap."""
     obs = world.observe()
@@ -140,8 +144,9 @@ def rollout_source(path: str | Path) -> ViewerSource:
 
 def world_config_for(rollout: Rollout, base: WorldConfig | None = None) -> WorldConfig:
     """The kick-world configuration the viewer draws ``rollout`` with (field lines on)."""
-    base = base or WorldConfig(robot_type=rollout.robot_type)
-    return replace(base, robot_type=rollout.robot_type, field_lines=True)
+    robot = nao_type(rollout.robot_type, "the Nao's kick world")
+    base = base or WorldConfig(robot_type=robot)
+    return replace(base, robot_type=robot, field_lines=True)
 
 
 def log_sources(path: str | Path, team: str | None = None, unum: int | None = None) -> list[ViewerSource]:
