@@ -149,7 +149,51 @@ SPLIT_PARAMS: tuple[Param, ...] = (
         "--design split: kick ankle target of 3a minus the straight-line point",
     ),
 )
-DESIGNS: dict[str, tuple[Param, ...]] = {"single": PARAMS, "split": PARAMS + SPLIT_PARAMS}
+WHIP_PARAMS: tuple[Param, ...] = (
+    Param("roll_deg", 6.0, 14.0, 10.0, "deg", "weight shift: both hip rolls −r, both ankle rolls +r"),
+    Param("t_pose_s", 0.5, 1.2, 0.8, "s", "duration of the weight shift into the kick pose"),
+    Param("support_hip_deg", 0.0, 20.0, 5.0, "deg", "support hip pitch of the kick pose"),
+    Param("support_knee_deg", -40.0, -4.0, -10.0, "deg", "support knee of the kick pose (near straight)"),
+    Param(
+        "support_ankle_deg",
+        0.0,
+        20.0,
+        8.0,
+        "deg",
+        "support ankle pitch of the kick pose (the body leans from the ankle)",
+    ),
+    Param("pose_hip_deg", -10.0, 20.0, 2.0, "deg", "kick hip pitch of the kick pose"),
+    Param("pose_knee_deg", -50.0, -5.0, -20.0, "deg", "kick knee of the kick pose"),
+    Param("pose_ankle_deg", 0.0, 40.0, 23.0, "deg", "kick ankle pitch of the kick pose"),
+    Param("t_settle_s", 0.1, 1.0, 0.6, "s", "the kick pose held (the body comes to rest over the support foot)"),
+    Param("t_lift_s", 0.1, 0.4, 0.2, "s", "duration of the lift"),
+    Param("lift_hip_deg", 0.0, 40.0, 18.0, "deg", "kick hip pitch at the end of the lift"),
+    Param("lift_knee_deg", -110.0, -40.0, -75.0, "deg", "kick knee at the end of the lift"),
+    Param(
+        "lift_ankle_deg",
+        0.0,
+        60.0,
+        43.0,
+        "deg",
+        "kick ankle pitch at the end of the lift (toes up: the sole leaves flat)",
+    ),
+    Param("t_fold_s", 0.2, 0.8, 0.5, "s", "duration of the fold"),
+    Param("fold_hip_deg", 10.0, 50.0, 36.0, "deg", "kick hip pitch, leg folded"),
+    Param("fold_knee_deg", -130.0, -80.0, -125.0, "deg", "kick knee, leg folded"),
+    Param("fold_ankle_deg", -45.0, 0.0, -44.0, "deg", "kick ankle pitch, leg folded (toes down)"),
+    Param("fold_roll_deg", -6.0, 6.0, 0.0, "deg", "kick hip roll added from the fold on (aims the foot sideways)"),
+    Param("t_wait_s", 0.02, 0.4, 0.1, "s", "the folded leg held"),
+    Param("t_swing_s", 0.04, 0.3, 0.12, "s", "duration of the swing frame (short: every joint at the speed clamp)"),
+    Param("swing_hip_deg", 50.0, 100.0, 95.0, "deg", "kick hip pitch target of the swing"),
+    Param("swing_knee_deg", -40.0, 0.0, 0.0, "deg", "kick knee target of the swing"),
+    Param("swing_ankle_deg", -20.0, 60.0, 45.0, "deg", "kick ankle pitch target of the swing"),
+    Param("t_follow_s", 0.02, 0.3, 0.1, "s", "follow-through: the swing targets are held"),
+    Param("t_return_s", 0.3, 0.8, 0.5, "s", "kick leg back to the kick pose's support angles"),
+    Param("t_unshift_s", 0.4, 1.0, 0.6, "s", "weight back to both feet, all joints to the standing pose"),
+)
+"""``whip``: the body leans over a near-straight support leg, the kick leg lifts with the sole flat,
+folds (heel to the thigh, toes down) and whips through at the speed clamp."""
+DESIGNS: dict[str, tuple[Param, ...]] = {"single": PARAMS, "split": PARAMS + SPLIT_PARAMS, "whip": WHIP_PARAMS}
 """``single``: one swing frame; ``split``: the swing in two frames (3a, 3b), so that the hip,
 knee and ankle need not move in proportion (e.g. the ankle turns early and is still at contact)."""
 
@@ -199,6 +243,8 @@ def rounded(values: dict[str, float]) -> dict[str, float]:
 def build_kick(values: dict[str, float], name: str = "k2p_kick_right", source: str = "") -> KeyframeMotion:
     """The kick for one parameter vector (angles rounded to 0.1°, durations to whole cycles, so
     the motion written to the file is the one that was evaluated)."""
+    if "t_lift_s" in values:
+        return build_whip(values, name, source)
     p = rounded(values)
     s, ext = p["shift_deg"], p["support_ext_deg"]
     hip, knee, ankle = STAND_DEG["hip"], STAND_DEG["knee"], STAND_DEG["ankle"]
@@ -244,6 +290,69 @@ def build_kick(values: dict[str, float], name: str = "k2p_kick_right", source: s
         # 6 weight back to both feet, standing pose
         Keyframe(p["t_unshift_s"], deg(llj2=0.0, rlj2=0.0, llj6=0.0, rlj6=0.0, llj3=hip, llj4=knee, llj5=ankle)),
         # 7 hold the stand
+        Keyframe(FINAL_HOLD_S, {}),
+    )
+    return KeyframeMotion(frames, robot_type=0, execution=Execution.REACH, name=name, source=source)
+
+
+def build_whip(values: dict[str, float], name: str = "k2p_kick_right", source: str = "") -> KeyframeMotion:
+    """The ``whip`` design's kick (its frames are named in docs/default_kick.md)."""
+    p = rounded(values)
+    r = p["roll_deg"]
+    hip, knee, ankle = STAND_DEG["hip"], STAND_DEG["knee"], STAND_DEG["ankle"]
+
+    def deg(**targets: float) -> dict[str, float]:
+        return {k: math.radians(round(v, 2)) for k, v in targets.items()}
+
+    support = {"llj3": p["support_hip_deg"], "llj4": p["support_knee_deg"], "llj5": p["support_ankle_deg"]}
+    frames = (
+        # 1 the kick pose: weight over the left foot, the body leaning over a near-straight support leg
+        Keyframe(
+            p["t_pose_s"],
+            deg(
+                llj2=-r,
+                rlj2=-r,
+                llj6=r,
+                rlj6=r,
+                **support,
+                rlj3=p["pose_hip_deg"],
+                rlj4=p["pose_knee_deg"],
+                rlj5=p["pose_ankle_deg"],
+            ),
+        ),
+        # 2 held: the body comes to rest over the support foot
+        Keyframe(p["t_settle_s"], {}),
+        # 3 lift the right foot, the sole flat (toes up: no push-off)
+        Keyframe(p["t_lift_s"], deg(rlj3=p["lift_hip_deg"], rlj4=p["lift_knee_deg"], rlj5=p["lift_ankle_deg"])),
+        # 4 fold: heel to the thigh, toes down
+        Keyframe(
+            p["t_fold_s"],
+            deg(
+                rlj3=p["fold_hip_deg"],
+                rlj4=p["fold_knee_deg"],
+                rlj5=p["fold_ankle_deg"],
+                rlj2=-r + p["fold_roll_deg"],
+            ),
+        ),
+        # 5 held folded
+        Keyframe(p["t_wait_s"], {}),
+        # 6 the whip: hip forward, knee straight, ankle up, at the speed clamp
+        Keyframe(p["t_swing_s"], deg(rlj3=p["swing_hip_deg"], rlj4=p["swing_knee_deg"], rlj5=p["swing_ankle_deg"])),
+        # 7 follow-through
+        Keyframe(p["t_follow_s"], {}),
+        # 8 the kick leg back under the body, weight still on the left
+        Keyframe(
+            p["t_return_s"],
+            deg(rlj3=p["support_hip_deg"], rlj4=p["support_knee_deg"], rlj5=p["support_ankle_deg"], rlj2=-r),
+        ),
+        # 9 weight back to both feet, standing pose
+        Keyframe(
+            p["t_unshift_s"],
+            deg(
+                llj2=0.0, rlj2=0.0, llj6=0.0, rlj6=0.0, llj3=hip, llj4=knee, llj5=ankle, rlj3=hip, rlj4=knee, rlj5=ankle
+            ),
+        ),
+        # 10 hold the stand
         Keyframe(FINAL_HOLD_S, {}),
     )
     return KeyframeMotion(frames, robot_type=0, execution=Execution.REACH, name=name, source=source)
@@ -432,7 +541,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--design", choices=tuple(DESIGNS), default="split", help="parameter set (default split)")
     ap.add_argument("--seed", type=int, default=0, help="seed of the search (default 0)")
-    ap.add_argument("--generations", type=int, default=36)
+    ap.add_argument("--generations", type=int, default=36, help="CMA-ES generations (0: write the start values)")
     ap.add_argument("--popsize", type=int, default=10)
     ap.add_argument("--sigma", type=float, default=0.2, help="initial CMA step in the unit box")
     ap.add_argument("--random-offsets", type=int, default=1, help="random fitness kicks besides corners and centre")
@@ -483,6 +592,7 @@ def main(argv: list[str] | None = None) -> int:
             raise SystemExit(f"--start: unknown parameter {key.strip()!r}; valid: {', '.join(space.names)}")
         x0[key.strip()] = float(value)
     offsets = search_offsets(args.offset_seed, args.random_offsets)
+    name = args.out.name.removesuffix(".kf.toml")  # the motion's name: its file's
     kick_mix = (args.replay_kicks, args.far_kicks, args.far_gap_m)
     pool = ProcessPoolExecutor(args.workers) if args.workers > 1 else None
     t0 = time.time()
@@ -515,10 +625,19 @@ def main(argv: list[str] | None = None) -> int:
             state["best"] = best_f
             values = space.values(best_u)
             how = f"search best so far, generation {g + 1}, fitness {best_f:.3f}"
-            save_motion(build_kick(values, source=header(values, how)), args.out)
+            save_motion(build_kick(values, name, source=header(values, how)), args.out)
 
     f0, info0 = fitness(x0, offsets, *kick_mix)
     print(f"start fitness {f0:.3f} {info0}", file=sys.stderr)
+    if args.generations == 0:  # no search: the start values as they are
+        motion = build_kick(x0, name, source=header(x0, f"no search: the start values, fitness {f0:.3f}"))
+        save_motion(motion, args.out)
+        print(f"wrote {args.out}: the start values, fitness {f0:.3f}")
+        report = evaluate(
+            keyframe_source(motion), WorldConfig(), trials=args.final_trials, seed=0, workers=1, source=str(args.out)
+        )
+        print(report.summary_line())
+        return 0
     best_u, best_f = cma_search(
         f_batch, space.unit(x0), args.sigma, args.generations, args.popsize, args.seed, on_generation
     )
@@ -549,7 +668,7 @@ def main(argv: list[str] | None = None) -> int:
         f"chosen: generation {g_pick + 1} winner (search fitness {f_search:.3f}), best of the top {len(top)} on "
         f"{len(validation)} validation kicks (seed {args.validation_seed}, fitness {checked[pick][0]:.3f})"
     )
-    motion = build_kick(values, source=header(values, how))
+    motion = build_kick(values, name, source=header(values, how))
     save_motion(motion, args.out)
     print(f"wrote {args.out}: {how}")
     print(f"parameters: {describe(values)}")
