@@ -32,7 +32,7 @@ ARRIVING_FRAMES = (0, -3, -2, -1)
 """The weight shift, the return of the kick leg, the weight back and the final hold must arrive;
 the draw-back, the swing and the follow-through run the joints as fast as the servos allow."""
 
-MUJOCO_100 = {"distance_mean_m": 2.37, "accuracy": 1.0, "fall_rate": 0.0}
+MUJOCO_100 = {"distance_mean_m": 2.49, "accuracy": 1.0, "fall_rate": 0.0}
 """docs/default_kick.md: ``k2p eval keyframes/k2p_kick_right.kf.toml`` (100 trials, seed 0)."""
 SIMSPARK_100_DISTANCE_M = 2.78
 """docs/default_kick.md: ``k2p eval ... --sim simspark --workers 2`` (100 trials, seed 0)."""
@@ -128,4 +128,48 @@ def test_kick_in_the_server():
     kick = load_motion(KICK, strict=True)
     report = evaluate(keyframe_source(kick), WorldConfig(), trials=10, seed=0, make_world=SimSparkWorld, workers=2)
     assert report.distance_mean_m == pytest.approx(SIMSPARK_100_DISTANCE_M, rel=0.25), report.summary_line()
+    assert report.accuracy >= 0.9 and report.fall_rate <= 0.1, report.summary_line()
+
+
+WHIP = REPO / "keyframes" / "k2p_kick_whip_right.kf.toml"
+WHIP_SIMSPARK_100_DISTANCE_M = 4.99
+"""docs/default_kick.md: ``k2p eval keyframes/k2p_kick_whip_right.kf.toml --sim simspark`` (100 trials)."""
+
+
+def test_the_server_kick_is_the_whip_designs_start():
+    """keyframes/k2p_kick_whip_right.kf.toml is exactly what ``design_default_kick.py --design whip
+    --generations 0`` builds: the design's start values, every frame within the joint ranges."""
+    sys.path.insert(0, str(REPO / "scripts"))
+    try:
+        from design_default_kick import Space, build_kick
+    finally:
+        sys.path.pop(0)
+    space = Space("whip")
+    built = build_kick(dict(zip(space.names, space.start, strict=True)), "k2p_kick_whip_right")
+    shipped = load_motion(WHIP, strict=True)
+    assert shipped.execution is Execution.REACH and shipped.name == "k2p_kick_whip_right"
+    assert len(shipped.frames) == len(built.frames)
+    for ours, theirs in zip(shipped.frames, built.frames, strict=True):
+        assert ours.duration_s == pytest.approx(theirs.duration_s, abs=1e-9)
+        assert set(ours.targets_rad) == set(theirs.targets_rad)
+        for joint, value in theirs.targets_rad.items():
+            assert ours.targets_rad[joint] == pytest.approx(value, abs=1e-6)
+
+
+@pytest.mark.simspark
+def test_the_server_kick_goes_far_in_the_server():
+    """Ten protocol kicks (seed 0) of the whip kick in the real server: within 25 % of its
+    documented 4.99 m, no more than one miss or fall."""
+    from k2p.motion.errors import ServerError
+    from k2p.motion.simspark import SimSparkWorld, find_server
+
+    try:
+        find_server()
+    except ServerError as exc:
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"CI needs the server: {exc}")
+        pytest.skip(str(exc))
+    kick = load_motion(WHIP, strict=True)
+    report = evaluate(keyframe_source(kick), WorldConfig(), trials=10, seed=0, make_world=SimSparkWorld, workers=2)
+    assert report.distance_mean_m == pytest.approx(WHIP_SIMSPARK_100_DISTANCE_M, rel=0.25), report.summary_line()
     assert report.accuracy >= 0.9 and report.fall_rate <= 0.1, report.summary_line()

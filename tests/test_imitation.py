@@ -525,4 +525,4 @@ def test_the_clone_of_the_default_kick_kicks_like_it():
         )
         assert clone.accuracy == keyframe.accuracy == 1.0 and clone.fall_rate == 0.0, (seed, clone.summary_line())
         share = clone.distance_mean_m / keyframe.distance_mean_m
-        assert 1.0 <= share <= 1.03, (seed, share)  # docs/cloning.md: 101.9 % each
+        assert 1.0 <= share <= 1.03, (seed, share)  # docs/cloning.md: 102.2–102.3 %
