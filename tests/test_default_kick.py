@@ -32,8 +32,8 @@ ARRIVING_FRAMES = (0, -3, -2, -1)
 """The weight shift, the return of the kick leg, the weight back and the final hold must arrive;
 the draw-back, the swing and the follow-through run the joints as fast as the servos allow."""
 
-MUJOCO_100 = {"distance_mean_m": 2.37, "accuracy": 1.0, "fall_rate": 0.0}
-"""docs/default_kick.md: ``k2p eval keyframes/k2p_kick_right.kf.toml`` (100 trials, seed 0)."""
+MUJOCO_100 = {"distance_mean_m": 2.49, "accuracy": 1.0, "fall_rate": 0.0}
+"""docs/protocol.md, docs/default_kick.md: ``k2p eval keyframes/k2p_kick_right.kf.toml`` (100 trials, seed 0)."""
 SIMSPARK_100_DISTANCE_M = 2.78
 """docs/default_kick.md: ``k2p eval ... --sim simspark --workers 2`` (100 trials, seed 0)."""
 
