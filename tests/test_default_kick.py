@@ -112,10 +112,8 @@ def test_kick_meets_documented_figures(kick):
     assert report.fall_rate <= MUJOCO_100["fall_rate"] + 0.02, report.summary_line()
 
 
-@pytest.mark.simspark
-def test_kick_in_the_server():
-    """Ten protocol kicks (seed 0) in the real server: the distance of the documented 100-trial
-    figure's order (within 25 %: ten kicks of a kick whose spread is ~10 %), no fall."""
+def _ten_server_kicks(path: Path):
+    """Ten protocol kicks (seed 0) of a kick file in the real server (a missing server fails in CI)."""
     from k2p.motion.errors import ServerError
     from k2p.motion.simspark import SimSparkWorld, find_server
 
@@ -125,8 +123,15 @@ def test_kick_in_the_server():
         if os.environ.get("CI") == "true":
             pytest.fail(f"CI needs the server: {exc}")
         pytest.skip(str(exc))
-    kick = load_motion(KICK, strict=True)
-    report = evaluate(keyframe_source(kick), WorldConfig(), trials=10, seed=0, make_world=SimSparkWorld, workers=2)
+    kick = load_motion(path, strict=True)
+    return evaluate(keyframe_source(kick), WorldConfig(), trials=10, seed=0, make_world=SimSparkWorld, workers=2)
+
+
+@pytest.mark.simspark
+def test_kick_in_the_server():
+    """Ten protocol kicks (seed 0) in the real server: the distance of the documented 100-trial
+    figure's order (within 25 %: ten kicks of a kick whose spread is ~10 %), no fall."""
+    report = _ten_server_kicks(KICK)
     assert report.distance_mean_m == pytest.approx(SIMSPARK_100_DISTANCE_M, rel=0.25), report.summary_line()
     assert report.accuracy >= 0.9 and report.fall_rate <= 0.1, report.summary_line()
 
@@ -160,16 +165,6 @@ def test_the_server_kick_is_the_whip_designs_start():
 def test_the_server_kick_goes_far_in_the_server():
     """Ten protocol kicks (seed 0) of the whip kick in the real server: within 25 % of its
     documented 4.99 m, no more than one miss or fall."""
-    from k2p.motion.errors import ServerError
-    from k2p.motion.simspark import SimSparkWorld, find_server
-
-    try:
-        find_server()
-    except ServerError as exc:
-        if os.environ.get("CI") == "true":
-            pytest.fail(f"CI needs the server: {exc}")
-        pytest.skip(str(exc))
-    kick = load_motion(WHIP, strict=True)
-    report = evaluate(keyframe_source(kick), WorldConfig(), trials=10, seed=0, make_world=SimSparkWorld, workers=2)
+    report = _ten_server_kicks(WHIP)
     assert report.distance_mean_m == pytest.approx(WHIP_SIMSPARK_100_DISTANCE_M, rel=0.25), report.summary_line()
     assert report.accuracy >= 0.9 and report.fall_rate <= 0.1, report.summary_line()
