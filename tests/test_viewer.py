@@ -474,7 +474,12 @@ def test_view_command_serves_prints_the_url_and_warns_off_localhost(tmp_path):
             assert response.status == 200 and b"<html" in response.read(2000).lower()
     finally:
         proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=120)  # a hang guard: --record simulates both kicks after the SIGINT
+        try:
+            out, err = proc.communicate(timeout=120)  # a hang guard
+        except subprocess.TimeoutExpired:
+            proc.kill()  # never leave a server behind for the tests that follow
+            proc.communicate()
+            raise
     assert proc.returncode == 0, err
     assert "warning: binding 0.0.0.0" in err
     recorded = Rollout.load(tmp_path / "Kick_Motion.npz")  # --record: viewable later as a source
