@@ -588,23 +588,3 @@ def test_joint_plot_shows_the_kick_with_room_for_its_labels(sources):
         viewer._joint_dropdown.value = "llj4"  # another joint: its own range
         panel = viewer._panels[0]
         assert panel.plot.scales["y"]["range"][1] >= np.nanmax(panel.plot.data[1])
-
-
-def test_a_server_that_does_not_stop_is_left_behind(sources, monkeypatch):
-    """viser's server that stays stuck in ``stop`` does not hold ``KickViewer.stop``: it returns
-    after the timeout and says so (the view command then exits without the server's threads)."""
-    import threading
-
-    import k2p.motion.viewer.app as app
-
-    monkeypatch.setattr(app, "SERVER_STOP_TIMEOUT_S", 0.2)
-    viewer = KickViewer(sources[:1], port=0)
-    real_stop, release = viewer.server.stop, threading.Event()
-    monkeypatch.setattr(viewer.server, "stop", lambda: release.wait())
-    viewer.stop()
-    assert viewer.stopped_cleanly is False
-    release.set()
-    real_stop()
-    clean = KickViewer(sources[:1], port=0)
-    clean.stop()
-    assert clean.stopped_cleanly is True

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 import time
 from dataclasses import replace
@@ -187,11 +186,6 @@ def run(args: argparse.Namespace) -> int:
         return 0
     finally:
         viewer.stop()
-        if not viewer.stopped_cleanly:  # its threads would keep the process alive: leave now
-            print("k2p view: the viewer's server did not stop; exiting without it", file=sys.stderr)
-            sys.stdout.flush()
-            sys.stderr.flush()
-            os._exit(0 if sys.exc_info()[1] is None else 1)
 
 
 def _file_name(name: str) -> str:

@@ -57,9 +57,6 @@ from .plots import kick_window_s, padded_range
 from .robots import robot_scene
 from .sources import EpisodeStats, ViewerSource
 
-SERVER_STOP_TIMEOUT_S: float = 10.0
-"""How long ``KickViewer.stop`` waits for viser's server to stop."""
-
 SPEEDS = (0.1, 2.0)
 CAMERA_FOV_RAD = math.radians(45.0)
 FIELD_TEXTURE_LIFT_M = 0.001
@@ -269,8 +266,6 @@ class KickViewer:
             raise
         self.server.on_client_connect(lambda client: self._aim(client))
         self._stop = threading.Event()
-        self.stopped_cleanly = True
-        """False after ``stop`` if viser's server did not stop within ``SERVER_STOP_TIMEOUT_S``."""
         self._thread = threading.Thread(target=self._playback, name="k2p-view-playback", daemon=True)
         self._thread.start()
 
@@ -360,21 +355,11 @@ class KickViewer:
     def stop(self) -> None:
         self._stop.set()
         self._thread.join(timeout=2.0)
-        self.stopped_cleanly = self._stop_server()
+        self._stop_server()
 
-    def _stop_server(self) -> bool:
-        """Stop viser's server, waiting at most ``SERVER_STOP_TIMEOUT_S``; False if it did not
-        stop by then (seen now and then in the test suite after a Ctrl-C: its thread stays on a
-        lock, and the process would wait for it forever at exit)."""
-        done = threading.Event()
-
-        def stop() -> None:
-            with contextlib.redirect_stdout(io.StringIO()):
-                self.server.stop()
-            done.set()
-
-        threading.Thread(target=stop, name="viser-stop", daemon=True).start()
-        return done.wait(SERVER_STOP_TIMEOUT_S)
+    def _stop_server(self) -> None:
+        with contextlib.redirect_stdout(io.StringIO()):
+            self.server.stop()
 
     def __enter__(self) -> KickViewer:
         return self
