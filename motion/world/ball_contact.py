@@ -138,6 +138,10 @@ def tangent_basis(normal: np.ndarray) -> np.ndarray:
     return np.stack([n, t1, np.cross(n, t1)])
 
 
+FIELD_BASIS = tangent_basis(UP)
+"""The rows (normal, tangent, tangent) of a ball–field contact."""
+
+
 def contact_impulse(
     rows: np.ndarray, inv_mass: np.ndarray, rel_vel: np.ndarray, depth_m: float, surface: Surface, dt_s: float
 ) -> np.ndarray:
@@ -189,7 +193,7 @@ class ServerBallContact:
         ball_geom: int,
         robot_geoms: np.ndarray,
         held_dofs: np.ndarray | None = None,
-        with_field: bool = True,
+        with_field: bool = False,
     ) -> None:
         """``held_dofs``: the robot's joint dofs that its motors hold during the contact (ODE
         solves the contact together with the motors' velocity constraints: a motor below its cap
@@ -228,11 +232,12 @@ class ServerBallContact:
         mujoco.mj_crb(m, data)
         # One row block (normal, tangent, tangent) per contact: the ball's contact point relative
         # to the robot's, and (a ball on the field) the ball's lowest point against the field.
+        bases = [tangent_basis(c.normal_world) for c in contacts]
         blocks, depths, surfaces = [], [], []
-        for c in contacts:
+        for c, basis in zip(contacts, bases, strict=True):
             mujoco.mj_jac(m, data, self._jb, self._jrot, c.point_world, self.ball_body)
             mujoco.mj_jac(m, data, self._jr, self._jrot, c.point_world, int(m.geom_bodyid[c.geom]))
-            blocks.append(tangent_basis(c.normal_world) @ (self._jb - self._jr))
+            blocks.append(basis @ (self._jb - self._jr))
             depths.append(c.depth_m)
             surfaces.append(self.surface)
         centre = data.geom_xpos[self.ball_geom]
@@ -240,7 +245,7 @@ class ServerBallContact:
         on_field = self.with_field and float(centre[2]) <= radius
         if on_field:
             mujoco.mj_jac(m, data, self._jb, self._jrot, centre - radius * UP, self.ball_body)
-            blocks.append(tangent_basis(UP) @ self._jb)
+            blocks.append(FIELD_BASIS @ self._jb)
             depths.append(radius - float(centre[2]))
             surfaces.append(FIELD_SURFACE)
         rows = np.vstack(blocks)
@@ -254,7 +259,6 @@ class ServerBallContact:
             mujoco.mj_solveM(m, data, minv_rows, rows)
         p = joint_impulses(rows @ minv_rows.T, rows @ data.qvel, depths, surfaces, CYCLE_S)
         data.qvel += minv_rows.T @ p
-        for i, c in enumerate(contacts):
-            self.impulses.append(tangent_basis(c.normal_world).T @ p[3 * i : 3 * i + 3])
-        self.field_impulse = tangent_basis(UP).T @ p[-3:] if on_field else np.zeros(3)
+        self.impulses = [basis.T @ p[3 * i : 3 * i + 3] for i, basis in enumerate(bases)]
+        self.field_impulse = FIELD_BASIS.T @ p[-3:] if on_field else np.zeros(3)
         return contacts

@@ -27,6 +27,9 @@ TORQUE_CAP_RULES: tuple[str, ...] = ("cycle", "substep")
 the cycle as the joint needs it (ODE's motor in the server's one step: the velocity is reached at
 the start of the cycle, the torque averaged over the cycle is ≤ cap); ``substep``: |torque| ≤ cap
 in every substep."""
+BALL_CONTACT_MOTORS: tuple[str, ...] = ("hold", "free")
+"""``hold``: during a server ball contact the robot's motors hold its joints' velocities (ODE
+solves the contact with the motors' constraints); ``free``: the impulse moves the joints too."""
 SERVOS: tuple[str, ...] = ("capped", "mujoco")
 """``capped``: the server's motor, per substep: the commanded velocity unless that needs more
 than the torque cap, then exactly ± the cap (kick_world.py); ``mujoco``: the command goes to
@@ -113,8 +116,10 @@ class WorldConfig:
             raise ConfigError(f"servo {self.servo!r}; valid: {', '.join(SERVOS)}")
         if self.torque_cap_rule not in TORQUE_CAP_RULES:
             raise ConfigError(f"torque_cap_rule {self.torque_cap_rule!r}; valid: {', '.join(TORQUE_CAP_RULES)}")
-        if self.ball_contact_motors not in ("hold", "free"):
-            raise ConfigError(f"ball_contact_motors {self.ball_contact_motors!r}; valid: hold, free")
+        if self.ball_contact_motors not in BALL_CONTACT_MOTORS:
+            raise ConfigError(
+                f"ball_contact_motors {self.ball_contact_motors!r}; valid: {', '.join(BALL_CONTACT_MOTORS)}"
+            )
         if self.ball_contact not in BALL_CONTACTS:
             raise ConfigError(f"ball_contact {self.ball_contact!r}; valid: {', '.join(BALL_CONTACTS)}")
         if self.cone not in CONES:

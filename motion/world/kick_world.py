@@ -220,17 +220,19 @@ class KickWorld:
             self.servo_torque_max_nm = np.abs(d.actuator_force[self._act])
             return
         peak = np.zeros(len(motor))
-        cap_nm = self.config.torque_limit_nm
-        dt = m.opt.timestep
-        per_cycle = self.config.torque_cap_rule == "cycle"
-        budget = np.full(len(motor), cap_nm * CYCLE_S)  # impulse left this cycle [N·m·s]
+        cap_nm, dt = self.config.torque_limit_nm, m.opt.timestep
         speed_per_nm = dt / self._qM[self._madr]  # joint speed change per N·m in one substep
+        cap = np.full(len(motor), cap_nm)
+        self._reach = speed_per_nm * cap
+        # "cycle": the impulse left this cycle [N·m·s], spent as early as the joint needs it
+        budget = np.full(len(motor), cap_nm * CYCLE_S) if self.config.torque_cap_rule == "cycle" else None
         for _ in range(self.substeps):
-            # "cycle": whatever impulse is left this cycle, as early as the joint needs it.
-            cap = budget / dt if per_cycle else np.full(len(motor), cap_nm)
-            self._reach = speed_per_nm * cap
+            if budget is not None:
+                cap = budget / dt
+                self._reach = speed_per_nm * cap
             torque = np.abs(self._capped_substep(motor, cap))
-            budget = np.maximum(0.0, budget - torque * dt)
+            if budget is not None:
+                budget = np.maximum(0.0, budget - torque * dt)
             peak = np.maximum(peak, torque)
         self.servo_torque_max_nm = peak
 
