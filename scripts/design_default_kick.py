@@ -627,17 +627,25 @@ def main(argv: list[str] | None = None) -> int:
             how = f"search best so far, generation {g + 1}, fitness {best_f:.3f}"
             save_motion(build_kick(values, name, source=header(values, how)), args.out)
 
-    f0, info0 = fitness(x0, offsets, *kick_mix)
-    print(f"start fitness {f0:.3f} {info0}", file=sys.stderr)
-    if args.generations == 0:  # no search: the start values as they are
-        motion = build_kick(x0, name, source=header(x0, f"no search: the start values, fitness {f0:.3f}"))
+    def finish(values: dict[str, float], how: str) -> int:
+        """Write the chosen kick and run it through the protocol (seed 0, which chose nothing)."""
+        motion = build_kick(values, name, source=header(values, how))
         save_motion(motion, args.out)
-        print(f"wrote {args.out}: the start values, fitness {f0:.3f}")
+        print(f"wrote {args.out}: {how}")
+        print(f"parameters: {describe(values)}")
+        print(f"wall time {time.time() - t0:.0f} s")
         report = evaluate(
             keyframe_source(motion), WorldConfig(), trials=args.final_trials, seed=0, workers=1, source=str(args.out)
         )
         print(report.summary_line())
         return 0
+
+    f0, info0 = fitness(x0, offsets, *kick_mix)
+    print(f"start fitness {f0:.3f} {info0}", file=sys.stderr)
+    if args.generations == 0:  # no search: the start values as they are
+        if pool:
+            pool.shutdown()
+        return finish(x0, f"no search: the start values, fitness {f0:.3f}")
     best_u, best_f = cma_search(
         f_batch, space.unit(x0), args.sigma, args.generations, args.popsize, args.seed, on_generation
     )
@@ -668,16 +676,7 @@ def main(argv: list[str] | None = None) -> int:
         f"chosen: generation {g_pick + 1} winner (search fitness {f_search:.3f}), best of the top {len(top)} on "
         f"{len(validation)} validation kicks (seed {args.validation_seed}, fitness {checked[pick][0]:.3f})"
     )
-    motion = build_kick(values, name, source=header(values, how))
-    save_motion(motion, args.out)
-    print(f"wrote {args.out}: {how}")
-    print(f"parameters: {describe(values)}")
-    print(f"wall time {time.time() - t0:.0f} s")
-    report = evaluate(
-        keyframe_source(motion), WorldConfig(), trials=args.final_trials, seed=0, workers=1, source=str(args.out)
-    )
-    print(report.summary_line())
-    return 0
+    return finish(values, how)
 
 
 if __name__ == "__main__":
