@@ -26,6 +26,7 @@ import mujoco
 import numpy as np
 
 from ..joints import CYCLE_S
+from .server_pose import ServerPose
 
 # Contact handlers (rcssserver3d 0.7.3): ball.rsg's and the Nao's (contactjointhandler.rsg,
 # touchperceptorhandler.rsg on the feet carry the same numbers).
@@ -102,15 +103,25 @@ def sphere_segment(
     return centre - n * (radius - 0.5 * depth), n, depth
 
 
-def find_contacts(model: mujoco.MjModel, data: mujoco.MjData, ball_geom: int, geoms: np.ndarray) -> list[Contact]:
-    """The ball's contacts with ``geoms`` in the current kinematics (``mj_kinematics`` done)."""
+def find_contacts(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    ball_geom: int,
+    geoms: np.ndarray,
+    body_offsets: np.ndarray | None = None,
+) -> list[Contact]:
+    """The ball's contacts with ``geoms`` in the current kinematics (``mj_kinematics`` done),
+    each geom moved by its body's row of ``body_offsets`` [m, world] if given (joint_drift.py)."""
     centre = data.geom_xpos[ball_geom]
     radius = float(model.geom_size[ball_geom, 0])
-    near = geoms[np.linalg.norm(data.geom_xpos[geoms] - centre, axis=1) < model.geom_rbound[geoms] + radius]
+    where = data.geom_xpos[geoms]
+    if body_offsets is not None:
+        where = where + body_offsets[model.geom_bodyid[geoms]]
+    near_mask = np.linalg.norm(where - centre, axis=1) < model.geom_rbound[geoms] + radius
     out: list[Contact] = []
-    for g in near:
+    for g, pos in zip(geoms[near_mask], where[near_mask], strict=True):
         kind, size = model.geom_type[g], model.geom_size[g]
-        pos, rot = data.geom_xpos[g], data.geom_xmat[g].reshape(3, 3)
+        rot = data.geom_xmat[g].reshape(3, 3)
         if kind == mujoco.mjtGeom.mjGEOM_BOX:
             hit = sphere_box(centre, radius, pos, rot, size)
         elif kind == mujoco.mjtGeom.mjGEOM_CAPSULE:
@@ -194,14 +205,20 @@ class ServerBallContact:
         robot_geoms: np.ndarray,
         held_dofs: np.ndarray | None = None,
         with_field: bool = False,
+        pose: ServerPose | None = None,
     ) -> None:
         """``held_dofs``: the robot's joint dofs that its motors hold during the contact (ODE
         solves the contact together with the motors' velocity constraints: a motor below its cap
         keeps its joint's velocity, so the ball meets the whole robot, not a free chain); None:
         every dof moves freely under the impulse. ``with_field``: a ball on the field has its field
         contact solved in the same step (ODE's one LCP: a foot that presses the ball down meets
-        the field's reaction in the same step); else only the robot contacts are solved."""
+        the field's reaction in the same step); else only the robot contacts are solved.
+        ``pose``: where the server's bodies are (server_pose.py), stepped every call; the ball
+        meets each collider there (the joints moved by their lead, each body off its joints by
+        its drift, moving with the constraints' pull back toward them); None: the colliders are
+        where our joints put them."""
         self.model = model
+        self.pose = pose
         self.with_field = with_field
         self.ball_body, self.ball_geom = ball_body, ball_geom
         self.geoms = np.asarray(robot_geoms, dtype=int)
@@ -223,23 +240,51 @@ class ServerBallContact:
     def apply(self, data: mujoco.MjData) -> list[Contact]:
         m = self.model
         mujoco.mj_kinematics(m, data)
-        contacts = find_contacts(m, data, self.ball_geom, self.geoms)
+        pose = self.pose
+        if pose is None:
+            return self._solve(data, None)
+        pose.advance_lead(data)
+        q = data.qpos[pose.qadr]
+        if pose.lead:  # the robot as the server has it: its joints ahead by their lead
+            data.qpos[pose.qadr] = q + pose.leads_rad(data)
+            mujoco.mj_kinematics(m, data)
+        mujoco.mj_comPos(m, data)
+        mujoco.mj_comVel(m, data)
+        pose.advance_drift(data)
+        try:
+            return self._solve(data, pose.offsets_m(data) if pose.drift else None)
+        finally:
+            if pose.lead:
+                data.qpos[pose.qadr] = q
+                mujoco.mj_kinematics(m, data)
+
+    def _solve(self, data: mujoco.MjData, offsets: np.ndarray | None) -> list[Contact]:
+        """The contacts in the present kinematics (each body moved by its row of ``offsets``)
+        and their impulses, added to ``data.qvel``."""
+        m = self.model
+        contacts = find_contacts(m, data, self.ball_geom, self.geoms, offsets)
         self.impulses = []
         self.field_impulse = np.zeros(3)
         if not contacts:
             return contacts
-        mujoco.mj_comPos(m, data)
+        if self.pose is None:
+            mujoco.mj_comPos(m, data)
         mujoco.mj_crb(m, data)
         # One row block (normal, tangent, tangent) per contact: the ball's contact point relative
         # to the robot's, and (a ball on the field) the ball's lowest point against the field.
         bases = [tangent_basis(c.normal_world) for c in contacts]
-        blocks, depths, surfaces = [], [], []
+        blocks, depths, surfaces, pull = [], [], [], []
         for c, basis in zip(contacts, bases, strict=True):
+            body = int(m.geom_bodyid[c.geom])
             mujoco.mj_jac(m, data, self._jb, self._jrot, c.point_world, self.ball_body)
-            mujoco.mj_jac(m, data, self._jr, self._jrot, c.point_world, int(m.geom_bodyid[c.geom]))
+            # the robot's point is the body's material point (where the joints put it)
+            material = c.point_world if offsets is None else c.point_world - offsets[body]
+            mujoco.mj_jac(m, data, self._jr, self._jrot, material, body)
             blocks.append(basis @ (self._jb - self._jr))
             depths.append(c.depth_m)
             surfaces.append(self.surface)
+            if offsets is not None:  # the drifted body also moves back toward its joints
+                pull.append(-basis @ self.pose.correction_velocity_m_s(offsets[body]))  # type: ignore[union-attr]
         centre = data.geom_xpos[self.ball_geom]
         radius = float(m.geom_size[self.ball_geom, 0])
         on_field = self.with_field and float(centre[2]) <= radius
@@ -257,7 +302,10 @@ class ServerBallContact:
         else:
             mujoco.mj_factorM(m, data)
             mujoco.mj_solveM(m, data, minv_rows, rows)
-        p = joint_impulses(rows @ minv_rows.T, rows @ data.qvel, depths, surfaces, CYCLE_S)
+        v = rows @ data.qvel
+        if pull:
+            v[: 3 * len(pull)] += np.concatenate(pull)
+        p = joint_impulses(rows @ minv_rows.T, v, depths, surfaces, CYCLE_S)
         data.qvel += minv_rows.T @ p
         self.impulses = [basis.T @ p[3 * i : 3 * i + 3] for i, basis in enumerate(bases)]
         self.field_impulse = FIELD_BASIS.T @ p[-3:] if on_field else np.zeros(3)

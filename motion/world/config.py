@@ -77,6 +77,14 @@ class WorldConfig:
     """``hold``: during a server ball contact the robot's motors hold its joints' velocities (ODE
     solves the contact with the motors' constraints), the ball meets the whole robot; ``free``:
     the impulse moves the joints too (the ball meets a free chain)."""
+    ball_contact_lead: bool = True
+    """The ball meets the robot with its joints where the server has them: ODE moves a joint by
+    its end-of-step velocity for the whole 20 ms step, so a joint that speeds up is ahead of ours
+    by Σ (v·dt − Δq) (server_pose.py). Off: at our joint angles (``ball_contact="server"`` only)."""
+    ball_contact_drift: bool = True
+    """The ball meets the robot's bodies where the server's sit off their joints: ODE's joints
+    come apart by the second-order error of each step and are pulled back by ERP 0.2, a swinging
+    foot 1–2 cm behind and below (server_pose.py). Off: on the joints."""
     ball_contact_field: bool = False
     """Solve a ball's field contact in the same step as its robot contacts (ODE's one LCP per
     step: a foot that presses the ball into the field meets the field's reaction at once). Off:

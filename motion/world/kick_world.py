@@ -32,6 +32,7 @@ from .ball_contact import ServerBallContact
 from .config import WorldConfig
 from .placement import box_corners_world, place_on_ground
 from .scene import BALL_BODY, BALL_FLOOR_PAIR, BALL_GEOM, FLOOR_GEOM, TORSO_BODY, build_model
+from .server_pose import ServerPose
 from .stand import hold_velocity_rad_s, standing_pose_rad
 
 MAX_ACTIVE_SET_PASSES: int = 4
@@ -81,8 +82,14 @@ class KickWorld:
         if self.config.ball_contact == "server":
             colliders = [g for g in range(m.ngeom) if m.body_rootid[m.geom_bodyid[g]] == torso and m.geom_contype[g]]
             held = self._jv if self.config.ball_contact_motors == "hold" else None
+            c = self.config
+            pose = (
+                ServerPose(m, torso, lead=c.ball_contact_lead, drift=c.ball_contact_drift)
+                if c.ball_contact_lead or c.ball_contact_drift
+                else None
+            )
             self.ball_contact = ServerBallContact(
-                m, self._ball_body, m.geom(BALL_GEOM).id, np.array(colliders), held, self.config.ball_contact_field
+                m, self._ball_body, m.geom(BALL_GEOM).id, np.array(colliders), held, c.ball_contact_field, pose
             )
         self._sole_body_geoms = (m.geom("lfoot_geom").id, m.geom("rfoot_geom").id)
         self.stand_pose_rad = standing_pose_rad(self.robot_type)

@@ -15,6 +15,7 @@ from ..joints import joint_names
 from ..robot.mjcf import robot_mjcf
 from .ball import ANGULAR_DRAG_N_M_S, BALL_MASS_KG, BALL_RADIUS_M, LINEAR_DRAG_N_S_M
 from .config import WorldConfig
+from .server_pose import userdata_size
 
 FIELD_LENGTH_M: float = 30.0
 FIELD_WIDTH_M: float = 20.0
@@ -104,6 +105,8 @@ def build_spec(config: WorldConfig) -> mujoco.MjSpec:
         mu = config.ball_friction if other == FLOOR_GEOM else config.ball_robot_friction
         pair.friction = [mu, mu, 0.005, 0.0001, 0.0001]
         pair.solref = list(config.ball_solref if other == FLOOR_GEOM else config.ball_robot_solref)
+    # Where the server's bodies are (server_pose.py) is kept beside the state, in userdata.
+    spec.nuserdata = userdata_size(sum(1 for j in spec.joints if j.type == mujoco.mjtJoint.mjJNT_HINGE))
     return spec
 
 
