@@ -539,7 +539,7 @@ def describe(values: dict[str, float]) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--design", choices=tuple(DESIGNS), default="split", help="parameter set (default split)")
+    ap.add_argument("--design", choices=tuple(DESIGNS), default="whip", help="parameter set (default whip)")
     ap.add_argument("--seed", type=int, default=0, help="seed of the search (default 0)")
     ap.add_argument("--generations", type=int, default=36, help="CMA-ES generations (0: write the start values)")
     ap.add_argument("--popsize", type=int, default=10)

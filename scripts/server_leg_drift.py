@@ -6,7 +6,7 @@ server's right-foot body position (the monitor's) and the forward kinematics of 
 joint angles on the same torso pose in our model (docs/fidelity.md).
 
     K2P_SIMSPARK_PREFIX=~/.cache/k2p/simspark-0.7.3 \\
-        .venv/bin/python scripts/server_leg_drift.py keyframes/k2p_kick_whip_right.kf.toml [FIRST LAST]
+        .venv/bin/python scripts/server_leg_drift.py keyframes/k2p_kick_right.kf.toml [FIRST LAST]
 """
 
 from __future__ import annotations

@@ -139,10 +139,10 @@ def _tiny(kick: Path) -> DemoConfig:
         clone=TrainConfig(epochs=100, target_mae_rad=0.0),
         finetune=FinetuneConfig(
             ppo=PPOConfig(update_epochs=1, minibatches=1),
-            samples=160,
+            samples=210,
             workers=1,
             envs_per_worker=1,
-            steps_per_env=160,
+            steps_per_env=210,
             init_std=0.001,
         ),
         trials=2,
@@ -163,7 +163,7 @@ def test_tiny_demo_writes_everything_and_reruns_only_what_changed(tmp_path):
     summary = json.loads((out / "report.json").read_text())
     assert [r["source"] for r in summary["rows"]] == ["keyframes", "clone", "fine-tuned"]
     assert all(r["kick_world"]["trials"] == 2 and r["simspark"] is None for r in summary["rows"])
-    assert summary["finetune"]["samples"] == 160 and summary["finetune"]["last_update_distance_m"] is not None
+    assert summary["finetune"]["samples"] == 210 and summary["finetune"]["last_update_distance_m"] is not None
     assert not any(_stage_log(first).values())
     assert "| fine-tuned |" in first.markdown and "`--simspark off`" in first.markdown
 

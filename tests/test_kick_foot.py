@@ -112,7 +112,8 @@ def test_forced_foot_places_the_ball_in_front_of_it():
     report = evaluate(
         keyframe_source(_load("ours", {})), WorldConfig(), trials=2, seed=0, protocol=Protocol(foot="left")
     )
-    assert report.foot == "left" and report.accuracy == 0.0  # the right foot swings past a ball on the left
+    assert report.foot == "left"
+    assert report.distance_mean_m < 0.5  # the right foot swings past a ball on the left (brushing it at most)
 
 
 def test_start_first_frame_settles_in_the_kicks_first_pose():

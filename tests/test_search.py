@@ -118,17 +118,17 @@ def test_ut_unknown_parameter_is_named():
 
 def test_native_offsets_and_durations(tmp_path):
     motion = load_motion(NATIVE)
-    space = FrameSpace(motion, ("2.rlj3", "2.duration_s", "1.rlj4=-5:5", "3.rlj5=-200:200"))
+    space = FrameSpace(motion, ("3.rlj3", "3.duration_s", "1.rlj4=-5:5", "4.rlj5=-200:200"))
     assert space.motion(space.base) == motion
     new = space.motion(np.array([5.0, 0.26, -3.0, -150.0]))
-    f1, f2, f3 = new.frames[0], new.frames[1], new.frames[2]
-    assert f2.targets_rad["rlj3"] == pytest.approx(motion.frames[1].targets_rad["rlj3"] + math.radians(5.0))
-    assert f2.duration_s == pytest.approx(0.26)
+    f1, f3, f4 = new.frames[0], new.frames[2], new.frames[3]
+    assert f3.targets_rad["rlj3"] == pytest.approx(motion.frames[2].targets_rad["rlj3"] + math.radians(5.0))
+    assert f3.duration_s == pytest.approx(0.26)
     # an offset adds to the frame's target, or to the standing -40 deg carried over where it sets none
     knee_rad = motion.frames[0].targets_rad.get("rlj4", math.radians(-40.0))
     assert f1.targets_rad["rlj4"] == pytest.approx(knee_rad - math.radians(3.0))
-    assert f3.targets_rad["rlj5"] == pytest.approx(math.radians(-45.0))  # clamped to the ankle's range
-    assert space.motion(np.array([0.0, 0.27, 0.0, 0.0])).frames[1].duration_s == pytest.approx(0.28)
+    assert f4.targets_rad["rlj5"] == pytest.approx(math.radians(-45.0))  # clamped to the ankle's range
+    assert space.motion(np.array([0.0, 0.27, 0.0, 0.0])).frames[2].duration_s == pytest.approx(0.28)
     out = tmp_path / "tuned.kf.toml"
     space.save(np.array([5.0, 0.26, -3.0, 0.0]), out, "tuned in a test")
     assert load_motion(out) == space.motion(np.array([5.0, 0.26, -3.0, 0.0]))
@@ -137,11 +137,11 @@ def test_native_offsets_and_durations(tmp_path):
 @pytest.mark.parametrize(
     "spec, message",
     [
-        ("12.rlj3", "frame F in 1..8"),
+        ("12.rlj3", "frame F in 1..10"),
         ("2.xyz", "not on a type-0 Nao"),
-        ("2.rlj3=1:0", "LOW < HIGH"),
-        ("2.rlj3=a:b", "two numbers"),
-        ("2.duration_s=0.5:0.9", "outside the bounds"),
+        ("3.rlj3=1:0", "LOW < HIGH"),
+        ("3.rlj3=a:b", "two numbers"),
+        ("3.duration_s=0.5:0.9", "outside the bounds"),
     ],
 )
 def test_native_bad_specs(spec, message):

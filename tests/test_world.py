@@ -239,10 +239,10 @@ def test_torque_cap_holds_in_every_substep(monkeypatch, motion_name):
     record = _substep_torques(world, monkeypatch)
     player = KeyframePlayer(motion)
     player.reset(obs)
-    for _ in range(100):  # through the swing of either kick
+    for _ in range(130):  # through the swing of either kick
         obs = world.step(player.act(obs))
     tau = np.abs(np.array(list(record.values())))
-    assert len(record) >= 100 * world.substeps
+    assert len(record) >= 130 * world.substeps
     assert (tau >= 10.0 - 1e-9).sum() > 5, "the kick never saturated a motor"
     assert tau.max() <= 10.0 + 1e-9, f"servo torque reached {tau.max():.4f} N·m"
     assert world.servo_torque_nm().max() <= 10.0 + 1e-9

@@ -3,7 +3,7 @@
 The fine-tuning settings live here and nowhere else: ``FINETUNE`` is the best known recipe of
 docs/finetune.md (clone actor, phase observation, reach law, ``rnr+lateral+fall+ret``, initial
 action std 0.001 rad, learning rate 3e-5, no KL stop), with two whole kicks of the default kick
-(141 cycles) per env and update, so that every update ends episodes and the learning curve has
+(202 cycles) per env and update, so that every update ends episodes and the learning curve has
 a kick distance. ``FULL`` and ``QUICK`` differ only in their budgets.
 """
 
@@ -27,7 +27,7 @@ FINETUNE = FinetuneConfig(
     samples=500_000,
     workers=2,
     envs_per_worker=4,
-    steps_per_env=288,
+    steps_per_env=404,
     checkpoint_every=5,
 )
 """The fine-tuning run of the full demo (docs/finetune.md's best known settings)."""
@@ -77,7 +77,7 @@ FULL = DemoConfig()
 
 QUICK = replace(
     FULL,
-    finetune=FINETUNE.with_(samples=18_432, checkpoint_every=2),
+    finetune=FINETUNE.with_(samples=25_856, checkpoint_every=2),
     simspark_trials=4,
 )
 """``k2p demo --quick``: the same stages with a small fine-tuning budget (8 updates) and 4
