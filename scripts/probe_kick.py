@@ -1,6 +1,7 @@
 """One shared kick of ``k2p fidelity``, cycle by cycle, in either simulator: where the feet, the
 torso and the ball are around the first ball contact (the check behind docs/simulation.md's
-timestep and ball–robot contact rows).
+timestep and ball–robot contact rows, and docs/fidelity.md's joint lead: the kick leg's angles in
+the cycles before the contact).
 
     .venv/bin/python scripts/probe_kick.py "UT t0" --sim mujoco
     .venv/bin/python scripts/probe_kick.py "UT t0" --sim simspark   # K2P_SIMSPARK_PREFIX set
@@ -52,12 +53,14 @@ def main() -> None:
     kick = next(k for k in SHARED_KICKS if k.label == args.kick)
     config = replace(world_config(args.set), robot_type=kick.robot_type)
     world, feet = (_mujoco if args.sim == "mujoco" else _simspark)(config)
+    kick_leg = [world.joint_names.index(j) for j in ("rlj3", "rlj4", "rlj5")]  # hip pitch, knee, ankle pitch
     rows = []
 
     def record(obs, _action) -> None:
         f = feet()
         rows.append(
             (obs.step, f["rfoot"][0], f["rfoot"][1][:, 0], f["lfoot"][0], obs.torso_pos_world, obs.ball_pos_world)
+            + (np.degrees(obs.q_rad[kick_leg]),)
         )
 
     try:
@@ -74,10 +77,15 @@ def main() -> None:
     first = int(moved[0]) if moved.size else len(rows) - 1
     for n in (0, 10, 20, 60):
         if n < len(rows):
-            s, _rf, _ax, lf, torso, _b = rows[n]
+            s, _rf, _ax, lf, torso, _b, _q = rows[n]
             print(f"cycle {s:4d}  support foot {lf}  torso {torso}")
+    np.set_printoptions(precision=1, suppress=True)
+    for n in range(max(0, first - 6), first):
+        s, *_rest, q = rows[n]
+        print(f"cycle {s:4d}  kick hip, knee, ankle pitch {q} deg")
+    np.set_printoptions(precision=3, suppress=True)
     for n in range(max(0, first - 4), min(len(rows) - 1, first + 3)):
-        s, rf, ax, _lf, torso, b = rows[n]
+        s, rf, ax, _lf, torso, b, _q = rows[n]
         v = (rows[n + 1][5] - b) / 0.02
         print(f"cycle {s:4d}  kick foot {rf} toe axis {ax}  torso {torso}  ball {b}  ball velocity next {v}")
 
