@@ -15,7 +15,7 @@ import pytest
 
 pytestmark = pytest.mark.rcssmj
 
-KICK = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right.kf.toml"
+KICK = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_push_right.kf.toml"
 
 
 def test_table_is_the_installed_model():

@@ -12,7 +12,7 @@ import pytest
 
 pytestmark = [pytest.mark.rcssmj, pytest.mark.slow]
 
-KICK = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right.kf.toml"
+KICK = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_push_right.kf.toml"
 K2P = [sys.executable, "-m", "k2p.cli"]
 
 

@@ -26,7 +26,7 @@ from k2p.motion.joints import CYCLE_S, joint_names, limits_rad
 from k2p.motion.policy import Observation
 from k2p.motion.t1.sim import T1WorldConfig
 
-KICK = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right.kf.toml"
+KICK = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_push_right.kf.toml"
 K2P = [sys.executable, "-m", "k2p.cli"]
 N = 23
 

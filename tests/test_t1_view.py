@@ -11,7 +11,7 @@ import pytest
 
 pytestmark = pytest.mark.rcssmj
 
-KICK = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right.kf.toml"
+KICK = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_push_right.kf.toml"
 
 
 @pytest.fixture(scope="module")
@@ -101,7 +101,7 @@ def test_view_command_retargets_a_nao_kick_with_robot_t1_and_refuses_a_t1_kick_w
     parser = argparse.ArgumentParser()
     add_arguments(parser)
     (source,) = load_sources(parser.parse_args([str(KICK), "--robot", "t1"]))
-    assert source.rollout.robot_type == "t1" and source.name == "k2p_kick_right_t1"
+    assert source.rollout.robot_type == "t1" and source.name == "k2p_kick_push_right_t1"
     # The command's source is the fixture's kick: the same retargeting, world and trial.
     assert source.trial == t1_source.trial
     assert source.rollout.qpos.shape == t1_source.rollout.qpos.shape
