@@ -120,7 +120,8 @@ def test_a_stage_is_reused_only_with_its_key_and_its_unchanged_outputs(tmp_path)
 
 def test_full_and_quick_share_the_finetune_settings_and_differ_in_budgets():
     assert FULL.finetune is FINETUNE
-    assert QUICK.finetune.with_(samples=FINETUNE.samples, checkpoint_every=FINETUNE.checkpoint_every) == FINETUNE
+    budgets = {k: getattr(FINETUNE, k) for k in ("samples", "envs_per_worker", "checkpoint_every")}
+    assert QUICK.finetune.with_(**budgets) == FINETUNE  # the budgets: samples, worlds per worker, checkpoints
     assert QUICK.finetune.samples < FULL.finetune.samples and QUICK.simspark_trials < FULL.simspark_trials
     assert QUICK.trials == FULL.trials == 100
     seeded = demo_config(True, seed=3)

@@ -1,10 +1,12 @@
 """DemoConfig: every number of a ``k2p demo`` run, frozen and validated once.
 
-The fine-tuning settings live here and nowhere else: ``FINETUNE`` is the best known recipe of
-docs/finetune.md (clone actor, phase observation, reach law, ``rnr+lateral+fall+ret``, initial
-action std 0.001 rad, learning rate 3e-5, no KL stop), with two whole kicks of the default kick
-(202 cycles) per env and update, so that every update ends episodes and the learning curve has
-a kick distance. ``FULL`` and ``QUICK`` differ only in their budgets.
+The fine-tuning settings live here and nowhere else: ``FINETUNE`` is the recipe of
+docs/finetune.md that kicked furthest there (clone actor, phase observation, a critic that sees
+the state, reach law, ``rnr+lateral+fall+ret``, episode noise of std 0.01 rad, learning rate 1e-4
+and the critic's 1e-3 after 5 updates of the critic alone, γ = λ = 1, no KL stop, 8 worlds per
+worker), with two whole kicks of the default kick (202 cycles) per env and update, so that every
+update ends episodes and the learning curve has a kick distance. ``FULL`` and ``QUICK`` differ
+only in their budgets.
 """
 
 from __future__ import annotations
@@ -22,15 +24,19 @@ DEFAULT_KICK: Path = Path(__file__).resolve().parents[2] / "keyframes" / "k2p_ki
 """Our default kick, shipped in the repository's ``keyframes/``."""
 
 FINETUNE = FinetuneConfig(
-    ppo=PPOConfig(learning_rate=3e-5, target_kl=0.0),
-    init_std=0.001,
-    samples=500_000,
+    ppo=PPOConfig(
+        learning_rate=1e-4, value_learning_rate=1e-3, value_warmup=5, gamma=1.0, gae_lambda=1.0, target_kl=0.0
+    ),
+    init_std=0.01,
+    noise="episode",
+    critic="state",
+    samples=300_000,
     workers=2,
-    envs_per_worker=4,
+    envs_per_worker=8,
     steps_per_env=404,
     checkpoint_every=5,
 )
-"""The fine-tuning run of the full demo (docs/finetune.md's best known settings)."""
+"""The fine-tuning run of the full demo (docs/finetune.md's furthest-kicking recipe)."""
 
 
 @dataclass(frozen=True)
@@ -77,11 +83,12 @@ FULL = DemoConfig()
 
 QUICK = replace(
     FULL,
-    finetune=FINETUNE.with_(samples=25_856, checkpoint_every=2),
+    finetune=FINETUNE.with_(samples=25_856, envs_per_worker=4, checkpoint_every=2),
     simspark_trials=4,
 )
-"""``k2p demo --quick``: the same stages with a small fine-tuning budget (8 updates) and 4
-SimSpark kicks per source; the kick-world evaluation keeps its 100 trials."""
+"""``k2p demo --quick``: the same stages with a small fine-tuning budget (8 updates of 4 worlds per
+worker, the first 5 the critic's alone) and 4 SimSpark kicks per source; the kick-world
+evaluation keeps its 100 trials."""
 
 
 def demo_config(quick: bool = False, seed: int = 0) -> DemoConfig:
