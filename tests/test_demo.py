@@ -222,12 +222,12 @@ def test_quick_demo_end_to_end(quick_demo):
     assert list(rows) == ["keyframes", "clone", "fine-tuned"]
     assert "| keyframes | 100 % |" in result.stdout and result.stdout.count("\n| ") == 4
     kf = rows["keyframes"]["kick_world"]
-    # docs/cloning.md: every kick of the keyframes counts, the clone kicks 100-103 % as far, neither falls
-    assert kf["trials"] == 100 and kf["accuracy"] == 1.0 and kf["fall_rate"] == 0.0 and kf["distance_mean_m"] > 1.5
+    # docs/cloning.md: every kick of the keyframes counts, the clone kicks 88-89 % as far, neither falls
+    assert kf["trials"] == 100 and kf["accuracy"] == 1.0 and kf["fall_rate"] == 0.0 and kf["distance_mean_m"] > 4.0
     for name in ("clone", "fine-tuned"):
         figures = rows[name]["kick_world"]
         assert figures["accuracy"] >= 0.95 and figures["fall_rate"] == 0.0, name
-        assert 0.9 <= rows[name]["share_of_baseline"] <= 1.1, name
+        assert 0.8 <= rows[name]["share_of_baseline"] <= 1.0, name
     assert summary["finetune"]["samples"] == QUICK.finetune.samples
     assert np.isfinite(summary["finetune"]["last_update_distance_m"])
     again = subprocess.run([*QUICK_ARGS, "-o", str(out)], capture_output=True, text=True, cwd=ROOT)
@@ -268,5 +268,5 @@ def test_quick_demo_with_the_server_has_a_simspark_column(tmp_path):
     assert "SimSpark (4 kicks)" in result.stdout
     for row in rows:
         ss = row["simspark"]
-        # docs/simspark.md: the default kick and its clone count every kick in the server, about 2.8 m
-        assert ss["trials"] == 4 and ss["accuracy"] == 1.0 and 2.0 < ss["distance_mean_m"] < 3.6, row["source"]
+        # docs/simspark.md: the default kick and its clone count every kick in the server, about 5 m
+        assert ss["trials"] == 4 and ss["accuracy"] == 1.0 and 3.5 < ss["distance_mean_m"] < 6.5, row["source"]

@@ -1,8 +1,8 @@
 """DemoConfig: every number of a ``k2p demo`` run, frozen and validated once.
 
 The fine-tuning settings live here and nowhere else: ``FINETUNE`` is the recipe of
-docs/finetune.md that kicked furthest there (clone actor, phase observation, a critic that sees
-the state, reach law, ``rnr+lateral+fall+ret``, episode noise of std 0.01 rad, learning rate 1e-4
+docs/finetune.md that kicked furthest there (clone actor, phase observation, the critic seeing the
+same, reach law, ``rnr+lateral+fall+ret``, episode noise of std 0.01 rad, learning rate 1e-4
 and the critic's 1e-3 after 5 updates of the critic alone, γ = λ = 1, no KL stop, 8 worlds per
 worker), with two whole kicks of the default kick (202 cycles) per env and update, so that every
 update ends episodes and the learning curve has a kick distance. ``FULL`` and ``QUICK`` differ
@@ -29,7 +29,6 @@ FINETUNE = FinetuneConfig(
     ),
     init_std=0.01,
     noise="episode",
-    critic="state",
     samples=300_000,
     workers=2,
     envs_per_worker=8,
