@@ -96,7 +96,7 @@ def test_ut_left_skill_is_judged_in_front_of_the_left_foot():
     assert a.foot == "left" and b.foot == "right"
     assert a.accuracy == b.accuracy == 1.0
     assert a.distance_mean_m == pytest.approx(b.distance_mean_m, rel=0.05)
-    assert a.distance_mean_m > 3.0  # 4.34 m here over 20 trials (docs/simulation.md), the server 4.21 m
+    assert a.distance_mean_m > 3.0  # 3.56 m here over 20 trials (docs/simulation.md), the server 4.21 m
 
 
 def test_forced_foot_places_the_ball_in_front_of_it():
