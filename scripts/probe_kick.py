@@ -59,8 +59,15 @@ def main() -> None:
     def record(obs, _action) -> None:
         f = feet()
         rows.append(
-            (obs.step, f["rfoot"][0], f["rfoot"][1][:, 0], f["lfoot"][0], obs.torso_pos_world, obs.ball_pos_world)
-            + (np.degrees(obs.q_rad[kick_leg]),)
+            (
+                obs.step,
+                f["rfoot"][0],
+                f["rfoot"][1][:, 0],
+                f["lfoot"][0],
+                obs.torso_pos_world,
+                obs.ball_pos_world,
+                np.degrees(obs.q_rad[kick_leg]),
+            )
         )
 
     try:

@@ -111,7 +111,7 @@ def find_contacts(
     body_offsets: np.ndarray | None = None,
 ) -> list[Contact]:
     """The ball's contacts with ``geoms`` in the current kinematics (``mj_kinematics`` done),
-    each geom moved by its body's row of ``body_offsets`` [m, world] if given (joint_drift.py)."""
+    each geom moved by its body's row of ``body_offsets`` [m, world] if given (server_pose.py)."""
     centre = data.geom_xpos[ball_geom]
     radius = float(model.geom_size[ball_geom, 0])
     where = data.geom_xpos[geoms]
@@ -239,18 +239,19 @@ class ServerBallContact:
 
     def apply(self, data: mujoco.MjData) -> list[Contact]:
         m = self.model
-        mujoco.mj_kinematics(m, data)
         pose = self.pose
         if pose is None:
+            mujoco.mj_kinematics(m, data)
             return self._solve(data, None)
-        pose.advance_lead(data)
+        pose.advance_lead(data)  # from qpos and qvel alone
         q = data.qpos[pose.qadr]
         if pose.lead:  # the robot as the server has it: its joints ahead by their lead
             data.qpos[pose.qadr] = q + pose.leads_rad(data)
-            mujoco.mj_kinematics(m, data)
+        mujoco.mj_kinematics(m, data)
         mujoco.mj_comPos(m, data)
-        mujoco.mj_comVel(m, data)
-        pose.advance_drift(data)
+        if pose.drift:
+            mujoco.mj_comVel(m, data)
+            pose.advance_drift(data)
         try:
             return self._solve(data, pose.offsets_m(data) if pose.drift else None)
         finally:
