@@ -158,16 +158,28 @@ class ActorCritic(nn.Module):
         """Z for ``n`` new episodes: (n, K, A) standard normals."""
         return torch.randn((n, *self.log_std.shape), generator=generator)
 
-    def sample(self, obs: torch.Tensor, z: torch.Tensor | None, generator: torch.Generator):
-        """(action, log-probability) of one cycle: white noise from ``generator``, or the episodes' Z."""
+    def draw_noise(self, generator: torch.Generator) -> torch.Tensor:
+        """One env's standard normals: its episode's Z (K, A) for episode noise, else one cycle's (A,)."""
+        return torch.randn(self.log_std.shape, generator=generator)
+
+    def act(self, obs: torch.Tensor, noise: torch.Tensor):
+        """(action, log-probability) of one cycle with given standard normals: each env's episode Z
+        (B, K, A) for episode noise, else the cycle's (B, A)."""
         dist, features = self._distribution(obs)
         if features is not None:
+            action = dist.mean + episode_noise(features, self.log_std.exp(), noise)
+        else:
+            action = dist.mean + dist.stddev * noise
+        return action, dist.log_prob(action).sum(-1)
+
+    def sample(self, obs: torch.Tensor, z: torch.Tensor | None, generator: torch.Generator):
+        """(action, log-probability) of one cycle: white noise from ``generator``, or the episodes' Z."""
+        if self.spec.noise == "episode":
             if z is None:
                 raise ValueError("episode noise needs the episodes' draws (draw_episode_noise)")
-            action = dist.mean + episode_noise(features, self.log_std.exp(), z)
-        else:
-            action = dist.mean + dist.stddev * torch.randn(dist.mean.shape, generator=generator)
-        return action, dist.log_prob(action).sum(-1)
+            return self.act(obs, z)
+        shape = (*obs.shape[:-1], self.spec.action_size)
+        return self.act(obs, torch.randn(shape, generator=generator))
 
     def value(self, obs: torch.Tensor) -> torch.Tensor:
         return self.critic(self.normaliser(obs)).squeeze(-1)

@@ -1,10 +1,11 @@
 """The on-policy runner: collect, update, log, checkpoint; resumable after any kill.
 
 Every update u draws all of its randomness from (seed, u): the envs restart with episode seeds
-(seed, u, env, episode) (vec_env.py), the action noise and the minibatch order come from a torch
-generator seeded with (seed, u). So the state of a run between updates is the weights, the
-optimizer and the observation statistics, which the checkpoint holds; a run resumed from its
-last checkpoint repeats exactly what the killed run would have done.
+(seed, u, env, episode), each env's action noise comes from a generator seeded with (seed, u,
+env) (vec_env.py), the minibatch order from one seeded with (seed, u). So the state of a run
+between updates is the weights, the optimizer and the observation statistics, which the
+checkpoint holds; a run resumed from its last checkpoint repeats exactly what the killed run
+would have done.
 
 Outputs in the run folder: ``checkpoint.pt`` (every ``checkpoint_every`` updates and at the end,
 atomically replaced), ``config.json``, TensorBoard scalars under ``tb/`` (``reward/*``,
@@ -161,26 +162,10 @@ class Runner:
         t0 = time.perf_counter()
         generator = torch.Generator().manual_seed(update_seed(c.seed, update))
         self.ppo.set_learning_rate(1.0 - update / c.updates)
-        storage = RolloutStorage(c.steps_per_env, envs.n_envs, self.model.spec.input_size, self.model.spec.action_size)
-        obs = torch.from_numpy(envs.reset(update))
-        episodic = c.noise == "episode"
-        z = self.model.draw_episode_noise(envs.n_envs, generator) if episodic else None
-        episodes = []
-        for _ in range(c.steps_per_env):
-            with torch.no_grad():
-                action, log_prob = self.model.sample(obs, z, generator)
-                value = self.model.value(obs)
-            result = envs.step(action.numpy())
-            if episodic and result.dones.any():  # the envs that restarted draw their episode's noise
-                ended = torch.from_numpy(result.dones)
-                z[ended] = self.model.draw_episode_noise(int(ended.sum()), generator)
-            storage.add(
-                obs, action, log_prob, value, torch.from_numpy(result.rewards).float(), torch.from_numpy(result.dones)
-            )
-            episodes += [info for _, info in result.infos]
-            obs = torch.from_numpy(result.obs)
-        with torch.no_grad():
-            last_value = self.model.value(obs)
+        part = envs.rollout(self.model, update, c.steps_per_env)
+        storage = RolloutStorage.from_arrays(part)
+        last_value = torch.from_numpy(part.last_value)
+        episodes = [info for _, info in part.infos]
         collect_s = time.perf_counter() - t0
         batch = storage.batch(last_value, c.ppo.gamma, c.ppo.gae_lambda)
         losses = self.ppo.update(batch, generator, policy=update >= c.ppo.value_warmup)

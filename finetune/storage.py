@@ -55,6 +55,16 @@ class RolloutStorage:
         self.dones = torch.zeros(steps, n_envs, dtype=torch.bool)
         self.step = 0
 
+    @classmethod
+    def from_arrays(cls, part) -> RolloutStorage:
+        """The storage of a sampled rollout (vec_env.RolloutPart: (T, N, ...) arrays), full."""
+        self = cls.__new__(cls)
+        self.obs, self.actions = torch.from_numpy(part.obs), torch.from_numpy(part.actions)
+        self.log_probs, self.values = torch.from_numpy(part.log_probs), torch.from_numpy(part.values)
+        self.rewards, self.dones = torch.from_numpy(part.rewards), torch.from_numpy(part.dones)
+        self.step = self.obs.shape[0]
+        return self
+
     def add(self, obs, actions, log_probs, values, rewards, dones) -> None:
         t = self.step
         self.obs[t], self.actions[t], self.log_probs[t] = obs, actions, log_probs

@@ -1,22 +1,27 @@
-"""Many kick worlds stepped together: in this process, or in worker processes over pipes.
+"""Many kick worlds sampled together: in this process, or in worker processes over pipes.
 
 The per-cycle Python of a kick world holds the GIL, so threads gain nothing; ``ProcessVecEnv``
-starts ``workers`` processes, each stepping its slice of the envs in turn, and the learner sends
-one batch of actions per cycle (the policy runs batched, in the learner). ``SerialVecEnv`` steps
-the same envs in this process. Both behave identically: env i's episodes are seeded from
-(seed, update, i, episode), so a run's samples depend on the seed and the env count only, not on
-how the envs are spread over workers.
+starts ``workers`` processes, each holding its slice of the envs and a copy of the policy. Per
+update the learner sends the policy once and each worker runs its envs for the whole update on
+its own, the policy batched over its envs (``_EnvGroup.rollout``), and sends back its part of the
+rollout: one exchange per update, no lockstep between the processes in between. ``SerialVecEnv``
+runs the same rollout in this process. Env i's episodes are seeded from (seed, update, i,
+episode) and its action noise comes from its own generator seeded with (seed, update, i), so a
+run's samples depend on the seed, the env count and how the envs are batched (the worker count:
+a batched matrix product rounds differently at another batch size), and on nothing else.
 
-An env whose episode ends is reset at once; the observation returned for it is the new
-episode's first, and its finished episode's summary comes back in ``infos``.
+An env whose episode ends is reset at once; its next row is the new episode's first, and the
+finished episode's summary comes back in ``infos``.
 """
 
 from __future__ import annotations
 
+import io
 import multiprocessing as mp
 from dataclasses import dataclass
 
 import numpy as np
+import torch
 
 from .config import FinetuneConfig
 from .reference import Reference
@@ -26,12 +31,23 @@ def episode_seed(seed: int, update: int, env_index: int, episode: int) -> int:
     return int(np.random.SeedSequence([seed, update, env_index, episode]).generate_state(1)[0])
 
 
+def noise_seed(seed: int, update: int, env_index: int) -> int:
+    return int(np.random.SeedSequence([seed, update, env_index, 11]).generate_state(1)[0])
+
+
 @dataclass
-class StepResult:
-    obs: np.ndarray  # (N, obs) float32
-    rewards: np.ndarray  # (N,)
-    dones: np.ndarray  # (N,) bool
-    infos: list  # (env index, info) of the episodes that ended
+class RolloutPart:
+    """One update's transitions of some envs, (T, n, ...) arrays (storage.py's rows), the value of
+    the observation after the last row, and the episodes that ended (env index, info)."""
+
+    obs: np.ndarray
+    actions: np.ndarray
+    log_probs: np.ndarray
+    values: np.ndarray
+    rewards: np.ndarray
+    dones: np.ndarray
+    last_value: np.ndarray
+    infos: list
 
 
 class _EnvGroup:
@@ -63,17 +79,37 @@ class _EnvGroup:
         self.episode[k] += 1
         return self.envs[k].reset(seed=seed)[0]
 
-    def step(self, actions: np.ndarray) -> StepResult:
-        obs, rewards, dones, infos = [], [], [], []
-        for k, env in enumerate(self.envs):
-            o, r, terminated, truncated, info = env.step(actions[k])
-            if terminated or truncated:
-                infos.append((self.indices[k], info))
-                o = self._reset(k)
-            obs.append(o)
-            rewards.append(r)
-            dones.append(terminated or truncated)
-        return StepResult(np.stack(obs), np.array(rewards), np.array(dones), infos)
+    def rollout(self, model, update: int, steps: int) -> RolloutPart:
+        """``steps`` cycles of every env under ``model`` (an ActorCritic), from fresh episodes."""
+        c = self.config
+        gens = [torch.Generator().manual_seed(noise_seed(c.seed, update, i)) for i in self.indices]
+        episodic = c.noise == "episode"
+        n = len(self.envs)
+        obs = torch.from_numpy(self.reset(update))
+        z = torch.stack([model.draw_noise(g) for g in gens]) if episodic else None
+        rows: list[tuple] = []
+        infos: list = []
+        for _ in range(steps):
+            noise = z if episodic else torch.stack([model.draw_noise(g) for g in gens])
+            with torch.no_grad():
+                action, log_prob = model.act(obs, noise)
+                value = model.value(obs)
+            actions = action.numpy()
+            next_obs, rewards, dones = [], np.empty(n, dtype=np.float32), np.zeros(n, dtype=bool)
+            for k, env in enumerate(self.envs):
+                o, rewards[k], terminated, truncated, info = env.step(actions[k])
+                if terminated or truncated:
+                    dones[k] = True
+                    infos.append((self.indices[k], info))
+                    o = self._reset(k)
+                    if episodic:
+                        z[k] = model.draw_noise(gens[k])
+                next_obs.append(o)
+            rows.append((obs.numpy(), actions, log_prob.numpy(), value.numpy(), rewards, dones))
+            obs = torch.from_numpy(np.stack(next_obs))
+        with torch.no_grad():
+            last_value = model.value(obs).numpy()
+        return RolloutPart(*(np.stack(column) for column in zip(*rows, strict=True)), last_value, infos)
 
 
 def _split(n_envs: int, workers: int) -> list[list[int]]:
@@ -85,11 +121,8 @@ class SerialVecEnv:
         self.group = _EnvGroup(config, reference, [offset + i for i in range(config.n_envs)], progress)
         self.n_envs = config.n_envs
 
-    def reset(self, update: int) -> np.ndarray:
-        return self.group.reset(update)
-
-    def step(self, actions: np.ndarray) -> StepResult:
-        return self.group.step(actions)
+    def rollout(self, model, update: int, steps: int) -> RolloutPart:
+        return self.group.rollout(model, update, steps)
 
     def set_progress(self, progress: float) -> None:
         self.group.set_progress(progress)
@@ -102,15 +135,16 @@ def _worker(conn, config_json: str, reference: dict, indices: list[int], progres
     import os
 
     os.environ.setdefault("OMP_NUM_THREADS", "1")
+    torch.set_num_threads(1)
     try:
         group = _EnvGroup(FinetuneConfig.from_json(config_json), Reference(**reference), indices, progress)
         conn.send(("ready", None))
         while True:
             cmd, payload = conn.recv()
-            if cmd == "step":
-                conn.send(("ok", group.step(payload)))
-            elif cmd == "reset":
-                conn.send(("ok", group.reset(payload)))
+            if cmd == "rollout":
+                model_bytes, update, steps = payload
+                model = torch.load(io.BytesIO(model_bytes), weights_only=False)
+                conn.send(("ok", group.rollout(model, update, steps)))
             elif cmd == "progress":
                 group.set_progress(payload)
                 conn.send(("ok", None))
@@ -165,23 +199,19 @@ class ProcessVecEnv:
             conn.send((cmd, payload))
         return [self._receive(conn) for conn in self.conns]
 
-    def reset(self, update: int) -> np.ndarray:
-        return self._gather(self._all("reset", [update] * len(self.conns)))
+    def rollout(self, model, update: int, steps: int) -> RolloutPart:
+        buffer = io.BytesIO()
+        torch.save(model, buffer)
+        parts = self._all("rollout", [(buffer.getvalue(), update, steps)] * len(self.conns))
+        order = np.argsort(np.concatenate(self.slices))  # the parts' env columns back in env order
 
-    def _gather(self, parts: list[np.ndarray]) -> np.ndarray:
-        out = np.empty((self.n_envs, *parts[0].shape[1:]), dtype=parts[0].dtype)
-        for indices, part in zip(self.slices, parts, strict=True):
-            out[indices] = part
-        return out
+        def join(name: str, axis: int) -> np.ndarray:
+            return np.concatenate([getattr(p, name) for p in parts], axis=axis).take(order, axis=axis)
 
-    def step(self, actions: np.ndarray) -> StepResult:
-        parts = self._all("step", [actions[indices] for indices in self.slices])
-        infos = [item for p in parts for item in p.infos]
-        return StepResult(
-            self._gather([p.obs for p in parts]),
-            self._gather([p.rewards for p in parts]),
-            self._gather([p.dones for p in parts]),
-            infos,
+        return RolloutPart(
+            *(join(name, 1) for name in ("obs", "actions", "log_probs", "values", "rewards", "dones")),
+            last_value=join("last_value", 0),
+            infos=[item for p in parts for item in p.infos],
         )
 
     def set_progress(self, progress: float) -> None:
