@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 
-import mujoco
 import numpy as np
 
 from k2p.motion.evaluate import Protocol, run_trial
@@ -59,22 +58,10 @@ def main() -> None:
     m, d = world.model, world.data
     pose = world.ball_contact.pose  # type: ignore[union-attr]
 
-    def put(n: int, a: int, b: int) -> None:
-        """The server's state at cycle n, moving as it did from cycle a to cycle b."""
-        d.qpos[0:3], d.qpos[3:7] = seen[n].torso_pos_world, seen[n].torso_quat_wxyz
-        d.qpos[world._jq] = seen[n].q_rad
-        d.qvel[:] = 0.0
-        d.qvel[world._jv] = (seen[b].q_rad - seen[a].q_rad) / pose.dt_s
-        d.qvel[0:3] = (seen[b].torso_pos_world - seen[a].torso_pos_world) / pose.dt_s
-        d.qpos[world._bq : world._bq + 3] = seen[n].ball_pos_world
-        d.qpos[world._bq + 3 : world._bq + 7] = [1.0, 0.0, 0.0, 0.0]
-        d.qvel[world._bv : world._bv + 6] = 0.0
-        mujoco.mj_forward(m, d)
-
     for a, b in zip(steps, steps[1:], strict=False):  # the drift over the server's own history
         if b > contact:
             break
-        put(b, a, b)  # the state after the step a -> b, with that step's velocities
+        world.put_observed(seen[b], seen[a], seen[b])  # the state after the step a -> b, with its velocities
         pose.advance_drift(d)
     offsets = pose.offsets_m(d).copy()
     foot = m.body("rfoot").id
@@ -84,7 +71,7 @@ def main() -> None:
         f"{offsets[foot] * 100} cm off its joints (the drift)"
     )
     for label, off in (("on the joints", None), ("with the drift", offsets)):
-        put(contact, contact, contact + 1)  # the step that solves the contact
+        world.put_observed(seen[contact], seen[contact], seen[contact + 1])  # the step that solves the contact
         contacts = world.ball_contact._solve(d, off)  # type: ignore[union-attr]
         found = [(m.geom(c.geom).name, c.normal_world.round(2)) for c in contacts]
         print(f"  ours, bodies {label}: contacts {found}, ball {d.qvel[world._bv : world._bv + 3]} m/s")

@@ -145,14 +145,7 @@ def test_the_drift_predicts_the_servers_swinging_foot():
     steps = sorted(seen)
     gaps, misses = [], []
     for a, b in zip(steps, steps[1:], strict=False):
-        obs_a, obs_b = seen[a][0], seen[b][0]
-        d.qpos[0:3], d.qpos[3:7] = obs_b.torso_pos_world, obs_b.torso_quat_wxyz
-        d.qpos[world._jq] = obs_b.q_rad
-        d.qvel[:] = 0.0
-        d.qvel[world._jv] = (obs_b.q_rad - obs_a.q_rad) / pose.dt_s
-        mujoco.mj_kinematics(m, d)
-        mujoco.mj_comPos(m, d)
-        mujoco.mj_comVel(m, d)
+        world.put_observed(seen[b][0], seen[a][0], seen[b][0])  # after the step a -> b, with its velocities
         pose.advance_drift(d)
         server_off = seen[b][1] - d.xpos[foot]  # the server's foot off its joints' kinematics
         if np.linalg.norm(server_off) > 0.005:

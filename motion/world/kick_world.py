@@ -179,6 +179,25 @@ class KickWorld:
         self.ball_start_world = pos
         self.ball_offset_m = (float(offset_m[0]), float(offset_m[1]))
 
+    def put_observed(
+        self, obs: Observation, before: Observation | None = None, after: Observation | None = None
+    ) -> None:
+        """Put the world in an observed state (another simulator's, say): the torso pose, joint
+        angles and ball position of ``obs``, the ball at rest; the robot moving with the joint and
+        torso velocities of the cycle from ``before`` to ``after`` (their difference over one
+        cycle; at rest without them). Positions and velocities of every body follow (mj_forward).
+        The lead and drift (``ball_contact.pose``) are left as they are: step them after."""
+        m, d = self.model, self.data
+        d.qpos[0:3], d.qpos[3:7] = obs.torso_pos_world, obs.torso_quat_wxyz
+        d.qpos[self._jq] = obs.q_rad
+        d.qvel[:] = 0.0
+        if before is not None and after is not None:
+            d.qvel[self._jv] = (after.q_rad - before.q_rad) / CYCLE_S
+            d.qvel[0:3] = (after.torso_pos_world - before.torso_pos_world) / CYCLE_S
+        d.qpos[self._bq : self._bq + 3] = obs.ball_pos_world
+        d.qpos[self._bq + 3 : self._bq + 7] = [1.0, 0.0, 0.0, 0.0]
+        mujoco.mj_forward(m, d)
+
     def set_ball(
         self,
         pos_world: ArrayLike,
