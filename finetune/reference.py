@@ -62,6 +62,15 @@ def clone_reference(net: CloneNet) -> Reference:
     return Reference(c.robot_type, len(targets), np.array(targets).reshape(len(targets), j), start)
 
 
+KICKS_PER_UPDATE: int = 2
+"""An update's cycles per env by default: two of the reference's kicks, so every update ends
+episodes and scores them."""
+
+
+def default_steps_per_env(reference: Reference) -> int:
+    return KICKS_PER_UPDATE * reference.kick_cycles
+
+
 def fixed_length_reference(reference: Reference, duration_s: float) -> Reference:
     """A reference of another kick length (scratch actors): the targets are cut or their last
     row is repeated."""

@@ -146,6 +146,7 @@ def _tiny(kick: Path) -> DemoConfig:
             steps_per_env=210,
             init_std=0.001,
         ),
+        kicks_per_update=0,
         trials=2,
         eval_workers=1,
     )

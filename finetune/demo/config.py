@@ -4,9 +4,9 @@ The fine-tuning settings live here and nowhere else: ``FINETUNE`` is the recipe 
 docs/finetune.md that kicked furthest there (clone actor, phase observation, the critic seeing the
 same, reach law, ``rnr+lateral+fall+ret``, episode noise of std 0.01 rad, learning rate 1e-4
 and the critic's 1e-3 after 5 updates of the critic alone, γ = λ = 1, no KL stop, 8 worlds per
-worker), with two whole kicks of the default kick (202 cycles) per env and update, so that every
-update ends episodes and the learning curve has a kick distance. ``FULL`` and ``QUICK`` differ
-only in their budgets.
+worker), with two of the clone's kicks per env and update (``kicks_per_update``, as ``k2p
+finetune`` takes them), so that every update ends episodes and the learning curve has a kick
+distance. ``FULL`` and ``QUICK`` differ only in their budgets.
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ from k2p.imitation.train import TrainConfig
 from k2p.motion.errors import ConfigError
 
 from ..config import FinetuneConfig, PPOConfig
+from ..reference import KICKS_PER_UPDATE
 
 DEFAULT_KICK: Path = Path(__file__).resolve().parents[2] / "keyframes" / "k2p_kick_right.kf.toml"
 """Our default kick, shipped in the repository's ``keyframes/``."""
@@ -32,10 +33,10 @@ FINETUNE = FinetuneConfig(
     samples=300_000,
     workers=2,
     envs_per_worker=8,
-    steps_per_env=404,
     checkpoint_every=5,
 )
-"""The fine-tuning run of the full demo (docs/finetune.md's furthest-kicking recipe)."""
+"""The fine-tuning run of the full demo (docs/finetune.md's furthest-kicking recipe); its
+``steps_per_env`` is set from the clone (``DemoConfig.kicks_per_update``)."""
 
 
 @dataclass(frozen=True)
@@ -48,6 +49,9 @@ class DemoConfig:
     seed: int = 0
     clone: TrainConfig = field(default_factory=TrainConfig)
     finetune: FinetuneConfig = FINETUNE
+    kicks_per_update: int = KICKS_PER_UPDATE
+    """Fine-tuning cycles per env and update: this many of the clone's kicks (0: the
+    ``finetune`` config's ``steps_per_env`` as it is)."""
     trials: int = 100
     simspark_trials: int = 100
     simspark_workers: int = 2
@@ -59,6 +63,8 @@ class DemoConfig:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "kick", Path(self.kick))
+        if not (isinstance(self.kicks_per_update, int) and self.kicks_per_update >= 0):
+            raise ConfigError(f"demo kicks_per_update must be an integer >= 0, got {self.kicks_per_update!r}")
         for name in ("trials", "simspark_trials", "simspark_workers", "eval_workers"):
             value = getattr(self, name)
             if not (isinstance(value, int) and value >= 1):
@@ -82,7 +88,7 @@ FULL = DemoConfig()
 
 QUICK = replace(
     FULL,
-    finetune=FINETUNE.with_(samples=25_856, envs_per_worker=4, checkpoint_every=2),
+    finetune=FINETUNE.with_(samples=25_088, envs_per_worker=4, checkpoint_every=2),
     simspark_trials=4,
 )
 """``k2p demo --quick``: the same stages with a small fine-tuning budget (8 updates of 4 worlds per

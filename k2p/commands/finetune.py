@@ -140,9 +140,9 @@ def run(args: argparse.Namespace) -> int:
     clone = load_checkpoint(args.clone)
     check_robot_agrees(args.robot, clone.config.robot_type, f"{args.clone} is a clone")
     if args.steps_per_env is None:
-        from k2p.finetune.reference import clone_reference
+        from k2p.finetune.reference import clone_reference, default_steps_per_env
 
-        args.steps_per_env = 2 * clone_reference(clone.net).kick_cycles
+        args.steps_per_env = default_steps_per_env(clone_reference(clone.net))
     config = build_config(args, clone.config.robot_type)
     dist = None
     if Distributed.requested():  # under torchrun
