@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
+import threading
 
 # name: (module under k2p.commands, one-line help). Commands are imported only when run.
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -48,6 +50,15 @@ def _module(name: str):
     return importlib.import_module(f"k2p.commands.{name}")
 
 
+class Terminated(BaseException):
+    """SIGTERM, raised where the command is, so its clean-up (workers, servers, outputs) runs; a
+    BaseException like KeyboardInterrupt, so no ``except Exception`` swallows it."""
+
+
+def _terminate(signum, frame) -> None:
+    raise Terminated
+
+
 def main(argv: list[str] | None = None) -> int:
     from k2p.motion.errors import K2PError
 
@@ -55,6 +66,8 @@ def main(argv: list[str] | None = None) -> int:
     chosen = next((a for a in argv if a in COMMANDS), None)
     parser = build_parser(only=chosen if chosen else "__none__")
     args = parser.parse_args(argv)
+    on_main = threading.current_thread() is threading.main_thread()  # where signal handlers may be set
+    previous = signal.signal(signal.SIGTERM, _terminate) if on_main else None
     try:
         return int(_module(COMMANDS[args.command][0]).run(args) or 0)
     except K2PError as exc:
@@ -63,11 +76,17 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"k2p {args.command}: interrupted", file=sys.stderr)
         return 130
+    except Terminated:
+        print(f"k2p {args.command}: terminated", file=sys.stderr)
+        return 143
     except BrokenPipeError:  # `k2p info ... | head`: the reader went away; not an error of ours
         import os
 
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
+    finally:
+        if on_main:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":
