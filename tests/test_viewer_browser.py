@@ -57,7 +57,10 @@ def test_viewer_in_headless_chromium():
     with KickViewer(sources, port=0) as viewer, HeadlessChromium(1280, 720) as browser:
         browser.open(viewer.url)
         browser.wait_for(lambda image: scene_drawn(image, viewer), timeout_s=45)
-        first = _settled(browser)  # the reference picture, once the page has stopped changing
+        # The reference picture: at step 0 as the timeline sets it (the page's first frames may
+        # still lack the step label, whose line shifts the scene by a pixel), once settled.
+        viewer.show_step(0)
+        first = _settled(browser)
         counts = source_pixels(first, colors)
         assert min(counts) >= 150, counts
         assert int(color_mask(scene_region(first), unused).sum()) < 20

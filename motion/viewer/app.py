@@ -429,7 +429,7 @@ class KickViewer:
         gui = self.server.gui
         self._stats = gui.add_html(_stats_table(self.sources, self.colors))
         with gui.add_folder("Playback"):
-            self._time_md = gui.add_markdown("t = 0.00 s")
+            self._time_md = gui.add_markdown(f"t = 0.00 s (step 0 of {self.steps - 1})")
             self._slider = gui.add_slider("step", min=0, max=max(self.steps - 1, 1), step=1, initial_value=0)
             self._play_button = gui.add_button("Play", icon=viser.Icon.PLAYER_PLAY)
             stepper = gui.add_button_group("step by", options=("◀ −1", "+1 ▶"))
