@@ -77,9 +77,10 @@ def test_viewer_in_headless_chromium():
             assert (a ^ b).sum() > 50, color
         # and back: step 0 looks as at first (same pose, the trail gone)
         viewer.show_step(0)
-        # (a loose pixel bound: shadows and anti-aliasing settle over a few frames; the colour
-        # counts below are the real check)
-        back = browser.wait_for(lambda image: _changed(first, image) < 0.01, timeout_s=30)
+        # (a loose pixel bound: shadows and anti-aliasing settle over a few frames, and after the
+        # round trip the scene's edges may sit a sub-pixel off, which alone changes 1.1-1.6 % of
+        # its pixels, measured; the colour counts below are the real check)
+        back = browser.wait_for(lambda image: _changed(first, image) < 0.03, timeout_s=30)
         assert source_pixels(back, colors) == pytest.approx(counts, rel=0.1, abs=30)
 
         rate = update_rate(viewer, 200)  # with a real client connected

@@ -201,14 +201,17 @@ class HeadlessChromium:
                 raise K2PError(f"the page did not show what was expected within {timeout_s:.0f} s")
             time.sleep(poll_s)
 
-    def settled(self, timeout_s: float = 60.0, changed_max: float = 0.001) -> np.ndarray:
-        """A screenshot that differs from the one taken just before it in under ``changed_max`` of
-        the scene's pixels (the last updates, shadows and shader compiles have landed)."""
-        shots = [self.screenshot()]
+    def settled(self, timeout_s: float = 60.0, changed_max: float = 0.001, hold_s: float = 1.0) -> np.ndarray:
+        """A screenshot that differs from every one of the ``hold_s`` before it in under
+        ``changed_max`` of the scene's pixels (the last updates, shadows and shader compiles have
+        landed, and an eased camera has stopped: a slow drift passes between two frames but not
+        over the hold)."""
+        shots: list[np.ndarray] = []
+        held = max(1, round(hold_s / 0.25))  # wait_for's poll
 
         def unchanged(image: np.ndarray) -> bool:
             shots.append(image)
-            return changed_fraction(shots[-2], image) < changed_max
+            return len(shots) > held and all(changed_fraction(s, image) < changed_max for s in shots[-held - 1 : -1])
 
         return self.wait_for(unchanged, timeout_s)
 
