@@ -154,13 +154,11 @@ class ActorCritic(nn.Module):
         features = phase_features(obs[..., 0], self.spec.kick_s, self.spec.noise_features)
         return Normal(mean, episode_noise_std(features, self.log_std.exp()), validate_args=False), features
 
-    def draw_episode_noise(self, n: int, generator: torch.Generator) -> torch.Tensor:
-        """Z for ``n`` new episodes: (n, K, A) standard normals."""
-        return torch.randn((n, *self.log_std.shape), generator=generator)
-
-    def draw_noise(self, generator: torch.Generator) -> torch.Tensor:
-        """One env's standard normals: its episode's Z (K, A) for episode noise, else one cycle's (A,)."""
-        return torch.randn(self.log_std.shape, generator=generator)
+    def draw_noise(self, generator: torch.Generator, n: int | None = None) -> torch.Tensor:
+        """Standard normals for ``act``: one env's episode Z (K, A) for episode noise, else one
+        cycle's (A,); with ``n``, that many stacked."""
+        shape = self.log_std.shape if n is None else (n, *self.log_std.shape)
+        return torch.randn(shape, generator=generator)
 
     def act(self, obs: torch.Tensor, noise: torch.Tensor):
         """(action, log-probability) of one cycle with given standard normals: each env's episode Z
@@ -171,15 +169,6 @@ class ActorCritic(nn.Module):
         else:
             action = dist.mean + dist.stddev * noise
         return action, dist.log_prob(action).sum(-1)
-
-    def sample(self, obs: torch.Tensor, z: torch.Tensor | None, generator: torch.Generator):
-        """(action, log-probability) of one cycle: white noise from ``generator``, or the episodes' Z."""
-        if self.spec.noise == "episode":
-            if z is None:
-                raise ValueError("episode noise needs the episodes' draws (draw_episode_noise)")
-            return self.act(obs, z)
-        shape = (*obs.shape[:-1], self.spec.action_size)
-        return self.act(obs, torch.randn(shape, generator=generator))
 
     def value(self, obs: torch.Tensor) -> torch.Tensor:
         return self.critic(self.normaliser(obs)).squeeze(-1)

@@ -67,8 +67,8 @@ KICKS_PER_UPDATE: int = 2
 episodes and scores them."""
 
 
-def default_steps_per_env(reference: Reference) -> int:
-    return KICKS_PER_UPDATE * reference.kick_cycles
+def default_steps_per_env(reference: Reference, kicks: int = KICKS_PER_UPDATE) -> int:
+    return kicks * reference.kick_cycles
 
 
 def fixed_length_reference(reference: Reference, duration_s: float) -> Reference:

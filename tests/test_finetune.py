@@ -91,7 +91,7 @@ def test_episode_noise_log_prob_is_the_gaussian_density_of_its_draws():
     obs = torch.full((n, 1), 0.31)
     generator = torch.Generator().manual_seed(0)
     with torch.no_grad():
-        action, log_prob = model.sample(obs, model.draw_episode_noise(n, generator), generator)
+        action, log_prob = model.act(obs, model.draw_noise(generator, n))
         noise = (action - model.action_mean(obs)).double()
     # σ_j(t) = sqrt(Σ_k φ_k(t)² σ_kj²), by hand
     phi = phase_features(torch.tensor(0.31, dtype=torch.float64), 0.5, 4)
@@ -108,9 +108,12 @@ def test_episode_noise_is_one_smooth_change_per_episode_and_cycle_noise_is_white
     correlations = {}
     for noise in ("cycle", "episode"):
         model = _scratch_model(noise=noise, init_std=0.01)
-        z = model.draw_episode_noise(times.shape[0] // 2, generator).repeat_interleave(2, 0)
+        if noise == "episode":  # one draw per episode of two cycles, as the rollout draws it
+            z = model.draw_noise(generator, times.shape[0] // 2).repeat_interleave(2, 0)
+        else:  # one per cycle
+            z = model.draw_noise(generator, times.shape[0])
         with torch.no_grad():
-            action, _ = model.sample(times, z, generator)
+            action, _ = model.act(times, z)
             d = (action - model.action_mean(times)).reshape(-1, 2, 22)
         correlations[noise] = float(torch.corrcoef(torch.stack([d[:, 0, 5], d[:, 1, 5]]))[0, 1])
         assert float(d.std()) == pytest.approx(0.01, rel=0.02)  # |φ(t)| = 1: the per-cycle std is init_std
@@ -124,7 +127,7 @@ def test_value_warmup_trains_the_critic_alone_at_its_own_rate():
     generator = torch.Generator().manual_seed(0)
     obs = torch.rand(64, 1) * 0.5
     with torch.no_grad():
-        actions, log_probs = model.sample(obs, model.draw_episode_noise(64, generator), generator)
+        actions, log_probs = model.act(obs, model.draw_noise(generator, 64))
         values = model.value(obs)
     returns = torch.rand(64) * 3
     batch = Batch(obs, actions, log_probs, values, returns - values, returns)

@@ -159,7 +159,7 @@ class Demo:
         return out
 
     def finetune(self, clone_path: Path) -> Path:
-        from k2p.finetune.reference import clone_reference
+        from k2p.finetune.reference import clone_reference, default_steps_per_env
         from k2p.finetune.runner import CHECKPOINT, Runner
         from k2p.imitation.checkpoint import load_checkpoint
 
@@ -168,8 +168,8 @@ class Demo:
         clone = load_checkpoint(clone_path)
         config = self.config.finetune.with_(world=WorldConfig(robot_type=clone.config.robot_type))
         if self.config.kicks_per_update:
-            reference = clone_reference(clone.net)
-            config = config.with_(steps_per_env=self.config.kicks_per_update * reference.kick_cycles)
+            steps = default_steps_per_env(clone_reference(clone.net), self.config.kicks_per_update)
+            config = config.with_(steps_per_env=steps)
         key = stage_key({"clone": file_sha256(clone_path), "finetune": json.loads(config.to_json())})
         with self._stage("finetune", key, [out]) as run:
             if run:
