@@ -24,10 +24,6 @@ class RobotWorld:
     """The world for a config (a ``KickSimulator``)."""
     right_foot_body: Callable[[Any], int]
     """The model body id of the right foot (the kicking foot the env puts the ball before)."""
-    clone_init_std: float
-    """The initial action std of a run from a clone [rad] (``--init-std``'s default). White noise
-    on the T1's PD targets makes the default kick's clone fall in 16 of 16 kicks at 0.03 rad, in
-    2 of 16 at 0.01 (``scripts/noise_sensitivity.py``, docs/t1.md)."""
 
 
 def _nao_config() -> type:
@@ -54,8 +50,8 @@ def _t1_world(config):
     return T1KickWorld(config)
 
 
-NAO = RobotWorld(_nao_config, _nao_world, lambda world: world.model.body("rfoot").id, clone_init_std=0.03)
-T1 = RobotWorld(_t1_config, _t1_world, lambda world: world.foot_body_id("right"), clone_init_std=0.01)
+NAO = RobotWorld(_nao_config, _nao_world, lambda world: world.model.body("rfoot").id)
+T1 = RobotWorld(_t1_config, _t1_world, lambda world: world.foot_body_id("right"))
 
 
 def robot_world(robot) -> RobotWorld:

@@ -534,3 +534,33 @@ def test_default_steps_per_env_hold_two_whole_kicks(clone, tmp_path):
     ckpt = load_checkpoint(tmp_path / "run" / "checkpoint.pt")
     assert ckpt.config.steps_per_env == 2 * kick
     assert ckpt.update == 1
+
+
+def test_a_run_from_the_clone_defaults_to_the_recipe_and_a_scratch_run_to_its_own():
+    """`k2p finetune CLONE -o RUN` alone is docs/finetune.md's recipe (episode noise of 0.01 rad and
+    the rest), the demo's run is the same config, a flag still overrides one number, and
+    `--scratch` keeps the PPO numbers of a fresh net."""
+    from k2p.cli import build_parser
+    from k2p.commands.finetune import build_config
+    from k2p.finetune.config import HYBRID_DEFAULTS, SCRATCH_DEFAULTS
+    from k2p.finetune.demo.config import FINETUNE
+
+    def config(*flags):
+        # run() sets --steps-per-env from the clone before it builds the config
+        argv = ["finetune", "c.pt", "-o", "r", "--steps-per-env", str(FINETUNE.steps_per_env), *flags]
+        return build_config(build_parser("finetune").parse_args(argv), 0)
+
+    hybrid = config()
+    assert (hybrid.noise, hybrid.init_std, hybrid.envs_per_worker) == ("episode", 0.01, 8)
+    assert (hybrid.ppo.learning_rate, hybrid.ppo.value_learning_rate, hybrid.ppo.value_warmup) == (1e-4, 1e-3, 5)
+    assert (hybrid.ppo.gamma, hybrid.ppo.gae_lambda, hybrid.ppo.target_kl) == (1.0, 1.0, 0.0)
+    assert hybrid == HYBRID_DEFAULTS.config(world=hybrid.world, steps_per_env=hybrid.steps_per_env)
+    assert config("--samples", "300000", "--checkpoint-every", "5") == FINETUNE
+    assert config("--residual").noise == "episode"
+    assert config("--lr", "3e-5", "--noise", "cycle").ppo.learning_rate == 3e-5
+    assert config("--noise", "cycle").noise == "cycle"
+    scratch = config("--scratch")
+    assert (scratch.noise, scratch.init_std, scratch.envs_per_worker) == ("cycle", 0.3, 4)
+    assert (scratch.ppo.gamma, scratch.ppo.target_kl, scratch.ppo.value_learning_rate) == (0.995, 0.02, 0.0)
+    assert scratch.ppo == SCRATCH_DEFAULTS.ppo()
+    assert config("--scratch", "curriculum").noise == "cycle"

@@ -18,25 +18,16 @@ from pathlib import Path
 from k2p.imitation.train import TrainConfig
 from k2p.motion.errors import ConfigError
 
-from ..config import FinetuneConfig, PPOConfig
+from ..config import HYBRID_DEFAULTS, FinetuneConfig
 from ..reference import KICKS_PER_UPDATE
 
 DEFAULT_KICK: Path = Path(__file__).resolve().parents[2] / "keyframes" / "k2p_kick_right.kf.toml"
 """Our default kick, shipped in the repository's ``keyframes/``."""
 
-FINETUNE = FinetuneConfig(
-    ppo=PPOConfig(
-        learning_rate=1e-4, value_learning_rate=1e-3, value_warmup=5, gamma=1.0, gae_lambda=1.0, target_kl=0.0
-    ),
-    init_std=0.01,
-    noise="episode",
-    samples=300_000,
-    workers=2,
-    envs_per_worker=8,
-    checkpoint_every=5,
-)
-"""The fine-tuning run of the full demo (docs/finetune.md's furthest-kicking recipe); its
-``steps_per_env`` is set from the clone (``DemoConfig.kicks_per_update``)."""
+FINETUNE = HYBRID_DEFAULTS.config(samples=300_000, workers=2, checkpoint_every=5)
+"""The fine-tuning run of the full demo: ``k2p finetune``'s defaults for a run from the clone
+(docs/finetune.md's furthest-kicking recipe); its ``steps_per_env`` is set from the clone
+(``DemoConfig.kicks_per_update``)."""
 
 
 @dataclass(frozen=True)

@@ -43,7 +43,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--samples", type=int, default=200_000, help="agent samples to train on (default 200000)")
     parser.add_argument("--workers", type=int, default=2, help="sampling processes (default 2)")
-    parser.add_argument("--envs-per-worker", type=int, default=4, help="kick worlds per worker (default 4)")
+    parser.add_argument(
+        "--envs-per-worker",
+        type=int,
+        default=None,
+        help="kick worlds per worker (default: from the clone 8, scratch 4)",
+    )
     parser.add_argument(
         "--steps-per-env",
         type=int,
@@ -51,23 +56,37 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="cycles per env and update (default: two of the clone's kicks, so every update ends episodes)",
     )
     parser.add_argument("--ball-offset", type=float, default=None, help="training ball offset ± m (default 0.02)")
-    parser.add_argument("--lr", type=float, default=3e-4, help="Adam learning rate (default 3e-4)")
-    parser.add_argument("--value-lr", type=float, default=0.0, help="the critic's Adam learning rate (default: --lr)")
     parser.add_argument(
-        "--init-std", type=float, default=None, help="initial action std (default 0.03, the T1 0.01; scratch 0.3)"
+        "--lr",
+        type=float,
+        default=None,
+        help="the actor's Adam learning rate (default: from the clone 1e-4, scratch 3e-4)",
+    )
+    parser.add_argument(
+        "--value-lr",
+        type=float,
+        default=None,
+        help="the critic's Adam learning rate (default: from the clone 1e-3, scratch the same as --lr; 0: --lr)",
+    )
+    parser.add_argument(
+        "--init-std",
+        type=float,
+        default=None,
+        help="initial action std [rad] (default: from the clone 0.01, scratch 0.3)",
     )
     parser.add_argument(
         "--target-kl",
         type=float,
-        default=0.02,
-        help="stop an update's epochs once the approximate KL exceeds this (default 0.02; 0: never)",
+        default=None,
+        help="stop an update's epochs once the approximate KL exceeds this (0: never; default: from the clone 0, "
+        "scratch 0.02)",
     )
     parser.add_argument(
         "--noise",
         choices=("cycle", "episode"),
-        default="cycle",
+        default=None,
         help="exploration: white noise every cycle, or a smooth change of the kick drawn once per episode "
-        "(default cycle)",
+        "(default: from the clone episode, scratch cycle)",
     )
     parser.add_argument("--noise-features", type=int, default=8, help="phase features of episode noise (default 8)")
     parser.add_argument(
@@ -78,10 +97,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "phase actor (default actor)",
     )
     parser.add_argument(
-        "--value-warmup", type=int, default=0, help="first updates that train the critic alone (default 0)"
+        "--value-warmup",
+        type=int,
+        default=None,
+        help="first updates that train the critic alone (default: from the clone 5, scratch 0)",
     )
-    parser.add_argument("--gamma", type=float, default=0.995, help="discount (default 0.995)")
-    parser.add_argument("--gae-lambda", type=float, default=0.95, help="GAE lambda (default 0.95)")
+    parser.add_argument("--gamma", type=float, default=None, help="discount (default: from the clone 1, scratch 0.995)")
+    parser.add_argument(
+        "--gae-lambda", type=float, default=None, help="GAE lambda (default: from the clone 1, scratch 0.95)"
+    )
     parser.add_argument("--epochs", type=int, default=8, help="PPO epochs per update (default 8)")
     parser.add_argument("--checkpoint-every", type=int, default=10, help="updates between checkpoints (default 10)")
     parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
@@ -90,8 +114,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def build_config(args: argparse.Namespace, robot_type):
-    from k2p.finetune.config import FinetuneConfig, PPOConfig, RewardSpec
-    from k2p.finetune.worlds import robot_world, world_config
+    from k2p.finetune.config import FinetuneConfig, PPOConfig, RewardSpec, run_defaults
+    from k2p.finetune.worlds import world_config
 
     world = {}
     if args.ball_offset is not None:
@@ -99,9 +123,11 @@ def build_config(args: argparse.Namespace, robot_type):
     actor = "residual" if args.residual or (args.obs == "state" and not args.scratch) else "clone"
     if args.scratch:
         actor = "scratch" if args.scratch == "mlp" else "curriculum"
-    init_std = args.init_std
-    if init_std is None:
-        init_std = 0.3 if args.scratch else robot_world(robot_type).clone_init_std
+    defaults = run_defaults(actor)
+
+    def given(value, default):
+        return default if value is None else value
+
     return FinetuneConfig(
         obs=args.obs,
         action=args.action,
@@ -109,21 +135,21 @@ def build_config(args: argparse.Namespace, robot_type):
         reward=RewardSpec.parse(args.reward),
         world=world_config(robot_type, **world),
         ppo=PPOConfig(
-            learning_rate=args.lr,
-            value_learning_rate=args.value_lr,
+            learning_rate=given(args.lr, defaults.learning_rate),
+            value_learning_rate=given(args.value_lr, defaults.value_learning_rate),
             update_epochs=args.epochs,
-            target_kl=args.target_kl,
-            value_warmup=args.value_warmup,
-            gamma=args.gamma,
-            gae_lambda=args.gae_lambda,
+            target_kl=given(args.target_kl, defaults.target_kl),
+            value_warmup=given(args.value_warmup, defaults.value_warmup),
+            gamma=given(args.gamma, defaults.gamma),
+            gae_lambda=given(args.gae_lambda, defaults.gae_lambda),
         ),
         samples=args.samples,
         workers=args.workers,
-        envs_per_worker=args.envs_per_worker,
+        envs_per_worker=given(args.envs_per_worker, defaults.envs_per_worker),
         steps_per_env=args.steps_per_env,
         seed=args.seed,
-        init_std=init_std,
-        noise=args.noise,
+        init_std=given(args.init_std, defaults.init_std),
+        noise=given(args.noise, defaults.noise),
         noise_features=args.noise_features,
         critic=args.critic,
         checkpoint_every=args.checkpoint_every,
