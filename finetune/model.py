@@ -127,7 +127,6 @@ class ActorCritic(nn.Module):
     def action_mean(self, obs: torch.Tensor) -> torch.Tensor:
         """The actor's mean of the actor's observation (or of a longer one it is the prefix of)."""
         j = self.spec.n_joints
-        z = self.normaliser(obs[..., : self.spec.obs_size])
         if self.base is not None:
             target = self.base(obs[..., :1])[..., :j]
             mean = (
@@ -136,9 +135,9 @@ class ActorCritic(nn.Module):
                 else torch.cat([target, self.speed_bias.expand_as(target)], -1)
             )
             if self.correction is not None:
-                mean = mean + self.correction(z)
+                mean = mean + self.correction(self.normaliser(obs[..., : self.spec.obs_size]))
             return mean
-        out = self.correction(z)
+        out = self.correction(self.normaliser(obs[..., : self.spec.obs_size]))
         if self.spec.action == "angle_speed":
             return torch.cat([self.stand_rad + out[..., :j], self.speed_bias + out[..., j:]], -1)
         return self.stand_rad + out

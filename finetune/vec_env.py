@@ -79,6 +79,10 @@ class _EnvGroup:
         self.episode[k] += 1
         return self.envs[k].reset(seed=seed)[0]
 
+    def close(self) -> None:
+        for env in self.envs:
+            env.close()
+
     def rollout(self, model, update: int, steps: int) -> RolloutPart:
         """``steps`` cycles of every env under ``model`` (an ActorCritic), from fresh episodes."""
         c = self.config
@@ -91,7 +95,7 @@ class _EnvGroup:
         infos: list = []
         for _ in range(steps):
             noise = z if episodic else torch.stack([model.draw_noise(g) for g in gens])
-            with torch.no_grad():
+            with torch.inference_mode():  # no autograd bookkeeping: the same kernels, a little faster
                 action, log_prob = model.act(obs, noise)
                 value = model.value(obs)
             actions = action.numpy()
@@ -107,7 +111,7 @@ class _EnvGroup:
                 next_obs.append(o)
             rows.append((obs.numpy(), actions, log_prob.numpy(), value.numpy(), rewards, dones))
             obs = torch.from_numpy(np.stack(next_obs))
-        with torch.no_grad():
+        with torch.inference_mode():
             last_value = model.value(obs).numpy()
         return RolloutPart(*(np.stack(column) for column in zip(*rows, strict=True)), last_value, infos)
 
@@ -128,7 +132,7 @@ class SerialVecEnv:
         self.group.set_progress(progress)
 
     def close(self) -> None:
-        pass
+        self.group.close()
 
 
 def _worker(conn, config_json: str, reference: dict, indices: list[int], progress: float) -> None:
@@ -136,6 +140,7 @@ def _worker(conn, config_json: str, reference: dict, indices: list[int], progres
 
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     torch.set_num_threads(1)
+    group = None
     try:
         group = _EnvGroup(FinetuneConfig.from_json(config_json), Reference(**reference), indices, progress)
         conn.send(("ready", None))
@@ -158,6 +163,8 @@ def _worker(conn, config_json: str, reference: dict, indices: list[int], progres
         except Exception:
             pass
     finally:
+        if group is not None:
+            group.close()
         conn.close()
 
 

@@ -1,6 +1,6 @@
 """Where a fine-tuning update's time goes: MuJoCo, the kick world's Python, the env's Python, the learner.
 
-Runs PPO updates of the hybrid model (clone actor, episode noise) with the envs in this process
+Runs PPO updates of the hybrid model (``k2p finetune``'s defaults from the clone) with the envs in this process
 (``--workers 1``), so every part is timed on one clock, and prints each part's share of the wall
 time. Timing wrappers go around ``mujoco.mj_step`` (as the kick world calls it), ``KickWorld.step``,
 ``KickEnv.step`` and ``PPO.update``; the rest of the update is the learner's per-cycle work
@@ -22,7 +22,8 @@ import mujoco
 import k2p.finetune.env as env_module
 import k2p.finetune.ppo as ppo_module
 import k2p.motion.world.kick_world as world_module
-from k2p.finetune.config import FinetuneConfig, PPOConfig
+from k2p.finetune.config import HYBRID_DEFAULTS
+from k2p.finetune.reference import clone_reference, default_steps_per_env
 from k2p.finetune.runner import Runner
 from k2p.imitation.checkpoint import load_checkpoint
 
@@ -57,15 +58,9 @@ def main() -> None:
     args = parser.parse_args()
     clone = load_checkpoint(args.clone).net
     instrument()
-    steps = 141
-    config = FinetuneConfig(
-        workers=1,
-        envs_per_worker=args.envs,
-        steps_per_env=steps,
-        samples=args.envs * steps * (args.updates + 1),
-        noise="episode",
-        init_std=0.01,
-        ppo=PPOConfig(learning_rate=1e-4, value_learning_rate=1e-3, gamma=1.0, gae_lambda=1.0),
+    steps = default_steps_per_env(clone_reference(clone))
+    config = HYBRID_DEFAULTS.config(
+        workers=1, envs_per_worker=args.envs, steps_per_env=steps, samples=args.envs * steps * (args.updates + 1)
     )
     with tempfile.TemporaryDirectory() as tmp:
         updates = Runner(config, clone, tmp).iterate()

@@ -33,6 +33,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="also measure PPO training samples/s (process sampling on all cores, k2p.finetune)",
     )
+    parser.add_argument(
+        "--clone",
+        type=Path,
+        default=None,
+        help="with --train: measure the run `k2p finetune CLONE` makes (default: a scratch actor under "
+        "white noise, no clone needed)",
+    )
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -53,6 +60,18 @@ def run(args: argparse.Namespace) -> int:
         from k2p.motion.formats import load_motion
 
         motion = load_motion(args.motion, robot_type=args.robot_type)
+    clone = None
+    if args.clone is not None:  # read before anything is measured: a wrong file fails at once
+        from k2p.imitation.checkpoint import load_checkpoint
+        from k2p.motion.errors import ConfigError
+
+        if not args.train:
+            raise ConfigError("--clone is the workload of --train; add --train")
+        checkpoint = load_checkpoint(args.clone)
+        if checkpoint.config.robot_type != config.robot_type:
+            robot = checkpoint.config.robot_type
+            raise ConfigError(f"{args.clone} is a clone for robot {robot}, not --robot-type {config.robot_type}")
+        clone = checkpoint.net
     cores = os.cpu_count() or 1
     simspark = not args.no_simspark
     if simspark:
@@ -73,15 +92,21 @@ def run(args: argparse.Namespace) -> int:
         from k2p.finetune.bench import training_samples_per_s
         from k2p.motion.bench import bench_motion
 
-        print(f"k2p bench: measuring PPO training on {cores} worker process(es) ...", file=sys.stderr)
+        workload = "k2p finetune of the clone" if clone is not None else "a scratch actor"
+        print(f"k2p bench: measuring PPO training ({workload}) on {cores} worker process(es) ...", file=sys.stderr)
         train = training_samples_per_s(
-            config, motion or bench_motion(config.robot_type), seconds=max(5.0, 3 * args.seconds), workers=cores
+            config,
+            motion or bench_motion(config.robot_type),
+            seconds=max(5.0, 3 * args.seconds) if clone is None else max(15.0, 6 * args.seconds),
+            workers=cores,
+            clone=clone,
         )
     if args.json:
         out = {"cores": cores, "results": [r.to_dict() for r in results]}
         if train is not None:
             out["training_samples_per_s"] = train
             out["training_vs_1_thread_world"] = train / results[0].world_cycles_per_s
+            out["training_workload"] = "clone" if args.clone is not None else "scratch"
         print(json.dumps(out, indent=2))
         return 0
     for r in results:
@@ -98,7 +123,8 @@ def run(args: argparse.Namespace) -> int:
             )
     if train is not None:
         print(
-            f"PPO training ({cores} worker processes): {train:,.0f} samples/s = "
+            f"PPO training ({'k2p finetune of ' + str(args.clone) if args.clone else 'scratch actor'}, "
+            f"{cores} worker processes): {train:,.0f} samples/s = "
             f"{train / results[0].world_cycles_per_s:.2f}x the 1-thread world rate"
         )
     return 0

@@ -31,6 +31,7 @@ from .ball import BALL_RADIUS_M
 from .ball_contact import ServerBallContact
 from .config import WorldConfig
 from .placement import box_corners_world, place_on_ground
+from .rows import cross_rows
 from .scene import BALL_BODY, BALL_FLOOR_PAIR, BALL_GEOM, FLOOR_GEOM, TORSO_BODY, build_model
 from .server_pose import ServerPose
 from .stand import hold_velocity_rad_s, standing_pose_rad
@@ -238,7 +239,7 @@ class KickWorld:
         if c > 0:
             ids = self._robot_bodies
             w = d.cvel[ids, :3]
-            v = d.cvel[ids, 3:] + _cross(w, d.xipos[ids] - d.subtree_com[self._robot_roots])
+            v = d.cvel[ids, 3:] + cross_rows(w, d.xipos[ids] - d.subtree_com[self._robot_roots])
             d.xfrc_applied[ids, :3] = -c * v
             d.xfrc_applied[ids, 3:] = -c * w
         if self.config.servo == "mujoco":
@@ -391,15 +392,6 @@ def _as_slice(index: np.ndarray) -> slice | np.ndarray:
     if len(index) and np.array_equal(index, np.arange(index[0], index[0] + len(index))):
         return slice(int(index[0]), int(index[0]) + len(index))
     return index
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise cross product (numpy's np.cross costs more than the physics here)."""
-    out = np.empty_like(a)
-    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
-    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
-    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    return out
 
 
 def _front_x(model: mujoco.MjModel, data: mujoco.MjData, geom_id: int) -> float:

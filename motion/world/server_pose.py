@@ -32,6 +32,7 @@ import mujoco
 import numpy as np
 
 from ..joints import CYCLE_S
+from .rows import cross_rows
 
 ODE_ERP = 0.2
 """The server world's error reduction parameter (spark.rb sets only the world's CFM)."""
@@ -142,7 +143,7 @@ class ServerPose:
         anchor = data.xanchor[self.joints]
         wc, wp = w[self.child], w[self.parent]
         a_c, a_p = anchor - data.xipos[self.child], anchor - data.xipos[self.parent]
-        delta = 0.5 * self.dt_s**2 * (np.cross(wc, np.cross(wc, a_c)) - np.cross(wp, np.cross(wp, a_p)))
+        delta = 0.5 * self.dt_s**2 * (cross_rows(wc, cross_rows(wc, a_c)) - cross_rows(wp, cross_rows(wp, a_p)))
         s *= 1.0 - self.erp
         s += delta
 
