@@ -5,7 +5,6 @@ imported and compared with the joint angles the server's perceptors reported."""
 
 from __future__ import annotations
 
-import shutil
 import warnings
 
 import numpy as np
@@ -20,77 +19,24 @@ pytestmark = pytest.mark.simspark
 CYCLES = 150
 
 
-def _play_ut_kick(tmp_path, monkeypatch):
+def _play_ut_kick(tmp_path):
+    return _play_ut_kick_for(tmp_path, CYCLES)
+
+
+def _play_ut_kick_for(tmp_path, cycles: int):
     """Play UT's type-0 kick in a local server whose MonitorLogger records every cycle; returns
     (the server's log, {game time: perceived joint angles})."""
-    from k2p.motion.policy import Observation
-    from k2p.motion.simspark import server as srv
-    from k2p.motion.simspark.agent import AgentConnection
-    from k2p.motion.simspark.monitor import MonitorConnection
+    from k2p.motion.simspark.recording import record_kick
     from k2p.motion.sources import SourceOptions, load_source
-    from k2p.motion.world import WorldConfig
-    from k2p.motion.world.stand import hold_velocity_rad_s, standing_pose_rad
 
-    write_scripts = srv.write_scripts
-
-    def recording(install, folder):
-        path = write_scripts(install, folder)
-        text = srv._set_var(path.read_text(), "recordLogfile", "true", "top")
-        path.write_text(srv._set_var(text, "monitorLoggerStep", "0.02", "top"))
-        return path
-
-    monkeypatch.setattr(srv, "write_scripts", recording)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         make = load_source(
             external("utaustinvilla/skills/kick.skl"),
             SourceOptions(robot_type=0, params=tuple(ut_params(0)), skill="SKILL_KICK_RIGHT_LEG"),
         ).make_policy
-    stand = standing_pose_rad(0)
-    config = WorldConfig()
-    percepts: dict[float, np.ndarray] = {}
-    with srv.LocalServer() as local:
-        monitor = MonitorConnection.connect("127.0.0.1", local.monitor_port)
-        agent = AgentConnection.connect("127.0.0.1", local.agent_port, robot_type=0)
-        p = agent.beam(-5.0, 0.0, 0.0)
-        for _ in range(100):  # crouch into our standing pose and settle (game time stands still)
-            p = agent.step(hold_velocity_rad_s(stand, p.q_rad))
-            monitor.drain()
-        monitor.request_full_state()
-        p = agent.step(hold_velocity_rad_s(stand, p.q_rad))
-        snap = monitor.receive()
-        while monitor.sock.pending():
-            snap = monitor.receive()
-        foot = snap.robot_parts["rfoot"][:3, 3]
-        ball = (foot[0] + 0.08 + config.ball_gap_m + 0.042, foot[1] + config.ball_lateral_m, 0.042)
-        monitor.place_ball(np.array(ball))
-        monitor.play_mode("PlayOn")
-        policy = make()
-        zero3 = np.zeros(3)
-        obs = Observation(0.0, 0, p.q_rad, np.zeros_like(p.q_rad), zero3, np.array([1.0, 0, 0, 0]), zero3, zero3, zero3)
-        policy.reset(obs)
-        for k in range(CYCLES):
-            action = policy.act(obs)
-            p = agent.step(action.joint_velocity_rad_s)
-            monitor.drain()
-            if p.game_time_s:
-                percepts[round(p.game_time_s, 2)] = p.q_rad.copy()
-            obs = Observation(
-                0.02 * (k + 1),
-                k + 1,
-                p.q_rad,
-                np.zeros_like(p.q_rad),
-                zero3,
-                np.array([1.0, 0, 0, 0]),
-                zero3,
-                zero3,
-                zero3,
-            )
-        agent.close()
-        monitor.close()
-        server_log = tmp_path / "sparkmonitor.log"
-        shutil.copy(local._folder / "sparkmonitor.log", server_log)
-    return server_log, percepts
+    recording = record_kick(make(), tmp_path / "sparkmonitor.log", cycles=cycles)
+    return recording.log_path, recording.percepts_by_game_time
 
 
 def _paired(path, percepts):
@@ -108,8 +54,8 @@ def _paired(path, percepts):
     return content, robot, robot.q_rad[index], np.array([q for _, q in rows]), robot.exact[index]
 
 
-def test_real_server_logs_of_a_known_kick(tmp_path, monkeypatch):
-    server_log, percepts = _play_ut_kick(tmp_path, monkeypatch)
+def test_real_server_logs_of_a_known_kick(tmp_path):
+    server_log, percepts = _play_ut_kick(tmp_path)
     for path in (server_log,):
         content, robot, q_log, q_seen, exact = _paired(path, percepts)
         assert robot.robot_type == 0 and robot.side == "left" and len(q_log) >= CYCLES - 5
@@ -124,3 +70,40 @@ def test_real_server_logs_of_a_known_kick(tmp_path, monkeypatch):
         assert err.mean() <= 1e-3 and err.max() <= 0.03
         kicks = find_kicks(content.robots, content.ball, content.step_s)
         assert [k.foot for k in kicks] == ["right"]
+
+
+@pytest.mark.slow
+def test_a_kick_from_the_servers_own_log_cloned_kicks_as_far_in_the_server(tmp_path):
+    """Item 7 in the league's server: UT's kick recorded by the server's MonitorLogger, imported,
+    cloned, and the three evaluated there over the same 10 trials: the imported keyframes and the
+    clone within 10 % of the original (100 kicks: 101.9 % and 100.4 %, docs/logs.md)."""
+    import json
+    import subprocess
+    import sys
+
+    log, _ = _play_ut_kick_for(tmp_path, cycles=250)
+
+    def k2p(*args: str) -> dict:
+        out = subprocess.run([sys.executable, "-m", "k2p.cli", *args, "--json"], capture_output=True, text=True)
+        assert out.returncode == 0, out.stderr
+        return json.loads(out.stdout)
+
+    imported = k2p("log-import", str(log), "--kicks-only", "-o", str(tmp_path / "import"))
+    assert [k["foot"] for k in imported["kicks"]] == ["right"]
+    keyframes, dataset = imported["kicks"][0]["files"]
+    k2p("clone", dataset, "-o", str(tmp_path / "clone.pt"))
+    trials = ["--trials", "10", "--workers", "2", "--sim", "simspark"]
+    params = [str(p) for p in ut_params(0)]
+    original = k2p(
+        "eval",
+        str(external("utaustinvilla/skills/kick.skl")),
+        "--params",
+        *params,
+        "--skill",
+        "SKILL_KICK_RIGHT_LEG",
+        *trials,
+    )
+    for copy in (keyframes, str(tmp_path / "clone.pt")):
+        report = k2p("eval", copy, *trials)
+        assert report["fall_rate"] == 0.0
+        assert report["distance_mean_m"] == pytest.approx(original["distance_mean_m"], rel=0.1), copy

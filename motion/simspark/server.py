@@ -95,8 +95,10 @@ def _set_soccer_var(text: str, name: str, value: str) -> str:
     return pattern.sub(rf"\1addSoccerVar('{name}', {value})  # k2p", text)
 
 
-def write_scripts(install: ServerInstall, folder: Path) -> Path:
-    """Our copies of rcssserver3d.rb and naosoccersim.rb in ``folder``; returns the first."""
+def write_scripts(install: ServerInstall, folder: Path, monitor_log_step_s: float | None = None) -> Path:
+    """Our copies of rcssserver3d.rb and naosoccersim.rb in ``folder``; returns the first. With
+    ``monitor_log_step_s`` the server's own MonitorLogger writes ``folder/sparkmonitor.log`` at that
+    step (as a match's log: full scenes and 0.005 deltas)."""
     soccer = (install.share_dir / "naosoccersim.rb").read_text()
     for name, value in (("BeamNoiseXY", "0.0"), ("BeamNoiseAngle", "0.0"), ("RuleHalfTime", "1.0e9")):
         soccer = _set_soccer_var(soccer, name, value)
@@ -108,9 +110,11 @@ def write_scripts(install: ServerInstall, folder: Path) -> Path:
         "serverMultiThreadedMode": "false",
         "threadedAgentControl": "false",
         "monitorStep": "0.02",
-        "recordLogfile": "false",
+        "recordLogfile": "false" if monitor_log_step_s is None else "true",
         "enableInternalMonitor": "false",
     }
+    if monitor_log_step_s is not None:
+        settings["monitorLoggerStep"] = repr(float(monitor_log_step_s))
     for name, value in settings.items():
         main = _set_var(main, name, value, "top")
     run_line = re.compile(r"""^(\s*)run\s+["']naosoccersim\.rb["']""", re.MULTILINE)
@@ -183,8 +187,12 @@ class LocalServer:
         host: str = "127.0.0.1",
         startup_timeout_s: float = 30.0,
         stop_timeout_s: float = 5.0,
+        monitor_log_step_s: float | None = None,
     ) -> None:
+        """``monitor_log_step_s``: the server records its own monitor log (``monitor_log_path``,
+        gone with the server's folder at ``stop``: copy it before)."""
         self.install = install or find_server()
+        self.monitor_log_step_s = monitor_log_step_s
         self.host = host
         self.startup_timeout_s = startup_timeout_s
         self.stop_timeout_s = stop_timeout_s
@@ -205,11 +213,18 @@ class LocalServer:
     def log_path(self) -> Path | None:
         return None if self._folder is None else self._folder / "server.log"
 
+    @property
+    def monitor_log_path(self) -> Path | None:
+        """The server's own monitor log (with ``monitor_log_step_s``), while it runs."""
+        if self._folder is None or self.monitor_log_step_s is None:
+            return None
+        return self._folder / "sparkmonitor.log"
+
     def start(self) -> LocalServer:
         if self.process is not None:
             return self
         self._folder = Path(tempfile.mkdtemp(prefix="k2p-simspark-"))
-        script = write_scripts(self.install, self._folder)
+        script = write_scripts(self.install, self._folder, self.monitor_log_step_s)
         try:
             for _attempt in range(3):
                 self.agent_port, self.monitor_port = _free_port(), _free_port()

@@ -94,7 +94,10 @@ class SimSparkWorld:
         timeout_s: float = 30.0,  # a loaded machine (load 20 on 2 cores) made 10 s too short
         spot_m: tuple[float, float] = (-5.0, 0.0),
         pose_time_s: tuple[float, float] = (0.2, 3.0),
+        monitor_log_step_s: float | None = None,
     ) -> None:
+        """``monitor_log_step_s``: a local server records its own monitor log at that step
+        (``self.local.monitor_log_path``, as a match's log)."""
         self.config = config or WorldConfig()
         self.robot_type = self.config.robot_type
         self.joint_names: tuple[str, ...] = joint_names(self.robot_type)
@@ -122,7 +125,7 @@ class SimSparkWorld:
         self._ball_placed: np.ndarray | None = None
         try:
             if server is None:
-                self.local = LocalServer().start()
+                self.local = LocalServer(monitor_log_step_s=monitor_log_step_s).start()
                 server = ServerAddress("127.0.0.1", self.local.agent_port, self.local.monitor_port)
             self.server = server
             with self._guard():
