@@ -15,7 +15,7 @@ from k2p.motion.errors import ConfigError
 from k2p.motion.joints import actuation_kind
 from k2p.motion.world.config import WorldConfig
 
-from .worlds import world_config_from_dict
+from .worlds import check_simulator, world_config_from_dict
 
 OBS_KINDS: tuple[str, ...] = ("phase", "state")
 ACTION_KINDS: tuple[str, ...] = ("reach", "pcontrol", "angle_speed")
@@ -175,6 +175,10 @@ class FinetuneConfig:
     """Kick length of scratch actors (0: the clone's)."""
     checkpoint_every: int = 10
     """Updates between checkpoints."""
+    sim: str = "mujoco"
+    """Where the envs kick (worlds.SIMULATORS): ``mujoco``, our kick world (the T1's world for the
+    T1); ``simspark``, the league's server, one local rcssserver3d per env (the Nao only; the
+    server is not bit-deterministic, so a seeded run there does not repeat exactly)."""
 
     def __post_init__(self) -> None:
         for name, valid in (
@@ -204,6 +208,11 @@ class FinetuneConfig:
                 raise ConfigError(
                     f"reward modifier risd is implemented for the Nao's world only, not robot {self.world.robot_type!r}"
                 )
+        check_simulator(self.sim, self.world.robot_type)
+        if self.sim == "simspark" and self.reward.risd:
+            raise ConfigError(
+                "reward modifier risd restarts from copies of our world's state; the server cannot: drop risd"
+            )
         object.__setattr__(self, "hidden", tuple(int(h) for h in self.hidden))
         for name in ("samples", "workers", "envs_per_worker", "steps_per_env", "checkpoint_every", "noise_features"):
             if not (isinstance(getattr(self, name), int) and getattr(self, name) >= 1):
@@ -273,15 +282,16 @@ class RunDefaults:
     envs_per_worker: int
 
     def ppo(self, **fields) -> PPOConfig:
-        return PPOConfig(
-            learning_rate=self.learning_rate,
-            value_learning_rate=self.value_learning_rate,
-            value_warmup=self.value_warmup,
-            gamma=self.gamma,
-            gae_lambda=self.gae_lambda,
-            target_kl=self.target_kl,
-            **fields,
-        )
+        """A PPOConfig with these defaults and ``fields`` set."""
+        own = {
+            "learning_rate": self.learning_rate,
+            "value_learning_rate": self.value_learning_rate,
+            "value_warmup": self.value_warmup,
+            "gamma": self.gamma,
+            "gae_lambda": self.gae_lambda,
+            "target_kl": self.target_kl,
+        }
+        return PPOConfig(**{**own, **fields})
 
     def config(self, **fields) -> FinetuneConfig:
         """A FinetuneConfig with these defaults and ``fields`` set."""

@@ -58,7 +58,7 @@ class KickEnv(gym.Env):
         self.config = config
         self.reference = reference
         rt = config.world.robot_type
-        robot = robot_world(rt)
+        robot = robot_world(rt, config.sim)
         self.world = robot.make(config.world)
         self.n_joints = len(self.world.joint_names)
         self._aim = aim_cycles(rt)
@@ -76,7 +76,7 @@ class KickEnv(gym.Env):
 
             self.weights.update(curriculum_weights(curriculum_progress))
         self._joint_weights = joint_weights(rt)
-        self._foot = robot.right_foot_body(self.world)
+        self._foot = robot.right_foot(self.world)
         self._roll_table = np.array([rolling_stop_distance_m(v) for v in _ROLL_SPEEDS])
         self.world.reset()
         self._stand_height_m = self.world.torso_height_m()
@@ -100,7 +100,7 @@ class KickEnv(gym.Env):
         self._obs = obs
         self._ball_start = self.world.ball_start_world.copy()
         self._touched = False
-        self._foot_prev = self.world.data.xpos[self._foot].copy()
+        self._foot_prev = self._foot().copy()
         self._terms = dict.fromkeys(self.weights, 0.0)
         self._return = 0.0
         return observation_vector(self.config.env_obs, obs, self._aim), {}
@@ -148,6 +148,12 @@ class KickEnv(gym.Env):
             v, _ = commander.command(n, ref.targets_rad[n], obs.q_rad)
             obs = world.step(v)
         return out[: max(1, len(out) - 5)]  # not the last few cycles before contact
+
+    def close(self) -> None:
+        """Release the world (the server of a SimSpark env; our world holds nothing to release)."""
+        close = getattr(self.world, "close", None)
+        if close is not None:
+            close()
 
     def step(self, action):
         obs = self._cycle(np.asarray(action, dtype=float))
@@ -209,7 +215,7 @@ class KickEnv(gym.Env):
         moved = obs.ball_pos_world - self._ball_start
         if float(moved @ moved) > TOUCH_M**2:
             self._touched = True
-        foot = w.data.xpos[self._foot].copy()
+        foot = self._foot().copy()
         n = min(self._step, self.reference.kick_cycles - 1)
         state = StepState(
             ball_prev_world=prev.ball_pos_world,

@@ -1,8 +1,11 @@
-"""The kick world fine-tuning trains in, per robot: its config class, the world, the kicking foot.
+"""The world fine-tuning trains in, per robot and simulator: its config class, the world, the
+kicking foot.
 
-A robot is a row of ``WORLDS`` (the Nao's kick world, the T1's own fast world of ``motion/t1``),
-so the env, the config and the command line take the T1 like a Nao body type. The T1's world is
-imported when it is made (it reads the model files of the installed ``rcsssmj``).
+A row (``RobotWorld``) is one robot in one simulator: the Nao in our MuJoCo kick world or in the
+league's server (rcssserver3d, ``SimSparkWorld``: one local server per env), the T1 in its own
+fast world of ``motion/t1``. So the env, the config and the command line take the T1 like a Nao
+body type, and the server like our world. The T1's world is imported when it is made (it reads
+the model files of the installed ``rcsssmj``).
 """
 
 from __future__ import annotations
@@ -11,7 +14,14 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
+from k2p.motion.errors import ConfigError
 from k2p.motion.joints import check_robot, is_nao
+
+SIMULATORS: tuple[str, ...] = ("mujoco", "simspark")
+"""Where a run trains: our MuJoCo kick world (the T1's own world for the T1), or the league's
+server rcssserver3d (the Nao only: the server has no T1)."""
 
 
 @dataclass(frozen=True)
@@ -22,8 +32,9 @@ class RobotWorld:
     """The world's frozen config dataclass (it has ``robot_type`` and ``ball_offset_range_m``)."""
     make: Callable[[Any], Any]
     """The world for a config (a ``KickSimulator``)."""
-    right_foot_body: Callable[[Any], int]
-    """The model body id of the right foot (the kicking foot the env puts the ball before)."""
+    right_foot: Callable[[Any], Callable[[], np.ndarray]]
+    """For a world, a reader of its right foot's position (3,) [m, world] (the kicking foot the env
+    puts the ball before)."""
 
 
 def _nao_config() -> type:
@@ -38,6 +49,22 @@ def _nao_world(config):
     return KickWorld(config)
 
 
+def _nao_foot(world) -> Callable[[], np.ndarray]:
+    i = world.model.body("rfoot").id
+    return lambda: world.data.xpos[i]
+
+
+def _simspark_world(config):
+    from k2p.motion.simspark.world import SimSparkWorld
+
+    return SimSparkWorld(config)
+
+
+def _simspark_foot(world) -> Callable[[], np.ndarray]:
+    """The centre of the server's right foot part (its full scene, every cycle), in the world frame."""
+    return lambda: world.snapshot.robot_parts["rfoot"][:3, 3] - world.spot_field
+
+
 def _t1_config() -> type:
     from k2p.motion.t1.sim import T1WorldConfig
 
@@ -50,13 +77,31 @@ def _t1_world(config):
     return T1KickWorld(config)
 
 
-NAO = RobotWorld(_nao_config, _nao_world, lambda world: world.model.body("rfoot").id)
-T1 = RobotWorld(_t1_config, _t1_world, lambda world: world.foot_body_id("right"))
+def _t1_foot(world) -> Callable[[], np.ndarray]:
+    i = world.foot_body_id("right")
+    return lambda: world.data.xpos[i]
 
 
-def robot_world(robot) -> RobotWorld:
-    """The row of a robot (a Nao body type 0-4 or ``"t1"``)."""
-    return NAO if is_nao(check_robot(robot)) else T1
+NAO = RobotWorld(_nao_config, _nao_world, _nao_foot)
+NAO_SIMSPARK = RobotWorld(_nao_config, _simspark_world, _simspark_foot)
+T1 = RobotWorld(_t1_config, _t1_world, _t1_foot)
+
+
+def check_simulator(sim: str, robot=0) -> str:
+    """``sim`` if it is one of ``SIMULATORS`` and has ``robot``, else a ConfigError."""
+    if sim not in SIMULATORS:
+        raise ConfigError(f"simulator {sim!r} is not known; valid: {', '.join(SIMULATORS)}")
+    if sim == "simspark" and not is_nao(check_robot(robot)):
+        raise ConfigError(f"SimSpark has no robot {robot!r}: it simulates the Nao (body types 0-4)")
+    return sim
+
+
+def robot_world(robot, sim: str = "mujoco") -> RobotWorld:
+    """The row of a robot (a Nao body type 0-4 or ``"t1"``) in simulator ``sim``."""
+    check_simulator(sim, robot)
+    if not is_nao(check_robot(robot)):
+        return T1
+    return NAO_SIMSPARK if sim == "simspark" else NAO
 
 
 def world_config(robot, **fields):

@@ -564,3 +564,52 @@ def test_a_run_from_the_clone_defaults_to_the_recipe_and_a_scratch_run_to_its_ow
     assert (scratch.ppo.gamma, scratch.ppo.target_kl, scratch.ppo.value_learning_rate) == (0.995, 0.02, 0.0)
     assert scratch.ppo == SCRATCH_DEFAULTS.ppo()
     assert config("--scratch", "curriculum").noise == "cycle"
+
+
+@pytest.mark.slow
+def test_bench_measures_the_finetune_run_of_a_clone(clone, tmp_path, capsys):
+    """`k2p bench --train --clone CLONE` times the run `k2p finetune CLONE` makes (real updates, two
+    worker processes) and says which workload it was; a clone of another body type is refused."""
+    import json
+
+    from k2p.cli import main
+    from k2p.imitation.checkpoint import save_checkpoint
+
+    save_checkpoint(tmp_path / "clone.pt", clone)
+    assert main(["bench", "--train", "--clone", str(tmp_path / "clone.pt"), "--robot-type", "2", "--no-simspark"]) != 0
+    assert "is a clone for robot 0, not --robot-type 2" in capsys.readouterr().err
+    code = main(
+        ["bench", "--train", "--clone", str(tmp_path / "clone.pt"), "--no-simspark", "--seconds", "0.5", "--json"]
+    )
+    assert code == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["training_workload"] == "clone"
+    assert out["training_samples_per_s"] > 0.1 * out["results"][0]["world_cycles_per_s"]
+
+
+def test_a_run_in_the_server_is_a_nao_run_without_risd(clone, monkeypatch, tmp_path, capsys):
+    """`--sim simspark` trains in the league's server: its row makes SimSpark worlds and reads the
+    kicking foot from the server's scene; the server has no T1 and cannot restart from our world's
+    state copies (RISD); a missing server is one line before any worker starts."""
+    from k2p.cli import main
+    from k2p.finetune.worlds import NAO, NAO_SIMSPARK, T1, robot_world
+    from k2p.imitation.checkpoint import save_checkpoint
+
+    assert robot_world(0) is NAO and robot_world(3, "simspark") is NAO_SIMSPARK and robot_world("t1") is T1
+    assert FinetuneConfig(sim="simspark").sim == "simspark"
+    assert FinetuneConfig.from_json(FinetuneConfig(sim="simspark").to_json()).sim == "simspark"
+    with pytest.raises(ConfigError, match="SimSpark has no robot 't1'"):
+        robot_world("t1", "simspark")
+    with pytest.raises(ConfigError, match="simulator 'ode' is not known; valid: mujoco, simspark"):
+        FinetuneConfig(sim="ode")
+    with pytest.raises(ConfigError, match="risd restarts from copies of our world's state"):
+        FinetuneConfig(sim="simspark", reward=RewardSpec.parse("rnr+risd"))
+    save_checkpoint(tmp_path / "clone.pt", clone)
+    monkeypatch.setenv("K2P_SIMSPARK_PREFIX", str(tmp_path / "nowhere"))
+    monkeypatch.setenv("PATH", "/usr/bin:/bin")
+    monkeypatch.setattr("k2p.motion.simspark.server.DEFAULT_PREFIX", tmp_path / "nor-here")
+    small = ["--samples", "1", "--workers", "1", "--envs-per-worker", "1"]
+    code = main(["finetune", str(tmp_path / "clone.pt"), "-o", str(tmp_path / "run"), "--sim", "simspark", *small])
+    err = capsys.readouterr().err
+    assert code != 0 and err.count("\n") == 1 and "rcssserver3d" in err, err
+    assert not (tmp_path / "run").exists()

@@ -41,6 +41,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="baseline from scratch: a 64-64 tanh net (mlp) or the three-phase curriculum kick",
     )
+    parser.add_argument(
+        "--sim",
+        choices=("mujoco", "simspark"),
+        default="mujoco",
+        help="where the kicks train (default mujoco: k2p's kick world; simspark: the league's server "
+        "rcssserver3d, one local server per env, the Nao only)",
+    )
     parser.add_argument("--samples", type=int, default=200_000, help="agent samples to train on (default 200000)")
     parser.add_argument("--workers", type=int, default=2, help="sampling processes (default 2)")
     parser.add_argument(
@@ -153,6 +160,7 @@ def build_config(args: argparse.Namespace, robot_type):
         noise_features=args.noise_features,
         critic=args.critic,
         checkpoint_every=args.checkpoint_every,
+        sim=args.sim,
     )
 
 
@@ -170,6 +178,10 @@ def run(args: argparse.Namespace) -> int:
 
         args.steps_per_env = default_steps_per_env(clone_reference(clone.net))
     config = build_config(args, clone.config.robot_type)
+    if config.sim == "simspark":  # before any worker starts: a missing server is one line
+        from k2p.motion.simspark import find_server
+
+        find_server()
     dist = None
     if Distributed.requested():  # under torchrun
         if config.ppo.target_kl > 0:
@@ -213,6 +225,7 @@ def run(args: argparse.Namespace) -> int:
         "actor": config.actor,
         "obs": config.obs,
         "seed": config.seed,
+        "sim": config.sim,
         "wall_s": sum(h["samples"] / h["perf/samples_per_s"] for h in ckpt.history),
         **{k: last[k] for k in ("kick/distance_m", "kick/fall_rate", "perf/samples_per_s") if k in last},
     }
