@@ -107,3 +107,26 @@ def test_a_kick_from_the_servers_own_log_cloned_kicks_as_far_in_the_server(tmp_p
         report = k2p("eval", copy, *trials)
         assert report["fall_rate"] == 0.0
         assert report["distance_mean_m"] == pytest.approx(original["distance_mean_m"], rel=0.1), copy
+
+
+@pytest.mark.parametrize("robot_type", [0, 1, 2, 3, 4])
+def test_the_servers_log_of_each_body_types_kick_imports_with_its_kick(tmp_path, robot_type):
+    """UT's kick with each type's parameters, recorded by the server's MonitorLogger: the robot's
+    body type comes from its meshes, its angles agree with its perceptors where both parts were
+    resent, and the kick is found, right foot (type 3's kick, which misses the ball in our world,
+    kicks in the server)."""
+    from k2p.motion.simspark.recording import record_kick
+    from k2p.motion.sources import SourceOptions, load_source
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        options = SourceOptions(
+            robot_type=robot_type, params=tuple(ut_params(robot_type)), skill="SKILL_KICK_RIGHT_LEG"
+        )
+        policy = load_source(external("utaustinvilla/skills/kick.skl"), options).make_policy()
+        recording = record_kick(policy, tmp_path / "sparkmonitor.log", cycles=200, robot_type=robot_type)
+    content, robot, q_log, q_seen, exact = _paired(recording.log_path, recording.percepts_by_game_time)
+    assert robot.robot_type == robot_type and len(q_log) >= 195
+    assert np.abs(q_log - q_seen)[exact].max() <= 1e-3
+    kicks = find_kicks(content.robots, content.ball, content.step_s)
+    assert [k.foot for k in kicks] == ["right"]
