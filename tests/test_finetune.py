@@ -377,6 +377,8 @@ def test_resume_after_sigkill_gives_the_uninterrupted_weights(clone, tmp_path):
         "2",
         "--target-kl",
         "0",
+        "--value-warmup",  # the actor trains from the first update, so the weights tell
+        "0",
         "--checkpoint-every",
         "2",
         "--seed",
@@ -456,6 +458,8 @@ def test_two_ranks_on_loopback_train_one_model(clone, tmp_path):
             "16",
             "--epochs",
             "2",
+            "--value-warmup",  # the actor trains from the first update
+            "0",
             "--target-kl",
             "0",
             "--seed",
@@ -467,7 +471,7 @@ def test_two_ranks_on_loopback_train_one_model(clone, tmp_path):
     assert a.update == 4 and a.samples == 256  # --samples counts per rank: 2 ranks x 2 envs x 16 cycles per update
     wa = _weights(a)
     assert all(torch.equal(wa[k], v) for k, v in _weights(b).items())
-    start = build_model(a.config, clone, 22).state_dict()
+    start = build_model(a.config, clone, 22, a.reference.kick_cycles).state_dict()
     assert not torch.equal(start["log_std"], wa["log_std"]) or not all(
         torch.equal(start[k], wa[k]) for k in wa if k.startswith("base.")
     )
