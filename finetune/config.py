@@ -267,45 +267,32 @@ class FinetuneConfig:
         return replace(self, **changes)
 
 
+def _positive(obj, names: tuple[str, ...]) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            raise ConfigError(f"{name} must be a positive number, got {value!r}")
+
+
 @dataclass(frozen=True)
 class RunDefaults:
     """What a run takes unless told otherwise, per kind of start (``k2p finetune``'s defaults)."""
 
-    learning_rate: float
-    value_learning_rate: float
-    value_warmup: int
-    gamma: float
-    gae_lambda: float
-    target_kl: float
+    ppo: PPOConfig
     init_std: float
     noise: str
     envs_per_worker: int
 
-    def ppo(self, **fields) -> PPOConfig:
-        """A PPOConfig with these defaults and ``fields`` set."""
-        own = {
-            "learning_rate": self.learning_rate,
-            "value_learning_rate": self.value_learning_rate,
-            "value_warmup": self.value_warmup,
-            "gamma": self.gamma,
-            "gae_lambda": self.gae_lambda,
-            "target_kl": self.target_kl,
-        }
-        return PPOConfig(**{**own, **fields})
-
     def config(self, **fields) -> FinetuneConfig:
         """A FinetuneConfig with these defaults and ``fields`` set."""
-        own = {"init_std": self.init_std, "noise": self.noise, "envs_per_worker": self.envs_per_worker}
-        return FinetuneConfig(**{"ppo": self.ppo(), **own, **fields})
+        own = {"ppo": self.ppo, "init_std": self.init_std, "noise": self.noise, "envs_per_worker": self.envs_per_worker}
+        return FinetuneConfig(**{**own, **fields})
 
 
 HYBRID_DEFAULTS = RunDefaults(
-    learning_rate=1e-4,
-    value_learning_rate=1e-3,
-    value_warmup=5,
-    gamma=1.0,
-    gae_lambda=1.0,
-    target_kl=0.0,
+    ppo=PPOConfig(
+        learning_rate=1e-4, value_learning_rate=1e-3, value_warmup=5, gamma=1.0, gae_lambda=1.0, target_kl=0.0
+    ),
     init_std=0.01,
     noise="episode",
     envs_per_worker=8,
@@ -317,19 +304,9 @@ the Nao's default kick falls in 69 % of kicks at 0.01 rad white, 0 % as episode 
 (1e-4), a critic at 1e-3 fitted alone for the first 5 updates, γ = λ = 1 (each cycle credited
 with the whole kick's outcome), no KL stop, 8 worlds per worker."""
 
-SCRATCH_DEFAULTS = RunDefaults(
-    learning_rate=3e-4,
-    value_learning_rate=0.0,
-    value_warmup=0,
-    gamma=0.995,
-    gae_lambda=0.95,
-    target_kl=0.02,
-    init_std=0.3,
-    noise="cycle",
-    envs_per_worker=4,
-)
-"""A baseline from scratch (``scratch``, ``curriculum``): cleanrl's PPO numbers with white noise
-of 0.3 rad around the standing pose."""
+SCRATCH_DEFAULTS = RunDefaults(ppo=PPOConfig(target_kl=0.02), init_std=0.3, noise="cycle", envs_per_worker=4)
+"""A baseline from scratch (``scratch``, ``curriculum``): cleanrl's PPO numbers (PPOConfig's own:
+lr 3e-4, γ 0.995, λ 0.95) with a KL stop at 0.02 and white noise of 0.3 rad around the standing pose."""
 
 
 def run_defaults(actor: str) -> RunDefaults:
@@ -337,10 +314,3 @@ def run_defaults(actor: str) -> RunDefaults:
     if actor not in ACTORS:
         raise ConfigError(f"actor {actor!r} is not known; valid: {', '.join(ACTORS)}")
     return SCRATCH_DEFAULTS if actor in ("scratch", "curriculum") else HYBRID_DEFAULTS
-
-
-def _positive(obj, names: tuple[str, ...]) -> None:
-    for name in names:
-        value = getattr(obj, name)
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-            raise ConfigError(f"{name} must be a positive number, got {value!r}")

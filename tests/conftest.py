@@ -37,3 +37,18 @@ def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo):
         reason = reason.removeprefix("Skipped: ")
         report.outcome = "failed"
         report.longrepr = f"CI=true: a test may not skip in CI ({reason})"
+
+
+@pytest.fixture(scope="session")
+def simspark_install():
+    """The installed league server (``find_server``): in CI a missing one fails the test, elsewhere
+    it skips."""
+    from k2p.motion.errors import ServerError
+    from k2p.motion.simspark import find_server
+
+    try:
+        return find_server()
+    except ServerError as exc:
+        if in_ci():
+            pytest.fail(f"CI needs the server: {exc}")
+        pytest.skip(str(exc))

@@ -566,7 +566,7 @@ def test_a_run_from_the_clone_defaults_to_the_recipe_and_a_scratch_run_to_its_ow
     scratch = config("--scratch")
     assert (scratch.noise, scratch.init_std, scratch.envs_per_worker) == ("cycle", 0.3, 4)
     assert (scratch.ppo.gamma, scratch.ppo.target_kl, scratch.ppo.value_learning_rate) == (0.995, 0.02, 0.0)
-    assert scratch.ppo == SCRATCH_DEFAULTS.ppo()
+    assert scratch.ppo == SCRATCH_DEFAULTS.ppo
     assert config("--scratch", "curriculum").noise == "cycle"
 
 

@@ -8,28 +8,14 @@ still the clone, it resumes, and no server outlives the run."""
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
-from k2p.motion.errors import ServerError
-from k2p.motion.simspark import find_server
-
 pytestmark = [pytest.mark.simspark, pytest.mark.slow]
 KICK = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right.kf.toml"
-
-
-@pytest.fixture(scope="module")
-def install():
-    try:
-        return find_server()
-    except ServerError as exc:
-        if os.environ.get("CI") == "true":
-            pytest.fail(f"CI needs the server: {exc}")
-        pytest.skip(str(exc))
 
 
 def _k2p(*args: str, cwd: Path) -> dict:
@@ -46,7 +32,7 @@ def _servers() -> int:
     return len(out.split())
 
 
-def test_finetune_in_the_server_kicks_its_ball_resumes_and_leaves_no_server(install, tmp_path):
+def test_finetune_in_the_server_kicks_its_ball_resumes_and_leaves_no_server(simspark_install, tmp_path):
     _k2p("dataset", str(KICK), "-o", "kick.npz", cwd=tmp_path)
     _k2p("clone", "kick.npz", "-o", "clone.pt", "--epochs", "4000", cwd=tmp_path)
     before = _servers()

@@ -19,11 +19,7 @@ pytestmark = pytest.mark.simspark
 CYCLES = 150
 
 
-def _play_ut_kick(tmp_path):
-    return _play_ut_kick_for(tmp_path, CYCLES)
-
-
-def _play_ut_kick_for(tmp_path, cycles: int):
+def _play_ut_kick(tmp_path, cycles: int = CYCLES):
     """Play UT's type-0 kick in a local server whose MonitorLogger records every cycle; returns
     (the server's log, {game time: perceived joint angles})."""
     from k2p.motion.simspark.recording import record_kick
@@ -81,7 +77,7 @@ def test_a_kick_from_the_servers_own_log_cloned_kicks_as_far_in_the_server(tmp_p
     import subprocess
     import sys
 
-    log, _ = _play_ut_kick_for(tmp_path, cycles=250)
+    log, _ = _play_ut_kick(tmp_path, cycles=250)
 
     def k2p(*args: str) -> dict:
         out = subprocess.run([sys.executable, "-m", "k2p.cli", *args, "--json"], capture_output=True, text=True)

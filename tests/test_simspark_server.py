@@ -17,25 +17,15 @@ import pytest
 
 from k2p.motion.errors import ServerError
 from k2p.motion.joints import CYCLE_S, JOINTS_22, limits_rad
-from k2p.motion.simspark import AgentConnection, LocalServer, MonitorConnection, SimSparkWorld, find_server
+from k2p.motion.simspark import AgentConnection, LocalServer, MonitorConnection, SimSparkWorld
 from k2p.motion.world import KickWorld, WorldConfig
 
 pytestmark = pytest.mark.simspark
 
 
 @pytest.fixture(scope="module")
-def install():
-    try:
-        return find_server()
-    except ServerError as exc:
-        if os.environ.get("CI") == "true":
-            pytest.fail(f"CI needs the server: {exc}")
-        pytest.skip(str(exc))
-
-
-@pytest.fixture(scope="module")
-def server(install):
-    with LocalServer(install) as s:
+def server(simspark_install):
+    with LocalServer(simspark_install) as s:
         yield s
 
 
@@ -54,14 +44,14 @@ def _ut_kick():
     return source.make_policy
 
 
-def test_local_server_own_ports_and_always_stopped(install):
-    server = LocalServer(install).start()
+def test_local_server_own_ports_and_always_stopped(simspark_install):
+    server = LocalServer(simspark_install).start()
     process, folder = server.process, server.log_path.parent
     assert server.alive() and {server.agent_port, server.monitor_port}.isdisjoint({3100, 3200})
     server.stop()
     assert process.poll() is not None and not folder.exists() and not server.alive()
     with pytest.raises(ServerError):
-        with LocalServer(install) as s:
+        with LocalServer(simspark_install) as s:
             process = s.process
             raise ServerError("boom")
     assert process.poll() is not None
@@ -150,7 +140,7 @@ def test_trainer_places_ball_and_robot(server):
         monitor.close()
 
 
-def test_standing_start_matches_the_kick_world(install):
+def test_standing_start_matches_the_kick_world(simspark_install):
     kick = KickWorld(WorldConfig()).reset(ball_offset_m=(0.01, -0.02))
     with SimSparkWorld(WorldConfig()) as world:
         first = world.reset(ball_offset_m=(0.01, -0.02))
@@ -171,7 +161,7 @@ def test_standing_start_matches_the_kick_world(install):
     np.testing.assert_allclose(again.ball_pos_world, first.ball_pos_world, atol=2e-4)
 
 
-def test_dead_server_is_one_line_error(install):
+def test_dead_server_is_one_line_error(simspark_install):
     world = SimSparkWorld(WorldConfig())
     try:
         world.reset()
@@ -185,7 +175,7 @@ def test_dead_server_is_one_line_error(install):
     assert world.local is None
 
 
-def test_ut_kick_distance_as_measured_by_hand(install):
+def test_ut_kick_distance_as_measured_by_hand(simspark_install):
     """UT Austin Villa's kick (t0 right leg), no ball offset: 4.22 m in the server by hand
     (../shared/simspark/README.md); our client's protocol run must agree within 3 %."""
     from k2p.motion.evaluate import evaluate
@@ -197,7 +187,7 @@ def test_ut_kick_distance_as_measured_by_hand(install):
         assert not trial.fell and trial.counted
 
 
-def test_ut_kick_with_ball_offsets_as_measured_by_hand(install):
+def test_ut_kick_with_ball_offsets_as_measured_by_hand(simspark_install):
     """The same with the protocol's ±2 cm offsets, seed 0: 4.65 m by hand (the server README);
     our first 10 trials give 4.58 m (over 100: 4.12 ± 1.18 m, docs/simspark.md)."""
     from k2p.motion.evaluate import evaluate
@@ -207,7 +197,7 @@ def test_ut_kick_with_ball_offsets_as_measured_by_hand(install):
     assert report.fall_rate == 0.0 and report.accuracy == 1.0
 
 
-def test_bench_measures_the_server(install):
+def test_bench_measures_the_server(simspark_install):
     from k2p.motion.bench import run_bench
 
     r = run_bench(seconds=0.3, simspark=True)
@@ -215,7 +205,7 @@ def test_bench_measures_the_server(install):
     assert r.world_over_simspark == pytest.approx(r.world_cycles_per_s / r.simspark_cycles_per_s)
 
 
-def test_set_ball_velocity_by_difference_starts_at_the_placement(install):
+def test_set_ball_velocity_by_difference_starts_at_the_placement(simspark_install):
     with SimSparkWorld(WorldConfig()) as world:
         obs = world.reset()
         zero = np.zeros(len(JOINTS_22))

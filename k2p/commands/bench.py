@@ -72,6 +72,7 @@ def run(args: argparse.Namespace) -> int:
             robot = checkpoint.config.robot_type
             raise ConfigError(f"{args.clone} is a clone for robot {robot}, not --robot-type {config.robot_type}")
         clone = checkpoint.net
+    workload = f"k2p finetune of {args.clone}" if clone is not None else "a scratch actor"
     cores = os.cpu_count() or 1
     simspark = not args.no_simspark
     if simspark:
@@ -92,7 +93,6 @@ def run(args: argparse.Namespace) -> int:
         from k2p.finetune.bench import training_samples_per_s
         from k2p.motion.bench import bench_motion
 
-        workload = "k2p finetune of the clone" if clone is not None else "a scratch actor"
         print(f"k2p bench: measuring PPO training ({workload}) on {cores} worker process(es) ...", file=sys.stderr)
         train = training_samples_per_s(
             config,
@@ -123,8 +123,7 @@ def run(args: argparse.Namespace) -> int:
             )
     if train is not None:
         print(
-            f"PPO training ({'k2p finetune of ' + str(args.clone) if args.clone else 'scratch actor'}, "
-            f"{cores} worker processes): {train:,.0f} samples/s = "
+            f"PPO training ({workload}, {cores} worker processes): {train:,.0f} samples/s = "
             f"{train / results[0].world_cycles_per_s:.2f}x the 1-thread world rate"
         )
     return 0

@@ -121,7 +121,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def build_config(args: argparse.Namespace, robot_type):
-    from k2p.finetune.config import FinetuneConfig, PPOConfig, RewardSpec, run_defaults
+    """The run's config: the defaults of its kind of start (``run_defaults``), changed by every
+    option given."""
+    from dataclasses import replace
+
+    from k2p.finetune.config import RewardSpec, run_defaults
     from k2p.finetune.worlds import world_config
 
     world = {}
@@ -131,36 +135,35 @@ def build_config(args: argparse.Namespace, robot_type):
     if args.scratch:
         actor = "scratch" if args.scratch == "mlp" else "curriculum"
     defaults = run_defaults(actor)
-
-    def given(value, default):
-        return default if value is None else value
-
-    return FinetuneConfig(
+    ppo = {
+        "learning_rate": args.lr,
+        "value_learning_rate": args.value_lr,
+        "target_kl": args.target_kl,
+        "value_warmup": args.value_warmup,
+        "gamma": args.gamma,
+        "gae_lambda": args.gae_lambda,
+    }
+    given = {
+        "init_std": args.init_std,
+        "noise": args.noise,
+        "envs_per_worker": args.envs_per_worker,
+    }
+    return defaults.config(
         obs=args.obs,
         action=args.action,
         actor=actor,
         reward=RewardSpec.parse(args.reward),
         world=world_config(robot_type, **world),
-        ppo=PPOConfig(
-            learning_rate=given(args.lr, defaults.learning_rate),
-            value_learning_rate=given(args.value_lr, defaults.value_learning_rate),
-            update_epochs=args.epochs,
-            target_kl=given(args.target_kl, defaults.target_kl),
-            value_warmup=given(args.value_warmup, defaults.value_warmup),
-            gamma=given(args.gamma, defaults.gamma),
-            gae_lambda=given(args.gae_lambda, defaults.gae_lambda),
-        ),
+        ppo=replace(defaults.ppo, update_epochs=args.epochs, **{k: v for k, v in ppo.items() if v is not None}),
         samples=args.samples,
         workers=args.workers,
-        envs_per_worker=given(args.envs_per_worker, defaults.envs_per_worker),
         steps_per_env=args.steps_per_env,
         seed=args.seed,
-        init_std=given(args.init_std, defaults.init_std),
-        noise=given(args.noise, defaults.noise),
         noise_features=args.noise_features,
         critic=args.critic,
         checkpoint_every=args.checkpoint_every,
         sim=args.sim,
+        **{k: v for k, v in given.items() if v is not None},
     )
 
 
