@@ -2,8 +2,9 @@
 records a match: full scenes now and then, 0.005 deltas in between (``sparkmonitor.log``).
 
 The robot is beamed to (-5, 0), crouches into our standing pose and settles while game time
-stands still, the ball is put in front of its right foot (toe edge + ``ball_gap_m`` + radius +
-offset in x, ``ball_lateral_m`` + offset in y, as the kick world places it), then PlayOn and the
+stands still, the ball is put in front of its right foot where ``SimSparkWorld`` puts it (``world.ball_spot``:
+the front edge of the sole boxes + ``ball_gap_m`` + radius + offset in x, ``ball_lateral_m`` +
+offset in y, as the kick world places it), then PlayOn and the
 kick source plays for ``cycles`` cycles. The monitor connection only places the ball and drains
 the stream: a full scene asked for on it would reset the deltas the logger writes (the two share
 the server's cache of what was last sent), so the log is the one a match's observer gets.
@@ -24,9 +25,8 @@ from ..world.stand import hold_velocity_rad_s, standing_pose_rad
 from .agent import AgentConnection
 from .monitor import MonitorConnection
 from .server import LocalServer
+from .world import ball_spot, sole_sizes
 
-FOOT_HALF_LENGTH_M: float = 0.08
-"""From the foot part's centre to its toe edge (the Nao's foot box is 0.16 m long)."""
 SETTLE_CYCLES: int = 100
 
 
@@ -66,13 +66,7 @@ def record_kick(
             snap = monitor.receive()
             while monitor.sock.pending():
                 snap = monitor.receive()
-            foot = snap.robot_parts["rfoot"][:3, 3]
-            ball = (
-                foot[0] + FOOT_HALF_LENGTH_M + config.ball_gap_m + 0.042 + ball_offset_m[0],
-                foot[1] + config.ball_lateral_m + ball_offset_m[1],
-                0.042,
-            )
-            monitor.place_ball(np.array(ball))
+            monitor.place_ball(ball_spot(snap.robot_parts, sole_sizes(robot_type), config, ball_offset_m))
             monitor.play_mode("PlayOn")
             zero3 = np.zeros(3)
 

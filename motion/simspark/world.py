@@ -83,6 +83,36 @@ class ServerAddress:
         return cls(host or "127.0.0.1", agent, DEFAULT_MONITOR_PORT if monitor_port is None else monitor_port)
 
 
+def sole_sizes(robot_type: int) -> dict[str, tuple[float, ...]]:
+    """The box sizes of the parts a robot stands on, by monitor part name (``lfoot``, ``rtoe``, ...)."""
+    bodies = {b.base: b.size_ss for b in nao_table(robot_type).bodies}
+    return {f"{side}{b}": bodies[b] for side in "lr" for b in ("foot", "toe") if b in bodies}
+
+
+def ball_spot(
+    parts: dict[str, np.ndarray],
+    soles: dict[str, tuple[float, ...]],
+    config: WorldConfig,
+    offset_m: tuple[float, float],
+    foot: str = "right",
+) -> np.ndarray:
+    """The ball centre in the field frame, as ``KickWorld._place_ball`` puts it: ``ball_gap_m``
+    ahead of the front edge of ``foot``'s sole boxes (foot and toe, from the parts' transforms),
+    ``ball_lateral_m`` beside the foot, plus ``offset_m`` (the left foot's ball is the mirror
+    image of the right foot's)."""
+    side = foot[0]
+    mirror = -1.0 if foot == "left" else 1.0
+    toe_x = max(box_corners_world(parts[n], size)[:, 0].max() for n, size in soles.items() if n[0] == side)
+    foot_y = float(parts[f"{side}foot"][1, 3])
+    return np.array(
+        [
+            toe_x + config.ball_gap_m + BALL_RADIUS_M + offset_m[0],
+            foot_y + mirror * (config.ball_lateral_m + offset_m[1]),
+            BALL_RADIUS_M,
+        ]
+    )
+
+
 class SimSparkWorld:
     """One robot and the ball in rcssserver3d (a running one, or a local one of its own)."""
 
@@ -107,8 +137,7 @@ class SimSparkWorld:
         self.spot_field = np.array([spot_m[0], spot_m[1], 0.0])
         self.min_air_cycles, self.max_air_cycles = (round(t / CYCLE_S) for t in pose_time_s)
         self.settle_cycles = max(1, round(self.config.settle_s / CYCLE_S))
-        bodies = {b.base: b.size_ss for b in nao_table(self.robot_type).bodies}
-        self._sole_sizes = {f"{side}{b}": bodies[b] for side in "lr" for b in ("foot", "toe") if b in bodies}
+        self._sole_sizes = sole_sizes(self.robot_type)
         self.local: LocalServer | None = None
         self.agent: AgentConnection | None = None
         self.monitor: MonitorConnection | None = None
@@ -305,20 +334,7 @@ class SimSparkWorld:
         return SOLE_CLEARANCE_M - float(min(rel_z))
 
     def _ball_spot(self, offset_m: tuple[float, float], foot: str = "right") -> np.ndarray:
-        """The ball centre in the field frame, as ``KickWorld._place_ball`` puts it (in front of
-        ``foot``; the left foot's ball is the mirror image of the right foot's)."""
-        parts = self.snapshot.robot_parts  # type: ignore[union-attr]
-        side = foot[0]
-        mirror = -1.0 if foot == "left" else 1.0
-        toe_x = max(box_corners_world(parts[n], s)[:, 0].max() for n, s in self._sole_sizes.items() if n[0] == side)
-        foot_y = float(parts[f"{side}foot"][1, 3])
-        return np.array(
-            [
-                toe_x + self.config.ball_gap_m + BALL_RADIUS_M + offset_m[0],
-                foot_y + mirror * (self.config.ball_lateral_m + offset_m[1]),
-                BALL_RADIUS_M,
-            ]
-        )
+        return ball_spot(self.snapshot.robot_parts, self._sole_sizes, self.config, offset_m, foot)  # type: ignore[union-attr]
 
     # ---- one cycle -------------------------------------------------------------------------
 
