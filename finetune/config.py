@@ -17,7 +17,7 @@ from k2p.motion.world.config import WorldConfig
 
 from .worlds import check_simulator, world_config_from_dict
 
-OBS_KINDS: tuple[str, ...] = ("phase", "state")
+OBS_KINDS: tuple[str, ...] = ("phase", "ball", "state")
 ACTION_KINDS: tuple[str, ...] = ("reach", "pcontrol", "angle_speed")
 ACTORS: tuple[str, ...] = ("clone", "residual", "scratch", "curriculum")
 REWARD_TERMS: tuple[str, ...] = ("rnr", "rrr", "lateral", "height", "fall", "backswing")
@@ -133,8 +133,8 @@ class FinetuneConfig:
     policy chose the action of); the hold after the kick is simulated but not counted."""
 
     obs: str = "phase"
-    """``phase``: the time the action aims at (as published); ``state``: that time plus the robot
-    state and the ball (observation.py)."""
+    """``phase``: the time the action aims at (as published); ``ball``: that time and the ball
+    relative to the torso; ``state``: that time plus the robot state and the ball (observation.py)."""
     action: str = "reach"
     """How the action's joint targets become velocity commands (commands.py): ``reach`` (the
     clone's law: the hybrid start reproduces the clone exactly), ``pcontrol`` (the keyframe
@@ -194,9 +194,9 @@ class FinetuneConfig:
             raise ConfigError(
                 "actor 'clone' cannot drive action 'angle_speed' (no speed output); use residual or scratch"
             )
-        if self.obs == "state" and self.actor == "clone":
+        if self.obs != "phase" and self.actor == "clone":
             raise ConfigError(
-                "the clone sees time only: with obs 'state' use actor residual (clone + correction) or scratch"
+                f"the clone sees time only: with obs {self.obs!r} use actor residual (clone + correction) or scratch"
             )
         if actuation_kind(self.world.robot_type) == "pd":
             if self.action != "reach":

@@ -97,13 +97,13 @@ class KickEnv(gym.Env):
         self._step = 0
         if self.config.reward.risd:
             obs = self._reference_state_start()
-        self._obs = obs
+        self._obs = self._start = obs
         self._ball_start = self.world.ball_start_world.copy()
         self._touched = False
         self._foot_prev = self._foot().copy()
         self._terms = dict.fromkeys(self.weights, 0.0)
         self._return = 0.0
-        return observation_vector(self.config.env_obs, obs, self._aim), {}
+        return observation_vector(self.config.env_obs, obs, self._aim, self._start), {}
 
     def _reference_state_start(self):
         """Jump to a random cycle of the reference kick before its ball contact (RISD)."""
@@ -174,7 +174,8 @@ class KickEnv(gym.Env):
                 "length": self._step,
             }
         self._return += reward
-        return observation_vector(self.config.env_obs, self._obs, self._aim), float(reward), terminated, False, info
+        x = observation_vector(self.config.env_obs, self._obs, self._aim, self._start)
+        return x, float(reward), terminated, False, info
 
     def _cycle(self, action: np.ndarray | None):
         v, target = self.commander.command(self._step, action, self._obs.q_rad)

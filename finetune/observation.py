@@ -6,6 +6,10 @@ after the percept of cycle n acts in cycle n + 1 and the pose is reached at its 
 robot (the T1) t + 1 cycle (the PD target is the clone's pose at the end of this cycle).
 
 * ``phase`` (as published): that time alone, 1 value;
+* ``ball``: that time and where the ball lay when the kick began: its position relative to the
+  torso in the torso frame at the episode's first percept, 4 values. The phase plus the one thing
+  a kick must adapt to, held for the kick: no feedback of the joint state, and nothing that
+  changes once the ball is struck;
 * ``state``: that time, the joint angles (J) and velocities (J), gravity in the torso frame (3),
   the torso's angular velocity (gyro, 3), and the ball's position and velocity relative to the
   torso in the torso frame (3 + 3), which is what the agent perceives (vision sees the ball
@@ -27,7 +31,7 @@ AIM_CYCLES: dict[str, int] = {"velocity": 2, "pd": 1}
 
 
 def obs_size(kind: str, n_joints: int) -> int:
-    return 1 if kind == "phase" else 2 * n_joints + 13
+    return {"phase": 1, "ball": 4}.get(kind, 2 * n_joints + 13)
 
 
 def aim_cycles(robot_type) -> int:
@@ -50,15 +54,25 @@ def torso_rotation(quat_wxyz: np.ndarray) -> np.ndarray:
     )
 
 
-def observation_vector(kind: str, obs: Observation, aim: int = AIM_CYCLES["velocity"]) -> np.ndarray:
-    """The float32 vector of ``kind`` for one percept, aiming ``aim`` cycles ahead (see the
-    module docstring)."""
+def ball_in_torso(obs: Observation) -> np.ndarray:
+    """The ball's position relative to the torso in the torso frame [m]."""
+    return torso_rotation(obs.torso_quat_wxyz).T @ (np.asarray(obs.ball_pos_world) - np.asarray(obs.torso_pos_world))
+
+
+def observation_vector(
+    kind: str, obs: Observation, aim: int = AIM_CYCLES["velocity"], start: Observation | None = None
+) -> np.ndarray:
+    """The float32 vector of ``kind`` for one percept, aiming ``aim`` cycles ahead; ``start`` is
+    the episode's first percept (``ball`` reads the ball there; default ``obs``). See the module
+    docstring."""
     t = np.array([aim_time_s(obs.time_s, aim)])
     if kind == "phase":
         return t.astype(np.float32)
+    if kind == "ball":
+        return np.concatenate([t, ball_in_torso(obs if start is None else start)]).astype(np.float32)
     r_wt = torso_rotation(obs.torso_quat_wxyz)
+    ball_torso = ball_in_torso(obs)
     gravity_torso = r_wt.T @ np.array([0.0, 0.0, -1.0])
-    ball_torso = r_wt.T @ (np.asarray(obs.ball_pos_world) - np.asarray(obs.torso_pos_world))
     ball_vel_torso = r_wt.T @ np.asarray(obs.ball_vel_world)
     return np.concatenate(
         [

@@ -31,9 +31,11 @@ class FinetunedPolicy:
             ckpt.config.action, self.robot_type, ckpt.reference.kick_cycles, ckpt.reference.start_rad
         )
         self._aim = aim_cycles(self.robot_type)
+        self._start: Observation | None = None
 
     def reset(self, obs: Observation) -> None:
         self.commander.reset()
+        self._start = obs
 
     @torch.no_grad()
     def act(self, obs: Observation) -> Action:
@@ -43,7 +45,9 @@ class FinetunedPolicy:
             # Two identical rows: the clone's policy evaluates its net on two rows, and torch's
             # float32 kernels round a one-row batch differently; so the hybrid start's commands
             # are bit-identical to the clone's.
-            x = torch.from_numpy(np.repeat(observation_vector(self.config.obs, obs, self._aim)[None], 2, axis=0))
+            x = torch.from_numpy(
+                np.repeat(observation_vector(self.config.obs, obs, self._aim, self._start)[None], 2, axis=0)
+            )
             action = self.model(x)[0].numpy().astype(float)
         v, target = self.commander.command(step, action, np.asarray(obs.q_rad, dtype=float))
         return Action(joint_velocity_rad_s=v, q_target_rad=np.array(target), done=self.commander.done(step))

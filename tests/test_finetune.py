@@ -259,8 +259,9 @@ def test_hybrid_start_sends_the_clones_commands_cycle_by_cycle(clone, noise, cri
         assert np.array_equal(v_clone, v_ours) and done_clone == done_ours
 
 
-def test_residual_start_is_the_clone_too(clone):
-    config = small_config(actor="residual", obs="state")
+@pytest.mark.parametrize("obs_kind", ["ball", "state"])
+def test_residual_start_is_the_clone_too(clone, obs_kind):
+    config = small_config(actor="residual", obs=obs_kind)
     model = build_model(config, clone, 22)
     obs = torch.randn(5, model.spec.obs_size)
     obs[:, 0] = torch.linspace(0, 0.5, 5)
@@ -281,11 +282,37 @@ def test_a_state_critic_sees_the_ball_where_the_phase_actor_sees_time_alone(clon
     assert len(set(model.value(x).tolist())) == 4
 
 
+def test_the_ball_observation_is_the_time_and_where_the_ball_lies_from_the_torso(clone):
+    reference = clone_reference(clone)
+    ball = KickEnv(small_config(obs="ball", actor="residual"), reference)
+    state = KickEnv(small_config(obs="state", actor="residual"), reference)
+    rows = {}
+    for offset in ((0.0, 0.0), (0.02, -0.01)):
+        b, _ = ball.reset(seed=0, options={"ball_offset_m": offset})
+        s, _ = state.reset(seed=0, options={"ball_offset_m": offset})
+        assert b.shape == (4,) and b[0] == pytest.approx(0.04)
+        assert np.array_equal(b[1:], s[-6:-3])  # the state's ball, in the torso frame
+        rows[offset] = b
+    # the robot stands facing +x at the reset, so the torso frame's offset is the world's
+    moved = rows[(0.02, -0.01)][1:] - rows[(0.0, 0.0)][1:]
+    assert moved == pytest.approx([0.02, -0.01, 0.0], abs=1e-3)
+    assert 0.1 < rows[(0.0, 0.0)][1] < 0.3 and rows[(0.0, 0.0)][3] < -0.2  # ahead of and below the torso
+    # it is where the ball lay at the start, held through the kick while the torso and the ball move
+    start = rows[(0.02, -0.01)]
+    for _ in range(ball.reference.kick_cycles - 1):
+        b, *_ = ball.step(ball.reference.targets_rad[ball._step])
+        s, *_ = state.step(state.reference.targets_rad[state._step])
+        assert np.array_equal(b[1:], start[1:]) and b[0] == s[0]
+    assert np.abs(s[-6:-3] - start[1:]).max() > 0.01  # the state's ball has moved in the torso frame
+    with pytest.raises(ConfigError, match="obs 'ball'"):
+        FinetuneConfig(obs="ball")  # the clone cannot read it: a correction must
+
+
 def test_env_passes_gymnasiums_and_sb3s_checkers(clone):
     from gymnasium.utils.env_checker import check_env as gym_check
     from stable_baselines3.common.env_checker import check_env as sb3_check
 
-    for obs_kind, actor in (("phase", "clone"), ("state", "residual")):
+    for obs_kind, actor in (("phase", "clone"), ("ball", "residual"), ("state", "residual")):
         env = KickEnv(small_config(obs=obs_kind, actor=actor), clone_reference(clone))
         gym_check(env, skip_render_check=True)
         import warnings
@@ -561,6 +588,8 @@ def test_a_run_from_the_clone_defaults_to_the_recipe_and_a_scratch_run_to_its_ow
     assert hybrid == HYBRID_DEFAULTS.config(world=hybrid.world, steps_per_env=hybrid.steps_per_env)
     assert config("--samples", "300000", "--checkpoint-every", "5") == FINETUNE
     assert config("--residual").noise == "episode"
+    ball = config("--obs", "ball")  # the clone cannot read the ball: a correction of it learns
+    assert (ball.obs, ball.actor, ball.noise, ball.init_std) == ("ball", "residual", "episode", 0.01)
     assert config("--lr", "3e-5", "--noise", "cycle").ppo.learning_rate == 3e-5
     assert config("--noise", "cycle").noise == "cycle"
     scratch = config("--scratch")

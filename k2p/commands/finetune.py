@@ -25,7 +25,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="reward terms and modifiers joined by +, a term may carry :weight (terms: rnr rrr lateral "
         "height fall backswing; modifiers: risd ret; default rnr+lateral+fall+ret)",
     )
-    parser.add_argument("--obs", choices=("phase", "state"), default="phase", help="observation (default phase)")
+    parser.add_argument(
+        "--obs",
+        choices=("phase", "ball", "state"),
+        default="phase",
+        help="observation: the kick's time (phase, as published), that and the ball (ball), or the robot state too "
+        "(state); ball and state train a correction of the frozen clone (default phase)",
+    )
     parser.add_argument(
         "--action",
         choices=("reach", "pcontrol", "angle_speed"),
@@ -131,7 +137,7 @@ def build_config(args: argparse.Namespace, robot_type):
     world = {}
     if args.ball_offset is not None:
         world["ball_offset_range_m"] = args.ball_offset
-    actor = "residual" if args.residual or (args.obs == "state" and not args.scratch) else "clone"
+    actor = "residual" if args.residual or (args.obs != "phase" and not args.scratch) else "clone"
     if args.scratch:
         actor = "scratch" if args.scratch == "mlp" else "curriculum"
     defaults = run_defaults(actor)
