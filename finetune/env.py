@@ -29,7 +29,7 @@ from k2p.motion.world.ball import rolling_stop_distance_m
 from . import ENV_ID, register  # noqa: F401 (re-exported: the id and its registration live in the package)
 from .commands import Commander, action_size
 from .config import FinetuneConfig
-from .observation import aim_cycles, obs_size, observation_vector
+from .observation import Observer, obs_size
 from .reference import Reference
 from .rewards import TERMS, StepState
 from .worlds import robot_world, world_config
@@ -61,7 +61,7 @@ class KickEnv(gym.Env):
         robot = robot_world(rt, config.sim)
         self.world = robot.make(config.world)
         self.n_joints = len(self.world.joint_names)
-        self._aim = aim_cycles(rt)
+        self._observer = Observer(config.env_obs, rt)
         self.commander = Commander(config.action, rt, reference.kick_cycles, reference.start_rad)
         lower, upper = limits_rad(rt)
         if config.action == "angle_speed":
@@ -97,13 +97,13 @@ class KickEnv(gym.Env):
         self._step = 0
         if self.config.reward.risd:
             obs = self._reference_state_start()
-        self._obs = self._start = obs
+        self._obs = obs
         self._ball_start = self.world.ball_start_world.copy()
         self._touched = False
         self._foot_prev = self._foot().copy()
         self._terms = dict.fromkeys(self.weights, 0.0)
         self._return = 0.0
-        return observation_vector(self.config.env_obs, obs, self._aim, self._start), {}
+        return self._observer.reset(obs), {}
 
     def _reference_state_start(self):
         """Jump to a random cycle of the reference kick before its ball contact (RISD)."""
@@ -174,8 +174,7 @@ class KickEnv(gym.Env):
                 "length": self._step,
             }
         self._return += reward
-        x = observation_vector(self.config.env_obs, self._obs, self._aim, self._start)
-        return x, float(reward), terminated, False, info
+        return self._observer.vector(self._obs), float(reward), terminated, False, info
 
     def _cycle(self, action: np.ndarray | None):
         v, target = self.commander.command(self._step, action, self._obs.q_rad)

@@ -54,24 +54,26 @@ def torso_rotation(quat_wxyz: np.ndarray) -> np.ndarray:
     )
 
 
-def ball_in_torso(obs: Observation) -> np.ndarray:
-    """The ball's position relative to the torso in the torso frame [m]."""
-    return torso_rotation(obs.torso_quat_wxyz).T @ (np.asarray(obs.ball_pos_world) - np.asarray(obs.torso_pos_world))
+def ball_in_torso(obs: Observation, r_wt: np.ndarray | None = None) -> np.ndarray:
+    """The ball's position relative to the torso in the torso frame [m] (``r_wt``: the torso's
+    world-from-torso rotation, if already computed)."""
+    r_wt = torso_rotation(obs.torso_quat_wxyz) if r_wt is None else r_wt
+    return r_wt.T @ (np.asarray(obs.ball_pos_world) - np.asarray(obs.torso_pos_world))
 
 
 def observation_vector(
-    kind: str, obs: Observation, aim: int = AIM_CYCLES["velocity"], start: Observation | None = None
+    kind: str, obs: Observation, aim: int = AIM_CYCLES["velocity"], start_ball: np.ndarray | None = None
 ) -> np.ndarray:
-    """The float32 vector of ``kind`` for one percept, aiming ``aim`` cycles ahead; ``start`` is
-    the episode's first percept (``ball`` reads the ball there; default ``obs``). See the module
-    docstring."""
+    """The float32 vector of ``kind`` for one percept, aiming ``aim`` cycles ahead; ``ball`` takes
+    ``start_ball``, the ball in the torso frame at the episode's first percept (default: this
+    percept's). See the module docstring."""
     t = np.array([aim_time_s(obs.time_s, aim)])
     if kind == "phase":
         return t.astype(np.float32)
     if kind == "ball":
-        return np.concatenate([t, ball_in_torso(obs if start is None else start)]).astype(np.float32)
+        return np.concatenate([t, ball_in_torso(obs) if start_ball is None else start_ball]).astype(np.float32)
     r_wt = torso_rotation(obs.torso_quat_wxyz)
-    ball_torso = ball_in_torso(obs)
+    ball_torso = ball_in_torso(obs, r_wt)
     gravity_torso = r_wt.T @ np.array([0.0, 0.0, -1.0])
     ball_vel_torso = r_wt.T @ np.asarray(obs.ball_vel_world)
     return np.concatenate(
@@ -85,3 +87,21 @@ def observation_vector(
             ball_vel_torso,
         ]
     ).astype(np.float32)
+
+
+class Observer:
+    """The observation vectors of one episode after another for a robot, as the env and the
+    evaluated policy build them: ``reset(first percept)``, then ``vector(percept)`` each cycle
+    (the ``ball`` kind keeps the first percept's ball)."""
+
+    def __init__(self, kind: str, robot_type) -> None:
+        self.kind = kind
+        self.aim = aim_cycles(robot_type)
+        self._start_ball: np.ndarray | None = None
+
+    def reset(self, obs: Observation) -> np.ndarray:
+        self._start_ball = ball_in_torso(obs) if self.kind == "ball" else None
+        return self.vector(obs)
+
+    def vector(self, obs: Observation) -> np.ndarray:
+        return observation_vector(self.kind, obs, self.aim, self._start_ball)

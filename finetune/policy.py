@@ -15,7 +15,7 @@ from k2p.motion.policy import Action, Observation
 
 from .checkpoint import Checkpoint, load_checkpoint
 from .commands import Commander
-from .observation import aim_cycles, observation_vector
+from .observation import Observer
 
 
 class FinetunedPolicy:
@@ -30,12 +30,11 @@ class FinetunedPolicy:
         self.commander = Commander(
             ckpt.config.action, self.robot_type, ckpt.reference.kick_cycles, ckpt.reference.start_rad
         )
-        self._aim = aim_cycles(self.robot_type)
-        self._start: Observation | None = None
+        self._observer = Observer(ckpt.config.obs, self.robot_type)
 
     def reset(self, obs: Observation) -> None:
         self.commander.reset()
-        self._start = obs
+        self._observer.reset(obs)
 
     @torch.no_grad()
     def act(self, obs: Observation) -> Action:
@@ -45,9 +44,7 @@ class FinetunedPolicy:
             # Two identical rows: the clone's policy evaluates its net on two rows, and torch's
             # float32 kernels round a one-row batch differently; so the hybrid start's commands
             # are bit-identical to the clone's.
-            x = torch.from_numpy(
-                np.repeat(observation_vector(self.config.obs, obs, self._aim, self._start)[None], 2, axis=0)
-            )
+            x = torch.from_numpy(np.repeat(self._observer.vector(obs)[None], 2, axis=0))
             action = self.model(x)[0].numpy().astype(float)
         v, target = self.commander.command(step, action, np.asarray(obs.q_rad, dtype=float))
         return Action(joint_velocity_rad_s=v, q_target_rad=np.array(target), done=self.commander.done(step))
