@@ -55,6 +55,22 @@ def test_eval_of_a_ut_file_says_which_skill_and_foot_and_kicks_the_left_ball(cap
     assert report["accuracy"] == 1.0 and report["distance_mean_m"] > 4.0  # not 7 %, 0.18 m
 
 
+def test_eval_warns_when_the_offset_range_puts_balls_inside_the_foot(capsys):
+    """--ball-offset 0.06 is wider than the 3 cm gap before the toe: the warning counts the
+    balls that start inside the foot; at the default ±2 cm there is none."""
+    from k2p.commands._options import say_balls_inside
+    from k2p.motion.evaluate import TrialSetup
+    from k2p.motion.world.ball_start import balls_inside_robot
+    from k2p.motion.world.config import WorldConfig
+
+    wide = WorldConfig(ball_offset_range_m=0.06)
+    say_balls_inside("eval", wide, 100, 0, TrialSetup("right"))
+    n = len(balls_inside_robot(wide, 100, 0))
+    assert capsys.readouterr().err.startswith(f"k2p eval: warning: {n} of the 100 balls start inside the right foot")
+    say_balls_inside("eval", WorldConfig(), 100, 0, TrialSetup("right"))
+    assert capsys.readouterr().err == ""
+
+
 def test_info_says_which_foot_kicks(capsys):
     rc, out, _ = _run(capsys, "info", external("dreamwing3d/Apollo_Open_Motion/Kick_15M_t0_Left.txt"), "--json")
     assert rc == 0 and json.loads(out)["kicking_foot"].startswith("left")

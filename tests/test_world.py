@@ -332,3 +332,29 @@ def test_cycle_torque_rule_keeps_each_cycles_impulse_under_the_cap(monkeypatch):
     impulse = np.array([tau[cycle == c].sum(axis=0) * world.model.opt.timestep for c in np.unique(cycle)])
     assert impulse.max() <= 10.0 * 0.02 * (1 + 1e-9)
     assert tau.max() > 10.0, "no motor used the early impulse"
+
+
+def test_a_ball_offset_past_the_gap_starts_inside_the_foot_and_is_pushed_away():
+    """The ball lies ball_gap_m (3 cm) ahead of the toe plus the offset: up to the gap it starts
+    clear and stays at rest; 4 cm or more closer it starts inside the foot, which pushes it away
+    while the robot only stands (why a ±6 cm evaluation misses those balls)."""
+    from k2p.motion.simulator import trial_ball_offset
+    from k2p.motion.world.ball_start import balls_inside_robot
+
+    world = KickWorld(WorldConfig())
+    for dx, inside in ((0.0, False), (-0.03, False), (-0.045, True), (-0.06, True)):
+        world.reset(ball_offset_m=(dx, 0.0))
+        start = world.data.qpos[world._bq].copy()
+        assert (world.ball_inside_robot_m() > 0.0) is inside
+        if inside:  # the overlap is of the order of the offset past the gap (ball radius 4.2 cm)
+            assert 0.002 < world.ball_inside_robot_m() < -dx - 0.03 + 0.01
+        for _ in range(25):
+            world._advance(hold_velocity_rad_s(world.stand_pose_rad, world.data.qpos[world._jq]))
+        moved_m = world.data.qpos[world._bq] - start
+        assert (moved_m > 0.01) if inside else (abs(moved_m) < 1e-4)
+    config = WorldConfig(ball_offset_range_m=0.06)
+    inside = balls_inside_robot(config, 100, 0)
+    xs = [trial_ball_offset(0, i, 0.06)[0] for i in range(100)]
+    assert 5 < len(inside) < 30  # uniform in ±6 cm: about a sixth of the balls lie 4–6 cm closer
+    assert all(xs[i] < -0.035 for i in inside)  # some closer ones lie beside the toe (their y offset)
+    assert balls_inside_robot(WorldConfig(), 100, 0) == []  # ±2 cm: within the gap

@@ -107,6 +107,24 @@ def say_foot(command: str, name: str, setup: TrialSetup, protocol: Protocol) -> 
     note(command, f"{name}: ball in front of the {setup.foot} foot ({how})")
 
 
+def say_balls_inside(command: str, config, trials: int, seed: int, setup: TrialSetup) -> None:
+    """Warn when the offset range puts some trials' balls inside the kicking foot (the Nao's
+    kick world finds them; the server places the ball from the same sole boxes)."""
+    from k2p.motion.world.ball_start import balls_inside_robot
+    from k2p.motion.world.config import WorldConfig
+
+    if not isinstance(config, WorldConfig):
+        return
+    inside = balls_inside_robot(config, trials, seed, setup.foot, setup.start_pose_rad)
+    if inside:
+        print(
+            f"k2p {command}: warning: {len(inside)} of the {trials} balls start inside the {setup.foot} foot: "
+            f"--ball-offset {config.ball_offset_range_m:g} is more than the {config.ball_gap_m:g} m gap in front "
+            f"of its toe; the foot pushes those balls away before the kick",
+            file=sys.stderr,
+        )
+
+
 def add_robot_option(parser: argparse.ArgumentParser, derived: str | None = None) -> None:
     """--robot nao|t1: which robot kicks (a Nao kick file with --robot t1 is retargeted to the T1);
     ``derived``: the input that records its robot (``--robot`` then defaults to it and must agree)."""

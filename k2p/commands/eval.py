@@ -25,6 +25,7 @@ from ._options import (
     load_kick_source,
     protocol_from,
     robot_kick_source,
+    say_balls_inside,
     say_foot,
     world_config_from,
     world_factory_from,
@@ -53,6 +54,7 @@ def run(args: argparse.Namespace) -> int:
     protocol = protocol_from(args)
     setup = prepare(source.make_policy, protocol)
     say_foot("eval", source.name, setup, protocol)
+    say_balls_inside("eval", config, args.trials, args.seed, setup)
     make_world = world_factory_from(args)
     workers = args.workers or (1 if getattr(args, "server", None) is not None else os.cpu_count() or 1)
     with tqdm(total=args.trials, desc=f"eval {source.name}", unit="kick", file=sys.stderr, disable=None) as bar:

@@ -79,9 +79,11 @@ class KickWorld:
             np.array([m.geom(f"{b}_geom").id for b in side if _has_geom(m, f"{b}_geom")]) for side in feet
         ]
         self._sole_geoms = np.concatenate(self._foot_geoms)
+        self._robot_colliders = np.array(
+            [g for g in range(m.ngeom) if m.body_rootid[m.geom_bodyid[g]] == torso and m.geom_contype[g]]
+        )
         self.ball_contact: ServerBallContact | None = None
         if self.config.ball_contact == "server":
-            colliders = [g for g in range(m.ngeom) if m.body_rootid[m.geom_bodyid[g]] == torso and m.geom_contype[g]]
             held = self._jv if self.config.ball_contact_motors == "hold" else None
             c = self.config
             pose = (
@@ -90,7 +92,7 @@ class KickWorld:
                 else None
             )
             self.ball_contact = ServerBallContact(
-                m, self._ball_body, m.geom(BALL_GEOM).id, np.array(colliders), held, c.ball_contact_field, pose
+                m, self._ball_body, m.geom(BALL_GEOM).id, self._robot_colliders, held, c.ball_contact_field, pose
             )
         self._sole_body_geoms = (m.geom("lfoot_geom").id, m.geom("rfoot_geom").id)
         self.stand_pose_rad = standing_pose_rad(self.robot_type)
@@ -179,6 +181,17 @@ class KickWorld:
         mujoco.mj_forward(m, d)
         self.ball_start_world = pos
         self.ball_offset_m = (float(offset_m[0]), float(offset_m[1]))
+
+    def ball_inside_robot_m(self) -> float:
+        """How deep the ball lies inside the robot's bodies now [m]; 0 when it is clear of them.
+        An offset that brings the ball within the toe puts it inside the foot (``--ball-offset``
+        beyond ``ball_gap_m``): the contact then pushes it out and it rolls away before the kick."""
+        m, d = self.model, self.data
+        ball = m.geom(BALL_GEOM).id
+        depth = 0.0
+        for g in self._robot_colliders:
+            depth = max(depth, -mujoco.mj_geomDistance(m, d, ball, int(g), 0.01, None))
+        return depth
 
     def put_observed(
         self, obs: Observation, before: Observation | None = None, after: Observation | None = None
