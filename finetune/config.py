@@ -130,7 +130,12 @@ class PPOConfig:
 @dataclass(frozen=True)
 class FinetuneConfig:
     """One fine-tuning run (or baseline). Samples are agent decisions (control cycles the
-    policy chose the action of); the hold after the kick is simulated but not counted."""
+    policy chose the action of); the hold after the kick is simulated but not counted.
+
+    The field defaults are generic PPO numbers, not a recipe: build a run as ``k2p finetune``
+    does, with ``run_defaults(actor).config(...)`` (``HYBRID_DEFAULTS`` from the clone,
+    ``SCRATCH_DEFAULTS`` from scratch), which sets the PPO numbers, noise and layout that
+    docs/finetune.md measured."""
 
     obs: str = "phase"
     """``phase``: the time the action aims at (as published); ``ball``: that time and the ball
