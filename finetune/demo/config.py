@@ -1,12 +1,14 @@
 """DemoConfig: every number of a ``k2p demo`` run, frozen and validated once.
 
-The fine-tuning settings live here and nowhere else: ``FINETUNE`` is the recipe of
-docs/finetune.md that kicked furthest there (clone actor, phase observation, the critic seeing the
-same, reach law, ``rnr+lateral+fall+ret``, episode noise of std 0.01 rad, learning rate 1e-4
-and the critic's 1e-3 after 5 updates of the critic alone, γ = λ = 1, no KL stop, 8 worlds per
-worker), with two of the clone's kicks per env and update (``kicks_per_update``, as ``k2p
-finetune`` takes them), so that every update ends episodes and the learning curve has a kick
-distance. ``FULL`` and ``QUICK`` differ only in their budgets.
+The fine-tuning settings live here and nowhere else: ``FINETUNE`` is the run of
+docs/finetune.md that kicked furthest there, ``k2p finetune clone.pt --obs ball --samples
+1000000``: the clone frozen plus a correction that sees the time and where the ball lay when the
+kick began (actor residual, observation ball, the critic seeing the same), reach law,
+``rnr+lateral+fall+ret``, episode noise of std 0.01 rad, learning rate 1e-4 and the critic's 1e-3
+after 5 updates of the critic alone, γ = λ = 1, no KL stop, 8 worlds per worker, with two of the
+clone's kicks per env and update (``kicks_per_update``, as ``k2p finetune`` takes them), so that
+every update ends episodes and the learning curve has a kick distance. ``FULL`` and ``QUICK``
+differ only in their budgets.
 """
 
 from __future__ import annotations
@@ -24,10 +26,10 @@ from ..reference import KICKS_PER_UPDATE
 DEFAULT_KICK: Path = Path(__file__).resolve().parents[2] / "keyframes" / "k2p_kick_right.kf.toml"
 """Our default kick, shipped in the repository's ``keyframes/``."""
 
-FINETUNE = HYBRID_DEFAULTS.config(samples=300_000, workers=2, checkpoint_every=5)
-"""The fine-tuning run of the full demo: ``k2p finetune``'s defaults for a run from the clone
-(docs/finetune.md's furthest-kicking recipe); its ``steps_per_env`` is set from the clone
-(``DemoConfig.kicks_per_update``)."""
+FINETUNE = HYBRID_DEFAULTS.config(obs="ball", actor="residual", samples=1_000_000, workers=2, checkpoint_every=5)
+"""The fine-tuning run of the full demo: ``k2p finetune clone.pt --obs ball --samples 1000000``
+(``k2p finetune``'s defaults for a run from the clone, the ball observation); its
+``steps_per_env`` is set from the clone (``DemoConfig.kicks_per_update``)."""
 
 
 @dataclass(frozen=True)
