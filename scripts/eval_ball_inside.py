@@ -6,7 +6,7 @@
 The protocol's ball lies 3 cm (``ball_gap_m``) ahead of the toe plus the trial's offset, so an
 offset range wider than that puts some balls inside the foot at the start (``k2p eval`` warns);
 the foot pushes them away before the kick (tests/test_world.py). This prints the report's
-figures for the two groups of trials, found as ``k2p eval`` finds them (``balls_inside_robot``,
+summary line for each of the two groups of trials, found as ``k2p eval`` finds them (``balls_inside_robot``,
 the report's seed and foot, the offset range given; the standing start).
 """
 
@@ -16,8 +16,9 @@ import argparse
 import json
 from pathlib import Path
 
-import numpy as np
-
+from k2p.finetune.demo.report import report_from_dict
+from k2p.motion.errors import FormatError
+from k2p.motion.report import KickReport
 from k2p.motion.world.ball_start import balls_inside_robot
 from k2p.motion.world.config import WorldConfig
 
@@ -27,15 +28,18 @@ def main() -> None:
     parser.add_argument("report", type=Path, help="k2p eval --trials-out --json output")
     parser.add_argument("--ball-offset", type=float, required=True, help="the eval's --ball-offset [m]")
     args = parser.parse_args()
-    report = json.loads(args.report.read_text())
-    trials = report["results"]
-    widest = max(abs(v) for t in trials for v in t["ball_offset_m"])
+    try:
+        report = report_from_dict(json.loads(args.report.read_text()), str(args.report))
+    except (FormatError, ValueError) as exc:
+        parser.error(str(exc))
+    trials = report.results
+    widest = max(abs(v) for t in trials for v in t.ball_offset_m)
     if widest > args.ball_offset + 1e-12:
         parser.error(
             f"{args.report}: a trial's ball offset is {widest:.4f} m, wider than --ball-offset {args.ball_offset:g}"
         )
-    config = WorldConfig(robot_type=report["robot_type"], ball_offset_range_m=args.ball_offset)
-    inside = set(balls_inside_robot(config, len(trials), report["seed"], report["foot"]))
+    config = WorldConfig(robot_type=report.robot_type, ball_offset_range_m=args.ball_offset)
+    inside = set(balls_inside_robot(config, len(trials), report.seed, report.foot))
     for name, group in (
         ("inside", [t for i, t in enumerate(trials) if i in inside]),
         ("clear", [t for i, t in enumerate(trials) if i not in inside]),
@@ -43,13 +47,8 @@ def main() -> None:
         if not group:
             print(f"{name}: no trials")
             continue
-        d = np.array([t["distance_m"] for t in group])
-        counted = sum(t["counted"] for t in group)
-        falls = sum(t["fell"] for t in group)
-        print(
-            f"{name}: {len(group)} trials, accuracy {100 * counted / len(group):.0f} %, "
-            f"distance {d.mean():.2f} ± {d.std():.2f} m, falls {100 * falls / len(group):.0f} %"
-        )
+        part = KickReport.from_results(f"{report.source}, {name}", report.robot_type, report.seed, group, report.foot)
+        print(part.summary_line())
 
 
 if __name__ == "__main__":

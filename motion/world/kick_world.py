@@ -28,7 +28,7 @@ from ..policy import Action, Observation
 from ..simulator import trial_ball_offset
 from .actuation import Actuation
 from .ball import BALL_RADIUS_M
-from .ball_contact import ServerBallContact
+from .ball_contact import ServerBallContact, find_contacts
 from .config import WorldConfig
 from .placement import box_corners_world, place_on_ground
 from .rows import cross_rows
@@ -185,13 +185,10 @@ class KickWorld:
     def ball_inside_robot_m(self) -> float:
         """How deep the ball lies inside the robot's bodies now [m]; 0 when it is clear of them.
         An offset that brings the ball within the toe puts it inside the foot (``--ball-offset``
-        beyond ``ball_gap_m``): the contact then pushes it out and it rolls away before the kick."""
-        m, d = self.model, self.data
-        ball = m.geom(BALL_GEOM).id
-        depth = 0.0
-        for g in self._robot_colliders:
-            depth = max(depth, -mujoco.mj_geomDistance(m, d, ball, int(g), 0.01, None))
-        return depth
+        beyond ``ball_gap_m``): the contact then pushes it out and it rolls away before the kick. The
+        test is the server rule's own (``ball_contact.find_contacts``) in the present kinematics."""
+        contacts = find_contacts(self.model, self.data, self.model.geom(BALL_GEOM).id, self._robot_colliders)
+        return max((c.depth_m for c in contacts), default=0.0)
 
     def put_observed(
         self, obs: Observation, before: Observation | None = None, after: Observation | None = None
