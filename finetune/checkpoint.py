@@ -54,6 +54,7 @@ def build_model(config: FinetuneConfig, clone: CloneNet | None, n_joints: int, k
         noise=config.noise,
         noise_features=config.noise_features,
         kick_s=kick_cycles * CYCLE_S,
+        obs_min_std=config.obs_min_std,
     )
     assert spec.action_size == action_size(config.action, n_joints)
     stand = torch.as_tensor(standing_pose_rad(config.world.robot_type), dtype=torch.float32)

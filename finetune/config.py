@@ -174,6 +174,13 @@ class FinetuneConfig:
     value then knows where the ball lies, which the phase does not tell)."""
     hidden: tuple[int, ...] = (64, 64)
     """Critic, residual and scratch nets: tanh layers."""
+    obs_min_std: float = 0.01
+    """Floor of the observation normaliser's per-feature standard deviation, in the features' own
+    units (s, m, rad, rad/s): every gain at most 100. Without it (0) a feature constant in training
+    (the ``ball`` observation's height) is scaled by 10⁴, and the server's robot, standing 0.9 mm
+    lower than ours, reaches the policy 4 standard units off (docs/finetune.md). A phase-only run
+    normalises bit for bit as with 0 (its one feature, the time, varies by a second). Checkpoints
+    written before the floor existed load with 0, as they were trained."""
     hold_s: float = 1.0
     """After the kick ends the robot holds its last target this long (the protocol's fall check)."""
     scratch_duration_s: float = 0.0
@@ -225,7 +232,7 @@ class FinetuneConfig:
         if not self.hidden or min(self.hidden) < 1:
             raise ConfigError(f"hidden sizes must be positive, got {self.hidden!r}")
         _positive(self, ("init_std",))
-        for name in ("hold_s", "scratch_duration_s"):
+        for name in ("hold_s", "scratch_duration_s", "obs_min_std"):
             if not (math.isfinite(getattr(self, name)) and getattr(self, name) >= 0):
                 raise ConfigError(f"{name} must be >= 0, got {getattr(self, name)!r}")
 
@@ -255,6 +262,7 @@ class FinetuneConfig:
         data = json.loads(text)
         nested = {"reward": RewardSpec, "ppo": PPOConfig}
         kw = {}
+        data.setdefault("obs_min_std", 0.0)  # runs from before the floor were trained without it
         for f in fields(cls):
             if f.name not in data:
                 continue

@@ -42,6 +42,8 @@ class ModelSpec:
     """The span of the phase features [s] (the kick's length)."""
     critic_obs_size: int = 0
     """The critic's observation (0: the actor's); the actor's is its first ``obs_size`` elements."""
+    obs_min_std: float = 0.0
+    """The normaliser's floor on each feature's standard deviation (``ObsNormaliser``; 0: none)."""
 
     @property
     def input_size(self) -> int:
@@ -54,11 +56,17 @@ class ModelSpec:
 
 
 class ObsNormaliser(nn.Module):
-    """Running mean and variance of observations (parallel Welford update), as buffers."""
+    """Running mean and variance of observations (parallel Welford update), as buffers.
 
-    def __init__(self, size: int, clip: float = 10.0) -> None:
+    ``min_std`` floors each feature's standard deviation, in the feature's own units. Without it a
+    feature that never varies in training is divided by √1e-8 = 1e-4: the ball's height in the
+    torso frame is the same in every kick of our world, and the server's, 0.4 mm off, reaches the
+    policy as 4 standard units on weights that were never trained (docs/finetune.md)."""
+
+    def __init__(self, size: int, clip: float = 10.0, min_std: float = 0.0) -> None:
         super().__init__()
         self.clip = clip
+        self.min_std = min_std
         self.register_buffer("mean", torch.zeros(size, dtype=torch.float64))
         self.register_buffer("var", torch.ones(size, dtype=torch.float64))
         self.register_buffer("count", torch.tensor(1e-4, dtype=torch.float64))
@@ -77,7 +85,10 @@ class ObsNormaliser(nn.Module):
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         """Normalise ``x``, which may be a prefix of the observation the statistics are of."""
         n = x.shape[-1]
-        z = (x - self.mean[:n].to(x.dtype)) / torch.sqrt(self.var[:n].to(x.dtype) + 1e-8)
+        std = torch.sqrt(self.var[:n].to(x.dtype) + 1e-8)
+        if self.min_std > 0:
+            std = std.clamp(min=self.min_std)
+        z = (x - self.mean[:n].to(x.dtype)) / std
         return z.clamp(-self.clip, self.clip)
 
 
@@ -105,7 +116,7 @@ class ActorCritic(nn.Module):
         super().__init__()
         self.spec = spec
         j, a = spec.n_joints, spec.action_size
-        self.normaliser = ObsNormaliser(spec.input_size)
+        self.normaliser = ObsNormaliser(spec.input_size, min_std=spec.obs_min_std)
         self.base: CloneNet | None = None
         self.correction: nn.Sequential | None = None
         if spec.actor in ("clone", "residual"):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import signal
@@ -68,6 +69,36 @@ def test_normaliser_matches_numpy_statistics():
         norm.update(chunk)
     assert torch.allclose(norm.mean.float(), x.mean(0), atol=1e-4)
     assert torch.allclose(norm.var.float(), x.var(0, unbiased=False), rtol=1e-3)
+
+
+def test_a_feature_constant_in_training_reaches_the_policy_scaled_by_1e4_unless_floored():
+    """The ``ball`` observation's height is the same in every kick of our world (-0.3276 m in the
+    torso frame), the server's 0.4 mm higher: divided by √(var + 1e-8) that is about 4 standard units;
+    with a 0.01 floor 0.04. Features that vary more than the floor are normalised bit for bit as
+    without it."""
+    g = torch.Generator().manual_seed(0)
+    train = torch.stack(
+        [torch.rand(6272, generator=g) * 3.9, 0.1836 + 0.02 * (2 * torch.rand(6272, generator=g) - 1)], 1
+    )
+    train = torch.cat([train, torch.full((6272, 1), -0.3276)], 1)
+    plain, floored = ObsNormaliser(3), ObsNormaliser(3, min_std=0.01)
+    for norm in (plain, floored):
+        for _ in range(20):  # 20 updates of a run: the start's unit variance has faded
+            norm.update(train)
+    server = torch.tensor([[1.0, 0.1835, -0.3272]])
+    assert float(plain(server)[0, 2]) > 3.0
+    assert abs(float(floored(server)[0, 2])) < 0.05
+    assert torch.equal(plain(train[:, :2]), floored(train[:, :2]))
+    assert torch.equal(plain(server)[:, :2], floored(server)[:, :2])
+
+    config = FinetuneConfig(actor="scratch", obs="ball")
+    assert build_model(config, None, 22, kick_cycles=25).normaliser.min_std == 0.01  # the default
+    assert FinetuneConfig.from_json(config.with_(obs_min_std=0.02).to_json()).obs_min_std == 0.02
+    old = json.loads(config.to_json())
+    del old["obs_min_std"]  # a run from before the floor: loaded as it was trained
+    assert FinetuneConfig.from_json(json.dumps(old)).obs_min_std == 0.0
+    with pytest.raises(ConfigError, match="obs_min_std"):
+        FinetuneConfig(obs_min_std=-0.01)
 
 
 def _scratch_model(**kw):
@@ -535,6 +566,24 @@ def test_exports_onnx_with_normalisation_and_keyframes_that_replay_the_policy(cl
             obs = world.step(action)
         rows.append(np.array(out))
     assert np.allclose(rows[0], rows[1], atol=1e-9)
+
+
+def test_resume_goes_on_with_the_normaliser_floor_the_run_was_trained_with(clone, tmp_path):
+    """A run trained without the floor (as every run before it) resumes without it when
+    --obs-min-std is not given, instead of refusing the changed config; an explicit other floor is
+    refused."""
+    from k2p.cli import main
+    from k2p.imitation.checkpoint import save_checkpoint
+
+    save_checkpoint(tmp_path / "clone.pt", clone)
+    kick = clone_reference(clone).kick_cycles
+    run = [str(tmp_path / "clone.pt"), "-o", str(tmp_path / "run"), "--obs", "ball", "--workers", "1"]
+    run += ["--envs-per-worker", "1", "--epochs", "1"]
+    assert main(["finetune", *run, "--samples", str(2 * kick), "--obs-min-std", "0"]) == 0
+    assert main(["finetune", *run, "--samples", str(4 * kick), "--resume"]) == 0
+    ckpt = load_checkpoint(tmp_path / "run" / "checkpoint.pt")
+    assert (ckpt.update, ckpt.config.obs_min_std, ckpt.model.normaliser.min_std) == (2, 0.0, 0.0)
+    assert main(["finetune", *run, "--samples", str(6 * kick), "--resume", "--obs-min-std", "0.01"]) != 0
 
 
 def test_default_steps_per_env_hold_two_whole_kicks(clone, tmp_path):

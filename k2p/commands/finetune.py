@@ -103,6 +103,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--noise-features", type=int, default=8, help="phase features of episode noise (default 8)")
     parser.add_argument(
+        "--obs-min-std",
+        type=float,
+        default=None,
+        help="floor of the observation normaliser's standard deviation per feature, in its own units (default "
+        "0.01; 0: none, as the runs before it, and a feature that never varies in training, the ball's height, is "
+        "scaled by 1e4)",
+    )
+    parser.add_argument(
         "--critic",
         choices=("actor", "state"),
         default="actor",
@@ -153,6 +161,7 @@ def build_config(args: argparse.Namespace, robot_type):
         "init_std": args.init_std,
         "noise": args.noise,
         "envs_per_worker": args.envs_per_worker,
+        "obs_min_std": args.obs_min_std,
     }
     return defaults.config(
         obs=args.obs,
@@ -187,6 +196,11 @@ def run(args: argparse.Namespace) -> int:
 
         args.steps_per_env = default_steps_per_env(clone_reference(clone.net))
     config = build_config(args, clone.config.robot_type)
+    if args.resume and args.obs_min_std is None and (args.output / "checkpoint.pt").is_file():
+        from k2p.finetune.checkpoint import load_checkpoint as load_run
+
+        # a run goes on with the normaliser it was trained with (0 for runs from before the floor)
+        config = config.with_(obs_min_std=load_run(args.output / "checkpoint.pt").config.obs_min_std)
     if config.sim == "simspark":  # before any worker starts: a missing server is one line
         from k2p.motion.simspark import find_server
 
