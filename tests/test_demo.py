@@ -225,10 +225,11 @@ def test_quick_demo_end_to_end(quick_demo):
     kf = rows["keyframes"]["kick_world"]
     # docs/cloning.md: every kick of the keyframes counts, the clone kicks 88-89 % as far, neither falls
     assert kf["trials"] == 100 and kf["accuracy"] == 1.0 and kf["fall_rate"] == 0.0 and kf["distance_mean_m"] > 4.0
-    for name in ("clone", "fine-tuned"):
+    # docs/demo.md: the clone at 88 % of the keyframes' distance, the quick fine-tuning at 110 %
+    for name, (low, high) in {"clone": (0.8, 1.0), "fine-tuned": (0.8, 1.3)}.items():
         figures = rows[name]["kick_world"]
         assert figures["accuracy"] >= 0.95 and figures["fall_rate"] == 0.0, name
-        assert 0.8 <= rows[name]["share_of_baseline"] <= 1.0, name
+        assert low <= rows[name]["share_of_baseline"] <= high, name
     assert summary["finetune"]["samples"] == QUICK.finetune.samples
     assert np.isfinite(summary["finetune"]["last_update_distance_m"])
     again = subprocess.run([*QUICK_ARGS, "-o", str(out)], capture_output=True, text=True, cwd=ROOT)
