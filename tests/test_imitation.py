@@ -497,8 +497,8 @@ def test_the_clone_of_the_default_kick_kicks_like_it():
     without a fall, 85-92 % as far (measured: 88.2-89.3 %: the clone follows the kick's kinematic
     path, which, like its 20 ms replay, meets the ball later than the keyframe player). Every run
     trains all 20,000 epochs and ends with the mean error at its 0.0001 rad target (0.00004,
-    0.00003 and 0.000102 rad) and the largest at 0.0080, 0.0080 and 0.0096 rad (above the 0.005
-    target)."""
+    0.00003 and 0.000102 rad) and the largest above the 0.005 target (0.0080, 0.0080 and 0.0096 rad
+    on the machine of docs/cloning.md; the largest error depends on the CPU's rounding)."""
     from k2p.imitation.data import samples_from_training_arrays
     from k2p.imitation.policy import ClonePolicy
     from k2p.imitation.targets import training_arrays
@@ -513,14 +513,15 @@ def test_the_clone_of_the_default_kick_kicks_like_it():
     samples = samples_from_training_arrays(training_arrays(build_dataset(interpolate(motion), source_path=path)))
     assert samples.n > 100
     keyframe = run_protocol(lambda: KeyframePlayer(motion), trials=100, seed=0, workers=2)
-    largest = {0: 0.00796, 1: 0.00804, 2: 0.00962}
     for seed in (0, 1, 2):
         config = TrainConfig(seed=seed)
         result = fit(samples, motion.robot_type, config)
         assert not result.reached_target, (seed, result.epochs, result.max_error_rad)
         assert result.reached_target or result.epochs == config.epochs
         assert result.mae_rad <= 1.1 * config.target_mae_rad, (seed, result.mae_rad)
-        assert result.max_error_rad == pytest.approx(largest[seed], rel=0.1), (seed, result.max_error_rad)
+        # above the 0.005 target, of the order docs/cloning.md gives; the figure itself follows the
+        # CPU's float rounding over 20,000 epochs (seed 2: 0.0096 rad on one machine, 0.0058 on another)
+        assert 0.005 < result.max_error_rad < 0.012, (seed, result.max_error_rad)
         net = result.net.eval()
         clone = run_protocol(
             lambda net=net: ClonePolicy(net.config, torch_evaluator(net)), trials=100, seed=0, workers=2
