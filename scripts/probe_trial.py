@@ -31,35 +31,25 @@ def pitch_roll_deg(q_wxyz: np.ndarray) -> tuple[float, float]:
 
 
 def _world(sim: str, config: WorldConfig):
+    """The world and a function of its kicking foot: (centre x, y, z, lowest corner z) [m]."""
     if sim == "mujoco":
         from k2p.motion.world.kick_world import KickWorld
+        from k2p.motion.world.placement import lowest_point_z
 
         world = KickWorld(config)
-        g = world.model.geom("rfoot_geom").id  # the foot's box, half sizes in geom_size
-
-        def foot_mujoco() -> np.ndarray:
-            d = world.data
-            corners = box_corners(d.geom_xpos[g], d.geom_xmat[g].reshape(3, 3), world.model.geom_size[g])
-            return np.append(d.geom_xpos[g], corners[:, 2].min())
-
-        return world, foot_mujoco
+        g = world.model.geom("rfoot_geom").id
+        return world, lambda: np.append(world.data.geom_xpos[g], lowest_point_z(world.model, world.data, g))
+    from k2p.motion.simspark.frames import box_corners_world
     from k2p.motion.simspark.world import SimSparkWorld, sole_sizes
 
     world = SimSparkWorld(config)
-    half = np.asarray(sole_sizes(config.robot_type)["rfoot"]) / 2  # the server's frame: y along the foot
+    size = sole_sizes(config.robot_type)["rfoot"]
 
     def foot_simspark() -> np.ndarray:
-        part = world.snapshot.robot_parts["rfoot"]
-        centre = part[:3, 3] - world.spot_field
-        return np.append(centre, box_corners(centre, part[:3, :3], half)[:, 2].min())
+        part = world.snapshot.robot_parts["rfoot"]  # the spot's z is 0: heights are the field's
+        return np.append(part[:3, 3] - world.spot_field, box_corners_world(part, size)[:, 2].min())
 
     return world, foot_simspark
-
-
-def box_corners(centre: np.ndarray, rotation: np.ndarray, half: np.ndarray) -> np.ndarray:
-    """The 8 corners (8, 3) of a box, half sizes ``half`` in its own frame, at ``centre``, turned by ``rotation``."""
-    signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=float)
-    return centre + (signs * half) @ rotation.T
 
 
 def trial(sim: str, source, offset: tuple[float, float]):
