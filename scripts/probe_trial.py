@@ -31,14 +31,28 @@ def pitch_roll_deg(q_wxyz: np.ndarray) -> tuple[float, float]:
 
 
 def _world(sim: str, config: WorldConfig):
-    """The world and a function of its kicking foot: (centre x, y, z, lowest corner z) [m]."""
+    """The world and a function of its kicking foot: (centre x, y, z, lowest corner z, and here
+    the lowest corner of the server's foot as the ball contact put it at this cycle's start) [m]."""
     if sim == "mujoco":
+        from k2p.motion.world.foot_ground import foot_colliders
         from k2p.motion.world.kick_world import KickWorld
         from k2p.motion.world.placement import lowest_point_z
 
         world = KickWorld(config)
-        g = world.model.geom("rfoot_geom").id
-        return world, lambda: np.append(world.data.geom_xpos[g], lowest_point_z(world.model, world.data, g))
+        m, d = world.model, world.data
+        g = m.geom("rfoot_geom").id
+        i = int(np.flatnonzero(foot_colliders(m) == g)[0])
+        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+
+        def foot_here() -> np.ndarray:
+            contact = world.ball_contact
+            posed = np.nan
+            if contact is not None and len(contact.posed_geoms):
+                rot = contact.posed_xmat[i].reshape(3, 3)
+                posed = float(((signs * m.geom_size[g]) @ rot.T + contact.posed_xpos[i])[:, 2].min())
+            return np.append(d.geom_xpos[g], [lowest_point_z(m, d, g), posed])
+
+        return world, foot_here
     from k2p.motion.simspark.frames import box_corners_world
     from k2p.motion.simspark.world import SimSparkWorld, sole_sizes
 
@@ -52,8 +66,9 @@ def _world(sim: str, config: WorldConfig):
     return world, foot_simspark
 
 
-def trial(sim: str, source, offset: tuple[float, float]):
-    world, foot = _world(sim, WorldConfig(robot_type=source.robot_type))
+def trial(sim: str, source, offset: tuple[float, float], foot_ground: str = "joints"):
+    config = WorldConfig(robot_type=source.robot_type, foot_ground=foot_ground if sim == "mujoco" else "joints")
+    world, foot = _world(sim, config)
     rows: list[dict] = []
 
     def record(obs, _action) -> None:
@@ -81,12 +96,15 @@ def main() -> None:
     p.add_argument("kick", help="a kick source file (or a k2p finetune run folder)")
     p.add_argument("--offset", type=float, nargs=2, default=(0.0, 0.0), metavar=("X", "Y"), help="ball offset [m]")
     p.add_argument("--every", type=int, default=10, help="cycles between rows of the overview")
+    p.add_argument(
+        "--foot-ground", choices=("joints", "server"), default="joints", help="our world's WorldConfig.foot_ground"
+    )
     args = p.parse_args()
     torch.set_num_threads(1)  # torch's idle threads spin and starve the server on a 2-core machine
     source = load_source(args.kick)
     runs = {}
     for sim in ("mujoco", "simspark"):
-        result, rows, names = trial(sim, source, tuple(args.offset))
+        result, rows, names = trial(sim, source, tuple(args.offset), args.foot_ground)
         runs[sim] = rows
         print(f"{sim:8s}: distance {result.distance_m:.2f} m, lateral {result.lateral_m:+.2f} m, fell {result.fell}")
     ours, server = runs["mujoco"], runs["simspark"]
@@ -108,13 +126,17 @@ def main() -> None:
     touch = (first_touch(ours), first_touch(server))
     print(f"first ball motion: cycle {touch[0]} here, {touch[1]} in the server")
     leg = [names.index(j) for j in KICK_LEG]
-    print("cycle | hip, knee, ankle pitch here [rad] | server | foot centre x, z, lowest corner z [m] | server | pitch")
-    for k in range(max(0, min(touch) - 8), min(n, max(touch) + 3)):
+    print(
+        "cycle | hip, knee, ankle pitch here [rad] | server | foot centre x, z, lowest corner z, "
+        "the server's as predicted here [m] | server | pitch"
+    )
+    for k in range(max(0, min(touch) - 8), min(n - 1, max(touch) + 3)):
         o, s = ours[k], server[k]
+        predicted = ours[k + 1]["foot"][4]  # the pose the next cycle starts from: the server's after this one
         print(
             f"{k:5d} | {np.array2string(o['q'][leg], precision=3)} | {np.array2string(s['q'][leg], precision=3)} | "
-            f"{o['foot'][0]:+.3f} {o['foot'][2]:.3f} {o['foot'][3]:+.3f} | {s['foot'][0]:+.3f} {s['foot'][2]:.3f} "
-            f"{s['foot'][3]:+.3f} | "
+            f"{o['foot'][0]:+.3f} {o['foot'][2]:.3f} {o['foot'][3]:+.3f} {predicted:+.3f} | "
+            f"{s['foot'][0]:+.3f} {s['foot'][2]:.3f} {s['foot'][3]:+.3f} | "
             f"{o['tilt'][0]:5.1f} {s['tilt'][0]:5.1f}"
         )
 

@@ -153,3 +153,52 @@ def test_the_drift_predicts_the_servers_swinging_foot():
             misses.append(np.linalg.norm(pose.offsets_m(d)[foot] - server_off))
     assert len(gaps) >= 5 and max(gaps) > 0.015
     assert max(misses) < 0.004
+
+
+@pytest.mark.simspark
+def test_the_servers_kicking_toe_is_predicted_to_millimetres_down_to_the_ground():
+    """The default kick's downswing (cycles 112–116, the hip at up to 6 rad/s): the lowest corner of
+    the kicking foot where the ball contact puts the server's foot (lead and drift) is within 5 mm
+    of the server's own, and both are within 1 cm of the ground at the bottom, where our joints'
+    foot is 8 mm up and the server's 1 mm (measured: misses +1, 0, −2, −4, −4 mm; docs/fidelity.md,
+    "Kicking-toe clearance")."""
+    from k2p.motion.errors import ServerError
+    from k2p.motion.simspark import SimSparkWorld
+    from k2p.motion.simspark.frames import box_corners_world
+    from k2p.motion.simspark.world import sole_sizes
+    from k2p.motion.world.foot_ground import foot_colliders
+
+    try:
+        server = SimSparkWorld(WorldConfig())
+    except ServerError as exc:
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"CI needs the server: {exc}")
+        pytest.skip(str(exc))
+    size = sole_sizes(0)["rfoot"]
+    theirs = {}
+
+    def record_server(obs, _action) -> None:
+        part = server.snapshot.robot_parts["rfoot"]
+        theirs[obs.step] = float(box_corners_world(part, size)[:, 2].min()) - float(server.spot_field[2])
+
+    kick = REPO / "keyframes/k2p_kick_right.kf.toml"
+    try:
+        run_trial(server, KeyframePlayer(load_motion(kick)), (0.0, 0.0), Protocol(), on_cycle=record_server)
+    finally:
+        server.close()
+    world = KickWorld(WorldConfig())
+    m, contact = world.model, world.ball_contact
+    i = int(np.flatnonzero(foot_colliders(m) == m.geom("rfoot_geom").id)[0])
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+    predicted = {}  # the server's foot after cycle k: the pose the ball contact gives cycle k + 1
+
+    def record_ours(obs, _action) -> None:
+        rot = contact.posed_xmat[i].reshape(3, 3)
+        predicted[obs.step - 1] = float(
+            ((signs * m.geom_size[m.geom("rfoot_geom").id]) @ rot.T + contact.posed_xpos[i])[:, 2].min()
+        )
+
+    run_trial(world, KeyframePlayer(load_motion(kick)), (0.0, 0.0), Protocol(), on_cycle=record_ours)
+    misses = [predicted[k] - theirs[k] for k in range(112, 117)]
+    assert max(abs(x) for x in misses) < 0.005, misses
+    assert min(theirs[k] for k in range(112, 117)) < 0.01 and min(predicted[k] for k in range(112, 117)) < 0.01

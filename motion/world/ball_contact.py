@@ -206,6 +206,7 @@ class ServerBallContact:
         held_dofs: np.ndarray | None = None,
         with_field: bool = False,
         pose: ServerPose | None = None,
+        posed_geoms: np.ndarray | None = None,
     ) -> None:
         """``held_dofs``: the robot's joint dofs that its motors hold during the contact (ODE
         solves the contact together with the motors' velocity constraints: a motor below its cap
@@ -216,7 +217,8 @@ class ServerBallContact:
         ``pose``: where the server's bodies are (server_pose.py), stepped every call; the ball
         meets each collider there (the joints moved by their lead, each body off its joints by
         its drift, moving with the constraints' pull back toward them); None: the colliders are
-        where our joints put them."""
+        where our joints put them. ``posed_geoms``: geoms whose server pose (``pose``'s lead and
+        drift) each call records in ``posed_xpos`` and ``posed_xmat`` (foot_ground.py)."""
         self.model = model
         self.pose = pose
         self.with_field = with_field
@@ -236,6 +238,13 @@ class ServerBallContact:
         """The ball impulses [N·s, world] of the robot contacts in the last call (tests, probes)."""
         self.field_impulse = np.zeros(3)
         """The ball's field impulse [N·s, world] of the last call (zero if it was not solved)."""
+        self.posed_geoms = np.zeros(0, dtype=int) if posed_geoms is None else np.asarray(posed_geoms, dtype=int)
+        if len(self.posed_geoms) and pose is None:
+            raise ValueError("server ball contact: posed geoms need a server pose")
+        self.posed_xpos = np.zeros((len(self.posed_geoms), 3))
+        """(k, 3): where the server has each posed geom's centre this cycle [m, world]."""
+        self.posed_xmat = np.zeros((len(self.posed_geoms), 9))
+        """(k, 9): each posed geom's orientation in the server this cycle (row-major, world)."""
 
     def apply(self, data: mujoco.MjData) -> list[Contact]:
         m = self.model
@@ -253,7 +262,14 @@ class ServerBallContact:
             mujoco.mj_comVel(m, data)
             pose.advance_drift(data)
         try:
-            return self._solve(data, pose.offsets_m(data) if pose.drift else None)
+            offsets = pose.offsets_m(data) if pose.drift else None
+            if len(self.posed_geoms):
+                g = self.posed_geoms
+                self.posed_xpos[:] = data.geom_xpos[g]
+                if offsets is not None:
+                    self.posed_xpos += offsets[self.model.geom_bodyid[g]]
+                self.posed_xmat[:] = data.geom_xmat[g]
+            return self._solve(data, offsets)
         finally:
             if pose.lead:
                 data.qpos[pose.qadr] = q

@@ -30,6 +30,9 @@ in every substep."""
 BALL_CONTACT_MOTORS: tuple[str, ...] = ("hold", "free")
 """``hold``: during a server ball contact the robot's motors hold its joints' velocities (ODE
 solves the contact with the motors' constraints); ``free``: the impulse moves the joints too."""
+FOOT_GROUNDS: tuple[str, ...] = ("joints", "server")
+"""``joints``: the feet meet the field where our joints put them; ``server``: where the
+server's feet are, off the joints by the lead and drift of the ball contact (foot_ground.py)."""
 SERVOS: tuple[str, ...] = ("capped", "mujoco")
 """``capped``: the server's motor, per substep: the commanded velocity unless that needs more
 than the torque cap, then exactly ± the cap (kick_world.py); ``mujoco``: the command goes to
@@ -90,6 +93,10 @@ class WorldConfig:
     step: a foot that presses the ball into the field meets the field's reaction at once). Off:
     the shared kicks agree one figure less with it (30 of 50) and UT t0/t1 go 13 % too far
     (docs/fidelity.md)."""
+    foot_ground: str = "joints"
+    """Where the feet meet the field: ``joints`` (our joint kinematics) or ``server`` (moved by
+    the lead and drift, as the ball contact has them; needs ``ball_contact="server"`` with lead
+    or drift). See foot_ground.py and docs/fidelity.md, "Kicking-toe clearance"."""
     ball_robot_friction: float = 0.3
     """Sliding friction of the ball against robot parts (``ball_contact="mujoco"``)."""
     ball_robot_solref: tuple[float, float] = (0.062, 0.1)
@@ -130,6 +137,12 @@ class WorldConfig:
             )
         if self.ball_contact not in BALL_CONTACTS:
             raise ConfigError(f"ball_contact {self.ball_contact!r}; valid: {', '.join(BALL_CONTACTS)}")
+        if self.foot_ground not in FOOT_GROUNDS:
+            raise ConfigError(f"foot_ground {self.foot_ground!r}; valid: {', '.join(FOOT_GROUNDS)}")
+        if self.foot_ground == "server" and not (
+            self.ball_contact == "server" and (self.ball_contact_lead or self.ball_contact_drift)
+        ):
+            raise ConfigError('foot_ground "server" needs ball_contact "server" with its lead or drift on')
         if self.cone not in CONES:
             raise ConfigError(f"cone {self.cone!r}; valid: {', '.join(CONES)}")
         if self.stop_rule not in STOP_RULES:

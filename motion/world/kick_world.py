@@ -30,6 +30,7 @@ from .actuation import Actuation
 from .ball import BALL_RADIUS_M
 from .ball_contact import ServerBallContact, find_contacts
 from .config import WorldConfig
+from .foot_ground import TWIN_SUFFIX, GroundTwins, foot_colliders
 from .placement import box_corners_world, place_on_ground
 from .rows import cross_rows
 from .scene import BALL_BODY, BALL_FLOOR_PAIR, BALL_GEOM, FLOOR_GEOM, TORSO_BODY, build_model
@@ -80,7 +81,21 @@ class KickWorld:
         ]
         self._sole_geoms = np.concatenate(self._foot_geoms)
         self._robot_colliders = np.array(
-            [g for g in range(m.ngeom) if m.body_rootid[m.geom_bodyid[g]] == torso and m.geom_contype[g]]
+            [
+                g
+                for g in range(m.ngeom)
+                if m.body_rootid[m.geom_bodyid[g]] == torso
+                and m.geom_contype[g]
+                and not m.geom(g).name.endswith(TWIN_SUFFIX)
+            ]
+        )
+        self.ground_twins = GroundTwins(m) if self.config.foot_ground == "server" else None
+        """Where the feet meet the field (foot_ground.py); None: on our joints' feet."""
+        # the geoms that meet the field, per foot (the twins when there are twins)
+        self._field_foot_geoms = (
+            self._foot_geoms
+            if self.ground_twins is None
+            else [self.ground_twins.twins[np.isin(self.ground_twins.originals, side)] for side in self._foot_geoms]
         )
         self.ball_contact: ServerBallContact | None = None
         if self.config.ball_contact == "server":
@@ -92,7 +107,14 @@ class KickWorld:
                 else None
             )
             self.ball_contact = ServerBallContact(
-                m, self._ball_body, m.geom(BALL_GEOM).id, self._robot_colliders, held, c.ball_contact_field, pose
+                m,
+                self._ball_body,
+                m.geom(BALL_GEOM).id,
+                self._robot_colliders,
+                held,
+                c.ball_contact_field,
+                pose,
+                foot_colliders(m) if pose is not None else None,  # where the server's feet are (probes, twins)
             )
         self._sole_body_geoms = (m.geom("lfoot_geom").id, m.geom("rfoot_geom").id)
         self.stand_pose_rad = standing_pose_rad(self.robot_type)
@@ -131,6 +153,8 @@ class KickWorld:
         if key not in self._settled:
             self._settled[key] = self._settle(pose)
         settled, motor, pending, self._ball_rest_z = self._settled[key]
+        if self.ground_twins is not None:
+            self.ground_twins.reset()  # the settled robot is at rest: no lead, no drift
         mujoco.mj_copyData(self.data, self.model, settled)
         self.actuation.motor_velocity_rad_s = motor.copy()
         self.actuation.pending_rad_s = pending.copy()
@@ -141,6 +165,8 @@ class KickWorld:
     def _settle(self, pose_rad: np.ndarray) -> tuple[mujoco.MjData, np.ndarray, np.ndarray, float]:
         """Place the robot and hold ``pose_rad`` for ``settle_s``; the ball waits aside."""
         mujoco.mj_resetData(self.model, self.data)
+        if self.ground_twins is not None:
+            self.ground_twins.reset()
         self.model.pair_solref[self._floor_pair] = self._rest_solref
         self._park_ball()
         place_on_ground(self.model, self.data, pose_rad, self._jq, self._sole_geoms)
@@ -245,6 +271,8 @@ class KickWorld:
             m.pair_solref[self._floor_pair] = self._bounce_solref if bouncy else self._rest_solref
         if self.ball_contact is not None:
             self.ball_contact.apply(d)
+            if self.ground_twins is not None:
+                self.ground_twins.place(d, self.ball_contact.posed_xpos, self.ball_contact.posed_xmat)
         c = self.config.body_drag_coef
         if c > 0:
             ids = self._robot_bodies
@@ -383,7 +411,7 @@ class KickWorld:
         if d.ncon == 0:
             return out
         pairs = d.contact.geom[: d.ncon]
-        for side, geoms in enumerate(self._foot_geoms):
+        for side, geoms in enumerate(self._field_foot_geoms):
             hit = (np.isin(pairs[:, 0], geoms) & (pairs[:, 1] == self._floor)) | (
                 np.isin(pairs[:, 1], geoms) & (pairs[:, 0] == self._floor)
             )

@@ -15,6 +15,7 @@ from ..joints import joint_names
 from ..robot.mjcf import robot_mjcf
 from .ball import ANGULAR_DRAG_N_M_S, BALL_MASS_KG, BALL_RADIUS_M, LINEAR_DRAG_N_S_M
 from .config import WorldConfig
+from .foot_ground import add_ground_twins
 from .server_pose import userdata_size
 
 FIELD_LENGTH_M: float = 30.0
@@ -63,6 +64,9 @@ def build_spec(config: WorldConfig) -> mujoco.MjSpec:
         act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
         act.forcerange = [-config.torque_limit_nm, config.torque_limit_nm]
         act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
+
+    if config.foot_ground == "server":
+        add_ground_twins(spec)  # after the robot colliders' surface settings: the twins copy them
 
     world = spec.worldbody
     floor = world.add_geom()  # added before the ball's pairs look for it
