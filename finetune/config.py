@@ -20,7 +20,7 @@ from .worlds import check_simulator, world_config_from_dict
 OBS_KINDS: tuple[str, ...] = ("phase", "ball", "state")
 ACTION_KINDS: tuple[str, ...] = ("reach", "pcontrol", "angle_speed")
 ACTORS: tuple[str, ...] = ("clone", "residual", "scratch", "curriculum")
-REWARD_TERMS: tuple[str, ...] = ("rnr", "rrr", "lateral", "height", "fall", "backswing")
+REWARD_TERMS: tuple[str, ...] = ("rnr", "rrr", "lateral", "height", "fall", "backswing", "clearance")
 REWARD_MODIFIERS: tuple[str, ...] = ("risd", "ret")
 NOISE_KINDS: tuple[str, ...] = ("cycle", "episode")
 CRITIC_KINDS: tuple[str, ...] = ("actor", "state")
@@ -84,6 +84,7 @@ DEFAULT_WEIGHTS: dict[str, float] = {
     "height": 1.0,  # per metre of torso drop below standing, per cycle
     "fall": 2.0,  # once, on a fall
     "backswing": 1.0,  # metres of kicking-foot travel backward and up (curriculum)
+    "clearance": 100.0,  # per metre below the swing's clearance, per cycle: 1 mm = 0.1 m of distance
 }
 
 

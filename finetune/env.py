@@ -77,6 +77,7 @@ class KickEnv(gym.Env):
             self.weights.update(curriculum_weights(curriculum_progress))
         self._joint_weights = joint_weights(rt)
         self._foot = robot.right_foot(self.world)
+        self._sole_z = robot.right_sole_z(self.world)
         self._roll_table = np.array([rolling_stop_distance_m(v) for v in _ROLL_SPEEDS])
         self.world.reset()
         self._stand_height_m = self.world.torso_height_m()
@@ -216,6 +217,7 @@ class KickEnv(gym.Env):
         if float(moved @ moved) > TOUCH_M**2:
             self._touched = True
         foot = self._foot().copy()
+        lowest = self._sole_z() if "clearance" in self.weights else 0.0
         n = min(self._step, self.reference.kick_cycles - 1)
         state = StepState(
             ball_prev_world=prev.ball_pos_world,
@@ -229,6 +231,7 @@ class KickEnv(gym.Env):
             stand_height_m=self._stand_height_m,
             foot_prev_world=self._foot_prev,
             foot_world=foot,
+            foot_lowest_m=lowest,
             ball_touched=self._touched,
             fell=fell,
             terminal=terminal,

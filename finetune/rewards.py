@@ -12,7 +12,12 @@ roll under the drag law (``roll_left_m``), so RNR's return is the predicted kick
 * ``height``: −(torso drop below its standing height beyond 2 cm) [m];
 * ``fall``: −1 on the cycle the robot is found fallen;
 * ``backswing``: the team paper's curriculum term: kicking-foot travel backward and up this cycle
-  while the ball is untouched [m].
+  while the ball is untouched [m];
+* ``clearance``: −(how far the kicking foot's lowest point is below ``CLEARANCE_M``) [m], each
+  cycle of its fast swing (the foot faster than ``SWING_M_S``, the ball not yet touched). Our
+  world's swinging toe passes 7–9 mm higher than the server's (docs/fidelity.md, "Kicking-toe
+  clearance"; the drift grows with the swing's speed squared): a kick that brushes our field by
+  less digs its toe into the server's, and falls. A foot set down slowly is not charged.
 """
 
 from __future__ import annotations
@@ -22,7 +27,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from k2p.motion.joints import CYCLE_S
+
 HEIGHT_MARGIN_M: float = 0.02
+CLEARANCE_M: float = 0.010
+"""The kicking foot's lowest point in its swing, here, that keeps the server's clear of the field:
+the server's is 7–9 mm lower at the bottom of the downswing (k2p's kick: +8 mm here, +1 mm there)."""
+SWING_M_S: float = 1.0
+"""A foot this fast is swinging (k2p's kick: 1.5–2.3 m/s over the last cycles before the ball,
+below 0.5 m/s where it sets the foot down before the swing)."""
 
 
 @dataclass(frozen=True)
@@ -41,6 +54,8 @@ class StepState:
     stand_height_m: float
     foot_prev_world: np.ndarray
     foot_world: np.ndarray
+    foot_lowest_m: float
+    """The kicking foot's lowest point above the field [m]."""
     ball_touched: bool
     fell: bool
     terminal: bool
@@ -84,6 +99,13 @@ def backswing(s: StepState) -> float:
     return float(-d[:2] @ s.target_dir + d[2])
 
 
+def clearance(s: StepState) -> float:
+    speed = float(np.linalg.norm(s.foot_world - s.foot_prev_world)) / CYCLE_S
+    if s.ball_touched or speed < SWING_M_S:
+        return 0.0
+    return -max(0.0, CLEARANCE_M - s.foot_lowest_m)
+
+
 TERMS: dict[str, Callable[[StepState], float]] = {
     "rnr": rnr,
     "rrr": rrr,
@@ -91,6 +113,7 @@ TERMS: dict[str, Callable[[StepState], float]] = {
     "height": height,
     "fall": fall,
     "backswing": backswing,
+    "clearance": clearance,
 }
 
 

@@ -1,5 +1,5 @@
 """The world fine-tuning trains in, per robot and simulator: its config class, the world, the
-kicking foot.
+kicking foot (its position and its sole's lowest point).
 
 A row (``RobotWorld``) is one robot in one simulator: the Nao in our MuJoCo kick world or in the
 league's server (rcssserver3d, ``SimSparkWorld``: one local server per env), the T1 in its own
@@ -35,6 +35,9 @@ class RobotWorld:
     right_foot: Callable[[Any], Callable[[], np.ndarray]]
     """For a world, a reader of its right foot's position (3,) [m, world] (the kicking foot the env
     puts the ball before)."""
+    right_sole_z: Callable[[Any], Callable[[], float]]
+    """For a world, a reader of the lowest point of its right foot's colliders above the field [m]
+    (the ``clearance`` reward)."""
 
 
 def _nao_config() -> type:
@@ -54,6 +57,18 @@ def _nao_foot(world) -> Callable[[], np.ndarray]:
     return lambda: world.data.xpos[i]
 
 
+def _nao_sole_z(world) -> Callable[[], float]:
+    """The lowest corner of our right foot (and toe) boxes, where our joints put them."""
+    import mujoco
+
+    from k2p.motion.world.placement import lowest_point_z
+
+    m, d = world.model, world.data
+    ids = (mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, n) for n in ("rfoot_geom", "rtoe_geom"))
+    geoms = [g for g in ids if g >= 0]
+    return lambda: min(lowest_point_z(m, d, g) for g in geoms)
+
+
 def _simspark_world(config):
     from k2p.motion.simspark.world import SimSparkWorld
 
@@ -63,6 +78,21 @@ def _simspark_world(config):
 def _simspark_foot(world) -> Callable[[], np.ndarray]:
     """The centre of the server's right foot part (its full scene, every cycle), in the world frame."""
     return lambda: world.snapshot.robot_parts["rfoot"][:3, 3] - world.spot_field
+
+
+def _simspark_sole_z(world) -> Callable[[], float]:
+    """The lowest corner of the server's right foot (and toe) boxes above the field."""
+    from k2p.motion.simspark.frames import box_corners_world
+    from k2p.motion.simspark.world import sole_sizes
+
+    sizes = {p: s for p, s in sole_sizes(world.config.robot_type).items() if p.startswith("r")}
+
+    def lowest() -> float:
+        parts = world.snapshot.robot_parts
+        field_z = float(world.spot_field[2])
+        return min(float(box_corners_world(parts[p], s)[:, 2].min()) - field_z for p, s in sizes.items())
+
+    return lowest
 
 
 def _t1_config() -> type:
@@ -82,9 +112,16 @@ def _t1_foot(world) -> Callable[[], np.ndarray]:
     return lambda: world.data.xpos[i]
 
 
-NAO = RobotWorld(_nao_config, _nao_world, _nao_foot)
-NAO_SIMSPARK = RobotWorld(_nao_config, _simspark_world, _simspark_foot)
-T1 = RobotWorld(_t1_config, _t1_world, _t1_foot)
+def _t1_sole_z(world) -> Callable[[], float]:
+    from k2p.motion.world.placement import lowest_point_z
+
+    g = world.foot_geom_id("right")
+    return lambda: lowest_point_z(world.model, world.data, g)
+
+
+NAO = RobotWorld(_nao_config, _nao_world, _nao_foot, _nao_sole_z)
+NAO_SIMSPARK = RobotWorld(_nao_config, _simspark_world, _simspark_foot, _simspark_sole_z)
+T1 = RobotWorld(_t1_config, _t1_world, _t1_foot, _t1_sole_z)
 
 
 def check_simulator(sim: str, robot=0) -> str:

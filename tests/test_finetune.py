@@ -11,6 +11,7 @@ import sys
 import time
 from pathlib import Path
 
+import mujoco
 import numpy as np
 import pytest
 import torch
@@ -23,7 +24,18 @@ from k2p.finetune.model import ObsNormaliser
 from k2p.finetune.policy import FinetunedPolicy
 from k2p.finetune.ppo import PPO
 from k2p.finetune.reference import clone_reference
-from k2p.finetune.rewards import StepState, backswing, fall, height, lateral, rnr, rrr
+from k2p.finetune.rewards import (
+    CLEARANCE_M,
+    SWING_M_S,
+    StepState,
+    backswing,
+    clearance,
+    fall,
+    height,
+    lateral,
+    rnr,
+    rrr,
+)
 from k2p.finetune.runner import Runner
 from k2p.finetune.storage import Batch, compute_gae
 from k2p.imitation.network import CloneNet
@@ -187,6 +199,7 @@ def _state(**kw) -> StepState:
         stand_height_m=0.37,
         foot_prev_world=np.zeros(3),
         foot_world=np.zeros(3),
+        foot_lowest_m=0.05,
         ball_touched=False,
         fell=False,
         terminal=False,
@@ -217,6 +230,18 @@ def test_rrr_lateral_height_fall_backswing():
     back = _state(foot_prev_world=np.array([0.0, 0.0, 0.05]), foot_world=np.array([-0.02, 0.0, 0.06]))
     assert backswing(back) == pytest.approx(0.03)
     assert backswing(_state(foot_world=np.array([-0.02, 0.0, 0.0]), ball_touched=True)) == 0.0
+
+
+def test_clearance_charges_the_fast_swing_for_each_metre_below_the_margin_and_nothing_else():
+    fast = dict(foot_prev_world=np.zeros(3), foot_world=np.array([0.04, 0.0, 0.0]))  # 2 m/s
+    assert clearance(_state(foot_lowest_m=0.05, **fast)) == 0.0
+    assert clearance(_state(foot_lowest_m=CLEARANCE_M, **fast)) == 0.0
+    assert clearance(_state(foot_lowest_m=0.007, **fast)) == pytest.approx(-(CLEARANCE_M - 0.007))
+    assert clearance(_state(foot_lowest_m=-0.002, **fast)) == pytest.approx(-(CLEARANCE_M + 0.002))  # dug in
+    # a foot set down or slid slowly (below SWING_M_S), and the foot after the ball is met, are not charged
+    slow = dict(foot_prev_world=np.zeros(3), foot_world=np.array([0.0, 0.0, -0.99 * SWING_M_S * 0.02]))
+    assert clearance(_state(foot_lowest_m=0.0, **slow)) == 0.0
+    assert clearance(_state(foot_lowest_m=0.0, ball_touched=True, **fast)) == 0.0
 
 
 def test_reward_spec_parses_names_weights_and_modifiers():
@@ -373,6 +398,26 @@ def test_episode_return_under_rnr_is_the_predicted_distance(clone):
         total += r
     assert total == pytest.approx(info["kick"]["distance_m"], abs=1e-9)
     assert info["length"] == env.reference.kick_cycles
+
+
+def test_the_clearance_reader_is_the_kicking_soles_lowest_corner_above_the_field():
+    from k2p.finetune.worlds import robot_world
+
+    world = KickWorld(WorldConfig())
+    world.reset(seed=0)
+    sole = robot_world(0).right_sole_z(world)
+    assert abs(sole()) < 0.001  # standing: on the field (placed 0.5 mm up, settled into it)
+    world.data.qpos[2] += 0.05
+    mujoco.mj_kinematics(world.model, world.data)
+    assert sole() == pytest.approx(0.05, abs=0.001)
+    # the foot pitched 0.2 rad (either way): an end of its sole goes down by about half its length × 0.2
+    m, d = world.model, world.data
+    rfoot = m.geom("rfoot_geom").id
+    half_length = float(m.geom_size[rfoot][0])
+    before = sole()
+    d.qpos[world._jq[world.joint_names.index("rlj5")]] -= 0.2
+    mujoco.mj_kinematics(m, d)
+    assert before - sole() > 0.5 * half_length * 0.2
 
 
 def test_risd_starts_inside_the_reference_kick(clone):

@@ -52,3 +52,37 @@ def test_finetune_in_the_server_kicks_its_ball_resumes_and_leaves_no_server(sims
     config = json.loads((tmp_path / "run" / "config.json").read_text())
     assert config["sim"] == "simspark"
     assert _servers() == before
+
+
+def test_the_clearance_readers_see_the_toe_gap_the_margin_is_set_by(simspark_install):
+    """The ``clearance`` reward's sole readers in both simulators: on the field (to 2 mm) when standing, and at
+    the bottom of the default kick's downswing ours 5–12 mm up (8 mm measured) and the server's
+    within 3 mm of the ground (+1 mm): the gap ``CLEARANCE_M`` (10 mm) is chosen to cover."""
+    from k2p.finetune.rewards import CLEARANCE_M
+    from k2p.finetune.worlds import NAO, NAO_SIMSPARK
+    from k2p.motion.evaluate import Protocol, run_trial
+    from k2p.motion.formats import load_motion
+    from k2p.motion.player import KeyframePlayer
+    from k2p.motion.world import WorldConfig
+
+    lowest = {}
+    for name, row in (("here", NAO), ("server", NAO_SIMSPARK)):
+        world = row.make(WorldConfig())
+        try:
+            sole = row.right_sole_z(world)
+            world.reset()
+            standing = sole()
+            seen: dict[int, float] = {}
+            run_trial(
+                world,
+                KeyframePlayer(load_motion(KICK)),
+                (0.0, 0.0),
+                Protocol(),
+                on_cycle=lambda o, _a: seen.update({o.step: sole()}),
+            )
+        finally:
+            world.close()
+        assert abs(standing) < 0.002, name  # the server's standing box sinks 1.0 mm into its field
+        lowest[name] = min(seen[k] for k in range(112, 117))
+    assert 0.005 < lowest["here"] < 0.012 and abs(lowest["server"]) < 0.003
+    assert lowest["here"] < CLEARANCE_M and lowest["server"] < lowest["here"] - 0.005

@@ -23,7 +23,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--reward",
         default="rnr+lateral+fall+ret",
         help="reward terms and modifiers joined by +, a term may carry :weight (terms: rnr rrr lateral "
-        "height fall backswing; modifiers: risd ret; default rnr+lateral+fall+ret)",
+        "height fall backswing clearance; modifiers: risd ret; default rnr+lateral+fall+ret)",
     )
     parser.add_argument(
         "--obs",

@@ -217,6 +217,10 @@ class T1Sim:
             out[k] = bool(hit.any())
         return out
 
+    def foot_geom_id(self, side: str) -> int:
+        """The model geom id of the ``left`` or ``right`` foot's sole box."""
+        return int(self._feet[side])
+
     def foot_body_id(self, side: str) -> int:
         """The model body id of the ``left`` or ``right`` foot (its sole box's body)."""
         return int(self.model.geom_bodyid[self._feet[side]])
