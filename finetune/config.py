@@ -84,7 +84,7 @@ DEFAULT_WEIGHTS: dict[str, float] = {
     "height": 1.0,  # per metre of torso drop below standing, per cycle
     "fall": 2.0,  # once, on a fall
     "backswing": 1.0,  # metres of kicking-foot travel backward and up (curriculum)
-    "clearance": 100.0,  # per metre below the swing's clearance, per cycle: 1 mm = 0.1 m of distance
+    "clearance": 1000.0,  # per metre below the swing's clearance, per cycle: 1 mm = 1 m of distance
 }
 
 

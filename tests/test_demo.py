@@ -123,7 +123,7 @@ def test_full_and_quick_share_the_finetune_settings_and_differ_in_budgets():
     budgets = {k: getattr(FINETUNE, k) for k in ("samples", "envs_per_worker", "checkpoint_every")}
     assert QUICK.finetune.with_(**budgets) == FINETUNE  # the budgets: samples, worlds per worker, checkpoints
     assert QUICK.finetune.samples < FULL.finetune.samples and QUICK.simspark_trials < FULL.simspark_trials
-    assert QUICK.trials == FULL.trials == 100
+    assert QUICK.trials < FULL.trials == 100
     seeded = demo_config(True, seed=3)
     assert (seeded.seed, seeded.clone.seed, seeded.finetune.seed) == (3, 3, 3)
     assert FULL.kick == DEFAULT_KICK and DEFAULT_KICK.is_file()
@@ -224,7 +224,12 @@ def test_quick_demo_end_to_end(quick_demo):
     assert "| keyframes | 100 % |" in result.stdout and result.stdout.count("\n| ") == 4
     kf = rows["keyframes"]["kick_world"]
     # docs/cloning.md: every kick of the keyframes counts, the clone kicks 88-89 % as far, neither falls
-    assert kf["trials"] == 100 and kf["accuracy"] == 1.0 and kf["fall_rate"] == 0.0 and kf["distance_mean_m"] > 4.0
+    assert (
+        kf["trials"] == QUICK.trials
+        and kf["accuracy"] == 1.0
+        and kf["fall_rate"] == 0.0
+        and kf["distance_mean_m"] > 4.0
+    )
     # docs/demo.md: the clone at 88 % of the keyframes' distance, the quick fine-tuning at 110 %
     for name, (low, high) in {"clone": (0.8, 1.0), "fine-tuned": (0.8, 1.3)}.items():
         figures = rows[name]["kick_world"]

@@ -680,7 +680,8 @@ def test_a_run_from_the_clone_defaults_to_the_recipe_and_a_scratch_run_to_its_ow
     assert (hybrid.ppo.learning_rate, hybrid.ppo.value_learning_rate, hybrid.ppo.value_warmup) == (1e-4, 1e-3, 5)
     assert (hybrid.ppo.gamma, hybrid.ppo.gae_lambda, hybrid.ppo.target_kl) == (1.0, 1.0, 0.0)
     assert hybrid == HYBRID_DEFAULTS.config(world=hybrid.world, steps_per_env=hybrid.steps_per_env)
-    assert config("--obs", "ball", "--samples", "1000000", "--checkpoint-every", "5") == FINETUNE
+    demo = ("--obs", "ball", "--reward", "rnr+lateral+fall+clearance+ret", "--samples", "1000000")
+    assert config(*demo, "--checkpoint-every", "5") == FINETUNE
     assert config("--residual").noise == "episode"
     ball = config("--obs", "ball")  # the clone cannot read the ball: a correction of it learns
     assert (ball.obs, ball.actor, ball.noise, ball.init_std) == ("ball", "residual", "episode", 0.01)

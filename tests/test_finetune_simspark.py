@@ -73,13 +73,11 @@ def test_the_clearance_readers_see_the_toe_gap_the_margin_is_set_by(simspark_ins
             world.reset()
             standing = sole()
             seen: dict[int, float] = {}
-            run_trial(
-                world,
-                KeyframePlayer(load_motion(KICK)),
-                (0.0, 0.0),
-                Protocol(),
-                on_cycle=lambda o, _a: seen.update({o.step: sole()}),
-            )
+
+            def record(obs, _action, seen=seen, sole=sole) -> None:
+                seen[obs.step] = sole()
+
+            run_trial(world, KeyframePlayer(load_motion(KICK)), (0.0, 0.0), Protocol(), on_cycle=record)
         finally:
             world.close()
         assert abs(standing) < 0.002, name  # the server's standing box sinks 1.0 mm into its field

@@ -1,14 +1,15 @@
 """DemoConfig: every number of a ``k2p demo`` run, frozen and validated once.
 
 The fine-tuning settings live here and nowhere else: ``FINETUNE`` is the run of
-docs/finetune.md that kicked furthest there, ``k2p finetune clone.pt --obs ball --samples
-1000000``: the clone frozen plus a correction that sees the time and where the ball lay when the
-kick began (actor residual, observation ball, the critic seeing the same), reach law,
-``rnr+lateral+fall+ret``, episode noise of std 0.01 rad, learning rate 1e-4 and the critic's 1e-3
-after 5 updates of the critic alone, γ = λ = 1, no KL stop, 8 worlds per worker, with two of the
-clone's kicks per env and update (``kicks_per_update``, as ``k2p finetune`` takes them), so that
-every update ends episodes and the learning curve has a kick distance. ``FULL`` and ``QUICK``
-differ only in their budgets.
+docs/finetune.md that kicked furthest there and stood in the server, ``k2p finetune clone.pt
+--obs ball --reward rnr+lateral+fall+clearance+ret --samples 1000000``: the clone frozen plus a
+correction that sees the time and where the ball lay when the kick began (actor residual,
+observation ball, the critic seeing the same), reach law, ``rnr+lateral+fall+clearance+ret``,
+episode noise of std 0.01 rad, learning rate 1e-4 and the critic's 1e-3 after 5 updates of the
+critic alone, γ = λ = 1, no KL stop, 8 worlds per worker, with two of the clone's kicks per env
+and update (``kicks_per_update``, as ``k2p finetune`` takes them), so that every update ends
+episodes and the learning curve has a kick distance. ``FULL`` and ``QUICK`` differ only in their
+budgets.
 """
 
 from __future__ import annotations
@@ -20,16 +21,23 @@ from pathlib import Path
 from k2p.imitation.train import TrainConfig
 from k2p.motion.errors import ConfigError
 
-from ..config import HYBRID_DEFAULTS, FinetuneConfig
+from ..config import HYBRID_DEFAULTS, FinetuneConfig, RewardSpec
 from ..reference import KICKS_PER_UPDATE
 
 DEFAULT_KICK: Path = Path(__file__).resolve().parents[2] / "keyframes" / "k2p_kick_right.kf.toml"
 """Our default kick, shipped in the repository's ``keyframes/``."""
 
-FINETUNE = HYBRID_DEFAULTS.config(obs="ball", actor="residual", samples=1_000_000, workers=2, checkpoint_every=5)
-"""The fine-tuning run of the full demo: ``k2p finetune clone.pt --obs ball --samples 1000000``
-(``k2p finetune``'s defaults for a run from the clone, the ball observation); its
-``steps_per_env`` is set from the clone (``DemoConfig.kicks_per_update``)."""
+DEMO_REWARD = RewardSpec(("rnr", "lateral", "fall", "clearance"))
+"""``rnr+lateral+fall+clearance+ret``: ``k2p finetune``'s default and the kicking toe's clearance,
+so that the kick stands in the league's server too (docs/finetune.md, "Why a long-trained kick
+falls in the server": without it the same run falls in 28 % of its server kicks)."""
+FINETUNE = HYBRID_DEFAULTS.config(
+    obs="ball", actor="residual", reward=DEMO_REWARD, samples=1_000_000, workers=2, checkpoint_every=5
+)
+"""The fine-tuning run of the full demo: ``k2p finetune clone.pt --obs ball --reward
+rnr+lateral+fall+clearance+ret --samples 1000000`` (``k2p finetune``'s defaults for a run from the
+clone, the ball observation, the toe's clearance); its ``steps_per_env`` is set from the clone
+(``DemoConfig.kicks_per_update``)."""
 
 
 @dataclass(frozen=True)
@@ -82,11 +90,13 @@ FULL = DemoConfig()
 QUICK = replace(
     FULL,
     finetune=FINETUNE.with_(samples=25_088, envs_per_worker=4, checkpoint_every=2),
+    trials=50,
     simspark_trials=4,
 )
 """``k2p demo --quick``: the same stages with a small fine-tuning budget (8 updates of 4 worlds per
-worker, the first 5 the critic's alone) and 4 SimSpark kicks per source; the kick-world
-evaluation keeps its 100 trials."""
+worker, the first 5 the critic's alone), 50 kicks per source in the kick world (the first 50 of
+the full demo's ball spots; the 100-kick evaluations were half of the quick demo's time) and 4
+SimSpark kicks per source."""
 
 
 def demo_config(quick: bool = False, seed: int = 0) -> DemoConfig:
