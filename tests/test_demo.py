@@ -230,7 +230,7 @@ def test_quick_demo_end_to_end(quick_demo):
         and kf["fall_rate"] == 0.0
         and kf["distance_mean_m"] > 4.0
     )
-    # docs/demo.md: the clone at 88 % of the keyframes' distance, the quick fine-tuning at 110 %
+    # docs/demo.md: the quick demo's clone at 90 % of the keyframes' distance, its fine-tuning at 97 %
     for name, (low, high) in {"clone": (0.8, 1.0), "fine-tuned": (0.8, 1.3)}.items():
         figures = rows[name]["kick_world"]
         assert figures["accuracy"] >= 0.95 and figures["fall_rate"] == 0.0, name
