@@ -36,20 +36,19 @@ def _world(sim: str, config: WorldConfig):
     if sim == "mujoco":
         from k2p.motion.world.foot_ground import foot_colliders
         from k2p.motion.world.kick_world import KickWorld
-        from k2p.motion.world.placement import lowest_point_z
+        from k2p.motion.world.placement import box_corners, lowest_point_z
 
         world = KickWorld(config)
         m, d = world.model, world.data
         g = m.geom("rfoot_geom").id
         i = int(np.flatnonzero(foot_colliders(m) == g)[0])
-        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
 
         def foot_here() -> np.ndarray:
             contact = world.ball_contact
             posed = np.nan
             if contact is not None and len(contact.posed_geoms):
                 rot = contact.posed_xmat[i].reshape(3, 3)
-                posed = float(((signs * m.geom_size[g]) @ rot.T + contact.posed_xpos[i])[:, 2].min())
+                posed = float(box_corners(contact.posed_xpos[i], rot, m.geom_size[g])[:, 2].min())
             return np.append(d.geom_xpos[g], [lowest_point_z(m, d, g), posed])
 
         return world, foot_here

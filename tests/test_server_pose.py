@@ -38,6 +38,19 @@ PENDULUM = f"""
 """
 
 
+def _server():
+    """The league's server as a kick world: in CI a missing one fails the test, elsewhere it skips."""
+    from k2p.motion.errors import ServerError
+    from k2p.motion.simspark import SimSparkWorld
+
+    try:
+        return SimSparkWorld(WorldConfig())
+    except ServerError as exc:
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"CI needs the server: {exc}")
+        pytest.skip(str(exc))
+
+
 def _pendulum() -> tuple[mujoco.MjModel, mujoco.MjData, ServerPose]:
     m = mujoco.MjModel.from_xml_string(PENDULUM)
     d = mujoco.MjData(m)
@@ -120,15 +133,7 @@ def test_the_drift_predicts_the_servers_swinging_foot():
     cycle-to-cycle velocities puts the kicking foot within 4 mm of where the server has it (3.1 mm
     measured), in every cycle of the swing, where the foot sits up to 2 cm off its joints
     (``scripts/server_leg_drift.py`` prints the same)."""
-    from k2p.motion.errors import ServerError
-    from k2p.motion.simspark import SimSparkWorld
-
-    try:
-        server = SimSparkWorld(WorldConfig())
-    except ServerError as exc:
-        if os.environ.get("CI") == "true":
-            pytest.fail(f"CI needs the server: {exc}")
-        pytest.skip(str(exc))
+    server = _server()
     seen = {}
 
     def record(obs, _action) -> None:
@@ -162,18 +167,12 @@ def test_the_servers_kicking_toe_is_predicted_to_millimetres_down_to_the_ground(
     of the server's own, and both are within 1 cm of the ground at the bottom, where our joints'
     foot is 8 mm up and the server's 1 mm (measured: misses +1, 0, −2, −4, −4 mm; docs/fidelity.md,
     "Kicking-toe clearance")."""
-    from k2p.motion.errors import ServerError
-    from k2p.motion.simspark import SimSparkWorld
     from k2p.motion.simspark.frames import box_corners_world
     from k2p.motion.simspark.world import sole_sizes
     from k2p.motion.world.foot_ground import foot_colliders
+    from k2p.motion.world.placement import box_corners
 
-    try:
-        server = SimSparkWorld(WorldConfig())
-    except ServerError as exc:
-        if os.environ.get("CI") == "true":
-            pytest.fail(f"CI needs the server: {exc}")
-        pytest.skip(str(exc))
+    server = _server()
     size = sole_sizes(0)["rfoot"]
     theirs = {}
 
@@ -188,15 +187,13 @@ def test_the_servers_kicking_toe_is_predicted_to_millimetres_down_to_the_ground(
         server.close()
     world = KickWorld(WorldConfig())
     m, contact = world.model, world.ball_contact
-    i = int(np.flatnonzero(foot_colliders(m) == m.geom("rfoot_geom").id)[0])
-    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+    foot = m.geom("rfoot_geom").id
+    i = int(np.flatnonzero(foot_colliders(m) == foot)[0])
     predicted = {}  # the server's foot after cycle k: the pose the ball contact gives cycle k + 1
 
     def record_ours(obs, _action) -> None:
         rot = contact.posed_xmat[i].reshape(3, 3)
-        predicted[obs.step - 1] = float(
-            ((signs * m.geom_size[m.geom("rfoot_geom").id]) @ rot.T + contact.posed_xpos[i])[:, 2].min()
-        )
+        predicted[obs.step - 1] = float(box_corners(contact.posed_xpos[i], rot, m.geom_size[foot])[:, 2].min())
 
     run_trial(world, KeyframePlayer(load_motion(kick)), (0.0, 0.0), Protocol(), on_cycle=record_ours)
     misses = [predicted[k] - theirs[k] for k in range(112, 117)]

@@ -27,10 +27,14 @@ def place_on_ground(
     mujoco.mj_forward(model, data)
 
 
+def box_corners(pos: np.ndarray, rot: np.ndarray, half_sizes: np.ndarray) -> np.ndarray:
+    """The 8 corners (8, 3) of a box of ``half_sizes`` at ``pos`` turned by ``rot`` (3, 3)."""
+    return pos + (_UNIT_CORNERS * half_sizes) @ rot.T
+
+
 def box_corners_world(model: mujoco.MjModel, data: mujoco.MjData, geom_id: int) -> np.ndarray:
     """The 8 corners of a box geom in the world frame, (8, 3) [m], from the current kinematics."""
-    rot = data.geom_xmat[geom_id].reshape(3, 3)
-    return data.geom_xpos[geom_id] + (_UNIT_CORNERS * model.geom_size[geom_id]) @ rot.T
+    return box_corners(data.geom_xpos[geom_id], data.geom_xmat[geom_id].reshape(3, 3), model.geom_size[geom_id])
 
 
 def lowest_point_z(model: mujoco.MjModel, data: mujoco.MjData, geom_id: int) -> float:
