@@ -22,13 +22,14 @@ import sys
 from pathlib import Path
 
 from k2p.motion.episode import run_episode
+from k2p.motion.fidelity.kicks import DEFAULT_EXTERNAL
 from k2p.motion.logs import LogWriteConfig, write_log
 from k2p.motion.simspark.recording import record_kick
 from k2p.motion.sources import SourceOptions, load_source
 from k2p.motion.world import WorldConfig
 from k2p.motion.world.kick_world import KickWorld
 
-UT = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes" / "utaustinvilla"
+UT = DEFAULT_EXTERNAL / "utaustinvilla"
 
 
 def k2p(*args: str) -> dict:

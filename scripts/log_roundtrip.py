@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from k2p.motion.episode import run_episode
+from k2p.motion.fidelity.kicks import DEFAULT_EXTERNAL
 from k2p.motion.logs import ImportOptions, LogWriteConfig, import_log, write_log
 from k2p.motion.logs.kicks import find_kicks
 from k2p.motion.rollout import Rollout
@@ -22,7 +23,7 @@ from k2p.motion.sources import SourceOptions, load_source
 from k2p.motion.world import WorldConfig
 from k2p.motion.world.kick_world import KickWorld
 
-UT = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes" / "utaustinvilla"
+UT = DEFAULT_EXTERNAL / "utaustinvilla"
 
 
 def ut_kick_rollout(robot_type: int, seconds: float = 3.0) -> Rollout:

@@ -7,14 +7,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
-EXTERNAL = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes"
+from _shared import EXTERNAL
+
 PARAMS = EXTERNAL / "utaustinvilla" / "paramfiles"
 
 
 def external(rel: str) -> Path:
     path = EXTERNAL / rel
     assert path.is_file(), (
-        f"shared keyframe file missing: {path} (the format tests need ../shared beside the repository)"
+        f"shared keyframe file missing: {path} (the format tests read ../shared beside the repository, or $K2P_SHARED)"
     )
     return path
 

@@ -7,15 +7,14 @@ from functools import cache
 from pathlib import Path
 
 from _formats_files import external, ut_params
+from _shared import EXTERNAL_LOGS
 
-EXTERNAL_LOG = (
-    Path(__file__).resolve().parents[1].parent / "shared" / "external-logs" / "dainamite_course_sparkmonitor.log"
-)
+EXTERNAL_LOG = EXTERNAL_LOGS / "dainamite_course_sparkmonitor.log"
 
 
 def external_log() -> Path:
     assert EXTERNAL_LOG.is_file(), (
-        f"shared log missing: {EXTERNAL_LOG} (the log tests need ../shared beside the repository)"
+        f"shared log missing: {EXTERNAL_LOG} (the log tests read ../shared beside the repository, or $K2P_SHARED)"
     )
     return EXTERNAL_LOG
 

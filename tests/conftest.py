@@ -17,6 +17,18 @@ def in_ci() -> bool:
     return os.environ.get("CI", "").lower() in ("1", "true", "yes")
 
 
+def pytest_configure(config: pytest.Config) -> None:
+    """The tests read other teams' files where they lie (never copied into the repo): without that
+    folder the run ends here, in one line, instead of failing a hundred tests with "no such file"."""
+    from _shared import EXTERNAL, SHARED, SHARED_ENV
+
+    if not EXTERNAL.is_dir():
+        raise pytest.UsageError(
+            f"no {EXTERNAL}: the tests read other teams' files from the shared/ folder; "
+            f"clone k2p beside it or set {SHARED_ENV}=/path/to/shared (now {SHARED})"
+        )
+
+
 def pytest_runtest_setup(item: pytest.Item) -> None:
     if item.get_closest_marker("browser") is not None:
         from k2p.motion.viewer.browser import find_chromium

@@ -3,15 +3,14 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import numpy as np
+from _shared import EXTERNAL
 
 from k2p.cli import main
 from k2p.motion.dataset import file_sha256, load_dataset
 from k2p.motion.formats import load_motion
 
-EXTERNAL = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes"
 FCP_KICK = EXTERNAL / "fcportugal" / "slot" / "r0" / "Kick_Motion.xml"
 UT = EXTERNAL / "utaustinvilla"
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import pytest
+from _shared import EXTERNAL
 
 from k2p.cli import main
 from k2p.motion.bench import bench_motion, run_bench
@@ -84,9 +85,6 @@ def test_full_100_trial_protocol_is_reproducible():
     b = evaluate(_make, WorldConfig(), trials=100, seed=0, workers=1)
     assert a == b
     assert a.trials == 100
-
-
-EXTERNAL = __import__("pathlib").Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes"
 
 
 def test_ut_austin_villa_kick_end_to_end():

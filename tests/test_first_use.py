@@ -5,6 +5,7 @@ real culprit (file, line, parameter) before doing any work, and never leaks a li
 from __future__ import annotations
 
 import json
+import os
 import pickle
 import subprocess
 import sys
@@ -374,3 +375,21 @@ def test_the_source_registry_lives_in_the_library_and_keyframes_never_import_tor
         "assert 'torch' not in sys.modules, 'torch imported'\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_the_tests_without_the_shared_folder_end_in_one_line_that_says_where_to_put_it(tmp_path):
+    """A checkout cloned away from ``shared/`` used to fail 135 tests with "no such file"."""
+    env = {**os.environ, "K2P_SHARED": str(tmp_path / "nowhere")}
+    run = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(REPO / "tests" / "test_first_use.py")],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        env=env,
+    )
+    assert run.returncode == 4
+    lines = [line for line in (run.stdout + run.stderr).splitlines() if line.strip()]
+    assert lines == [
+        f"ERROR: no {tmp_path / 'nowhere' / 'external-keyframes'}: the tests read other teams' files from "
+        f"the shared/ folder; clone k2p beside it or set K2P_SHARED=/path/to/shared (now {tmp_path / 'nowhere'})"
+    ]

@@ -6,10 +6,10 @@ import math
 import re
 from pathlib import Path
 
+from _shared import REFERENCE
+
 from k2p.motion.formats import aliases
 from k2p.motion.joints import JOINTS_24, MIRROR_NEGATED, joint_info
-
-REFERENCE = Path(__file__).resolve().parents[1].parent / "shared" / "reference"
 
 
 def _table_rows(path: Path, first_header: str) -> list[list[str]]:

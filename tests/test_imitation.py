@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+from _shared import SHARED
 
 from k2p.imitation.checkpoint import load_checkpoint, save_checkpoint
 from k2p.imitation.data import samples_from_arrays
@@ -21,7 +22,6 @@ from k2p.motion.policy import Observation
 
 torch.set_num_threads(1)  # the test process owns its thread count (the library never sets it); 1 is fastest here
 
-SHARED = Path(__file__).resolve().parents[1].parent / "shared"
 APOLLO = SHARED / "external-keyframes" / "dreamwing3d" / "Apollo_Open_Motion" / "Kick_15M_t0_Right.txt"
 
 

@@ -7,11 +7,11 @@ from __future__ import annotations
 import math
 import threading
 import time
-from pathlib import Path
 
 import mujoco
 import numpy as np
 import pytest
+from _shared import EXTERNAL
 
 from k2p.motion.errors import ConfigError, K2PError
 from k2p.motion.evaluate import evaluate, trial_ball_offset
@@ -46,7 +46,6 @@ from k2p.motion.viewer.layout import GHOST_OPACITY, LANE_SPACING_M, PALETTE
 from k2p.motion.viewer.sources import world_config_for
 from k2p.motion.world import WorldConfig, build_model
 
-EXTERNAL = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes"
 FCP_KICK = EXTERNAL / "fcportugal" / "slot" / "r0" / "Kick_Motion.xml"
 FCP_KICK_T4 = EXTERNAL / "fcportugal" / "slot" / "r4" / "Kick_Motion.xml"
 NEWBIE_KICK = EXTERNAL / "robonewbie" / "kick_Rijeka2013.txt"

@@ -3,10 +3,9 @@ source's colour, moving the timeline (server side) changes the picture where the
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
+from _shared import EXTERNAL
 
 from k2p.motion.sources import SourceOptions, load_source
 from k2p.motion.viewer import KickViewer, simulate_source, update_rate
@@ -21,7 +20,6 @@ from k2p.motion.viewer.browser import (
 from k2p.motion.viewer.layout import PALETTE
 from k2p.motion.world import WorldConfig
 
-EXTERNAL = Path(__file__).resolve().parents[1].parent / "shared" / "external-keyframes"
 FCP_KICK_T4 = EXTERNAL / "fcportugal" / "slot" / "r4" / "Kick_Motion.xml"
 KICKS = (
     EXTERNAL / "fcportugal" / "slot" / "r0" / "Kick_Motion.xml",

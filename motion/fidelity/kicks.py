@@ -1,10 +1,12 @@
 """The shared kicks of the paired experiments: other teams' keyframe files (read from
-``/work/shared/external-keyframes`` or wherever ``--keyframes`` points) and k2p's default kick,
-each run like ``k2p eval`` does (docs/fidelity.md gives the commands)."""
+``../shared/external-keyframes`` beside the repository, from ``$K2P_SHARED/external-keyframes``,
+or wherever ``--keyframes`` points) and k2p's default kick, each run like ``k2p eval`` does
+(docs/fidelity.md gives the commands)."""
 
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -18,7 +20,16 @@ from ..simulator import trial_ball_offset
 from ..world.config import WorldConfig
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
-DEFAULT_EXTERNAL = REPO_ROOT.parent / "shared" / "external-keyframes"
+SHARED_ENV = "K2P_SHARED"
+
+
+def shared_folder() -> Path:
+    """The folder of other teams' files (never copied into the repository): ``$K2P_SHARED``, else
+    ``shared/`` beside the checkout."""
+    return Path(os.environ.get(SHARED_ENV) or REPO_ROOT.parent / "shared")
+
+
+DEFAULT_EXTERNAL = shared_folder() / "external-keyframes"
 COUNTED_SPEED_M_S: float = Protocol().counted_speed_m_s
 """The launch elevation is averaged over the trials whose ball left faster than this."""
 UT_PARAMS = ("utaustinvilla/paramfiles/defaultParams.txt", "utaustinvilla/paramfiles/defaultParams_t{t}.txt")
