@@ -192,6 +192,11 @@ class FinetuneConfig:
     """Where the envs kick (worlds.SIMULATORS): ``mujoco``, our kick world (the T1's world for the
     T1); ``simspark``, the league's server, one local rcssserver3d per env (the Nao only; the
     server is not bit-deterministic, so a seeded run there does not repeat exactly)."""
+    init_from: str = ""
+    """A fine-tuned run (its folder or ``checkpoint.pt``) whose actor, critic and observation
+    statistics this run starts from at update 0, with a fresh optimizer and learning-rate anneal:
+    a kick trained in our world polished in the server, or under another reward
+    (``Runner``; the same clone and model layout). Empty: start from the clone (or from scratch)."""
 
     def __post_init__(self) -> None:
         for name, valid in (

@@ -40,6 +40,29 @@ def update_seed(seed: int, update: int) -> int:
     return int(np.random.SeedSequence([seed, update, 7]).generate_state(1)[0])
 
 
+INIT_FIELDS = ("obs", "action", "actor", "critic", "hidden", "noise", "noise_features", "obs_min_std")
+"""What a run started from another (``init_from``) must share with it: the model's layout and meaning."""
+
+
+def start_from_run(model, reference: Reference, config: FinetuneConfig) -> None:
+    """Load the weights of the run ``config.init_from`` (actor, critic, log-std, observation
+    statistics) into ``model``; a run of another clone, robot or model layout is a ConfigError."""
+    path = Path(config.init_from)
+    path = path / CHECKPOINT if path.is_dir() else path
+    source = load_checkpoint(path)
+    for name in INIT_FIELDS:
+        theirs, ours = getattr(source.config, name), getattr(config, name)
+        if theirs != ours:
+            message = f"{path} was trained with {name} {theirs!r}, this run has {ours!r}"
+            raise ConfigError(f"{message} (--init needs the same)")
+    same_clone = source.config.world.robot_type == config.world.robot_type and np.array_equal(
+        source.reference.targets_rad, reference.targets_rad
+    )
+    if not same_clone:
+        raise ConfigError(f"{path} was fine-tuned from another clone than this run's")
+    model.load_state_dict(source.model.state_dict())
+
+
 class Runner:
     """``Runner(config, clone, run_dir).train()``; ``resume=True`` continues from the run's checkpoint."""
 
@@ -70,6 +93,8 @@ class Runner:
             with torch.random.fork_rng(devices=[]):
                 torch.manual_seed(config.seed)
                 model = build_model(config, base, clone.config.n_joints, reference.kick_cycles)
+            if config.init_from:
+                start_from_run(model, reference, config)
             self.ckpt = Checkpoint(config, clone.config if base is not None else None, reference, model)
         self.config = config
         self.model = self.ckpt.model.train()

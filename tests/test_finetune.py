@@ -707,12 +707,19 @@ def test_bench_measures_the_finetune_run_of_a_clone(clone, tmp_path, capsys):
     assert main(["bench", "--train", "--clone", str(tmp_path / "clone.pt"), "--robot-type", "2", "--no-simspark"]) != 0
     assert "is a clone for robot 0, not --robot-type 2" in capsys.readouterr().err
     code = main(
-        ["bench", "--train", "--clone", str(tmp_path / "clone.pt"), "--no-simspark", "--seconds", "0.5", "--json"]
+        ["bench", "--train", "--clone", str(tmp_path / "clone.pt"), "--no-simspark", "--seconds", "0.5"]
+        + ["--rounds", "2", "--json"]
     )
     assert code == 0
     out = json.loads(capsys.readouterr().out)
     assert out["training_workload"] == "clone"
     assert out["training_samples_per_s"] > 0.1 * out["results"][0]["world_cycles_per_s"]
+    # two rounds, each a world rate timed beside its own training; the figure is their median
+    rounds = out["training_rounds"]
+    assert len(rounds) == 2 and rounds[0]["world_1_thread_cycles_per_s"] == out["results"][0]["world_cycles_per_s"]
+    for r in rounds:
+        assert r["ratio"] == pytest.approx(r["training_samples_per_s"] / r["world_1_thread_cycles_per_s"])
+    assert out["training_vs_1_thread_world"] == pytest.approx((rounds[0]["ratio"] + rounds[1]["ratio"]) / 2)
 
 
 def test_a_run_in_the_server_is_a_nao_run_without_risd(clone, monkeypatch, tmp_path, capsys):
@@ -741,3 +748,49 @@ def test_a_run_in_the_server_is_a_nao_run_without_risd(clone, monkeypatch, tmp_p
     err = capsys.readouterr().err
     assert code != 0 and err.count("\n") == 1 and "rcssserver3d" in err, err
     assert not (tmp_path / "run").exists()
+
+
+def test_finetune_help_lists_the_reward_registry_and_the_configs_default(capsys):
+    """The command names the terms by hand (it does not import k2p.finetune to parse): the list
+    and the default must be the registry's and the config's."""
+    import re
+
+    from k2p.cli import build_parser, main
+    from k2p.finetune.config import REWARD_MODIFIERS, REWARD_TERMS
+
+    with pytest.raises(SystemExit):
+        main(["finetune", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    listed = re.search(r"\(terms: ([a-z ]+); modifiers: ([a-z ]+); default ([a-z+]+)\)", text)
+    assert listed is not None, text
+    assert tuple(listed[1].split()) == REWARD_TERMS and tuple(listed[2].split()) == REWARD_MODIFIERS
+    default = build_parser("finetune").parse_args(["finetune", "c.pt", "-o", "r"]).reward
+    assert listed[3] == default and RewardSpec.parse(default) == FinetuneConfig().reward
+
+
+def test_a_run_started_from_another_begins_with_its_weights_and_refuses_another_layout(clone, tmp_path, capsys):
+    """``--init RUN``: update 0 of the new run is the old run's policy (actor, critic, log-std and
+    observation statistics), which it then trains on; another model layout or another clone is a
+    one-line error before any world is made."""
+    kw = dict(samples=64, obs="ball", actor="residual", ppo=PPOConfig(update_epochs=2, minibatches=2, value_warmup=0))
+    trained = _weights(Runner(small_config(**kw), clone, tmp_path / "a").train())
+    started = small_config(**kw, init_from=str(tmp_path / "a"))
+    second = Runner(started, clone, tmp_path / "b")
+    assert trained.keys() == _weights(second.ckpt).keys()
+    assert all(torch.equal(trained[k], v) for k, v in _weights(second.ckpt).items())
+    fresh = _weights(Runner(small_config(**kw), clone, tmp_path / "c").ckpt)
+    assert not all(torch.equal(trained[k], v) for k, v in fresh.items())  # the run did learn something
+    done = second.train()
+    assert done.update == 2 and not all(torch.equal(trained[k], v) for k, v in _weights(done).items())
+    with pytest.raises(ConfigError, match="was trained with obs 'ball', this run has 'phase'"):
+        Runner(small_config(init_from=str(tmp_path / "a" / "checkpoint.pt")), clone, tmp_path / "d")
+    other = CloneNet(clone.config)
+    with pytest.raises(ConfigError, match="fine-tuned from another clone"):
+        Runner(started, other, tmp_path / "e")
+    from k2p.cli import main
+    from k2p.imitation.checkpoint import save_checkpoint
+
+    save_checkpoint(tmp_path / "clone.pt", clone)
+    argv = ["finetune", str(tmp_path / "clone.pt"), "-o", str(tmp_path / "f"), "--init", str(tmp_path / "nowhere")]
+    assert main(argv) == 2 and not (tmp_path / "f").exists()
+    assert "nowhere: no such file" in capsys.readouterr().err

@@ -128,6 +128,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--gae-lambda", type=float, default=None, help="GAE lambda (default: from the clone 1, scratch 0.95)"
     )
     parser.add_argument("--epochs", type=int, default=8, help="PPO epochs per update (default 8)")
+    parser.add_argument(
+        "--init",
+        type=Path,
+        default=None,
+        metavar="RUN",
+        help="start from this fine-tuned run's weights (its folder or checkpoint.pt; the same clone and --obs, "
+        "--residual, --action, --critic, --noise): e.g. polish a kick trained here in the server (--sim simspark)",
+    )
     parser.add_argument("--checkpoint-every", type=int, default=10, help="updates between checkpoints (default 10)")
     parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
     parser.add_argument("--resume", action="store_true", help="go on from RUN/checkpoint.pt")
@@ -178,6 +186,7 @@ def build_config(args: argparse.Namespace, robot_type):
         critic=args.critic,
         checkpoint_every=args.checkpoint_every,
         sim=args.sim,
+        init_from="" if args.init is None else str(args.init.resolve()),
         **{k: v for k, v in given.items() if v is not None},
     )
 
@@ -201,6 +210,11 @@ def run(args: argparse.Namespace) -> int:
 
         # a run goes on with the normaliser it was trained with (0 for runs from before the floor)
         config = config.with_(obs_min_std=load_run(args.output / "checkpoint.pt").config.obs_min_std)
+    elif args.init is not None and args.obs_min_std is None:
+        from k2p.finetune.checkpoint import load_checkpoint as load_run
+
+        start = args.init / "checkpoint.pt" if args.init.is_dir() else args.init
+        config = config.with_(obs_min_std=load_run(start).config.obs_min_std)  # the normaliser it was trained with
     if config.sim == "simspark":  # before any worker starts: a missing server is one line
         from k2p.motion.simspark import find_server
 
