@@ -178,6 +178,12 @@ def test_bench_refuses_zero_seconds(capsys):
         main(["bench", "--seconds", "0"])
     assert exc.value.code == 2
     assert "positive number of seconds" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:
+        main(["bench", "--train", "--rounds", "0"])
+    assert exc.value.code == 2
+    assert "at least one round" in capsys.readouterr().err
+    assert main(["bench", "--rounds", "2", "--no-simspark"]) == 2  # before anything is measured
+    assert capsys.readouterr().err.strip() == "k2p bench: error: --rounds repeats the --train measurement; add --train"
 
 
 # ---- 4: errors that point at the real culprit ------------------------------------------------

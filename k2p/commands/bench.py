@@ -8,6 +8,7 @@ import argparse
 import json
 import math
 import os
+import statistics
 import sys
 from pathlib import Path
 
@@ -15,6 +16,9 @@ from k2p.motion.bench import run_bench
 from k2p.motion.world import WorldConfig
 
 from ._options import default_of
+
+TRAIN_ROUNDS = 3
+"""Rounds of (1-thread world, training) that ``--train`` times by default; the median ratio is reported."""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -40,6 +44,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="with --train: measure the run `k2p finetune CLONE` makes (default: a scratch actor under "
         "white noise, no clone needed)",
     )
+    parser.add_argument(
+        "--rounds",
+        type=_rounds,
+        default=None,
+        help="with --train: alternate the 1-thread world and the training measurement this many times and "
+        f"report the median ratio and its range (default {TRAIN_ROUNDS}: on a shared CPU one round's ratio "
+        "can be a quarter off the next)",
+    )
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -50,6 +62,16 @@ def _positive(text: str) -> float:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
     if not (math.isfinite(value) and value > 0):
         raise argparse.ArgumentTypeError(f"{text!r}: the measuring time must be a positive number of seconds")
+    return value
+
+
+def _rounds(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number of rounds") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: at least one round")
     return value
 
 
@@ -72,6 +94,11 @@ def run(args: argparse.Namespace) -> int:
             robot = checkpoint.config.robot_type
             raise ConfigError(f"{args.clone} is a clone for robot {robot}, not --robot-type {config.robot_type}")
         clone = checkpoint.net
+    if args.rounds is not None and not args.train:
+        from k2p.motion.errors import ConfigError
+
+        raise ConfigError("--rounds repeats the --train measurement; add --train")
+    n_rounds = TRAIN_ROUNDS if args.rounds is None else args.rounds
     workload = f"k2p finetune of {args.clone}" if clone is not None else "a scratch actor"
     cores = os.cpu_count() or 1
     simspark = not args.no_simspark
@@ -88,24 +115,39 @@ def run(args: argparse.Namespace) -> int:
     for threads in sorted({1, cores}):
         print(f"k2p bench: measuring on {threads} thread(s) ...", file=sys.stderr)
         results.append(run_bench(config, motion, threads=threads, seconds=args.seconds, simspark=simspark))
-    train = None
+    rounds: list[dict[str, float]] = []
     if args.train:
         from k2p.finetune.bench import training_samples_per_s
         from k2p.motion.bench import bench_motion
 
-        print(f"k2p bench: measuring PPO training ({workload}) on {cores} worker process(es) ...", file=sys.stderr)
-        train = training_samples_per_s(
-            config,
-            motion or bench_motion(config.robot_type),
-            seconds=max(5.0, 3 * args.seconds) if clone is None else max(15.0, 6 * args.seconds),
-            workers=cores,
-            clone=clone,
-        )
+        for k in range(n_rounds):
+            # each round times the 1-thread world just before the training, so both see the same CPU
+            world = results[0].world_cycles_per_s if k == 0 else None
+            if world is None:
+                print(f"k2p bench: round {k + 1}: measuring on 1 thread ...", file=sys.stderr)
+                world = run_bench(config, motion, threads=1, seconds=args.seconds).world_cycles_per_s
+            print(
+                f"k2p bench: round {k + 1}/{n_rounds}: measuring PPO training ({workload}) on {cores} "
+                "worker process(es) ...",
+                file=sys.stderr,
+            )
+            train = training_samples_per_s(
+                config,
+                motion or bench_motion(config.robot_type),
+                seconds=max(5.0, 3 * args.seconds) if clone is None else max(15.0, 6 * args.seconds),
+                workers=cores,
+                clone=clone,
+            )
+            row = {"world_1_thread_cycles_per_s": world, "training_samples_per_s": train, "ratio": train / world}
+            rounds.append(row)
+    ratios = sorted(r["ratio"] for r in rounds)
+    median = statistics.median(ratios) if rounds else None
     if args.json:
         out = {"cores": cores, "results": [r.to_dict() for r in results]}
-        if train is not None:
-            out["training_samples_per_s"] = train
-            out["training_vs_1_thread_world"] = train / results[0].world_cycles_per_s
+        if rounds:
+            out["training_samples_per_s"] = statistics.median(r["training_samples_per_s"] for r in rounds)
+            out["training_vs_1_thread_world"] = median
+            out["training_rounds"] = rounds
             out["training_workload"] = "clone" if args.clone is not None else "scratch"
         print(json.dumps(out, indent=2))
         return 0
@@ -121,9 +163,12 @@ def run(args: argparse.Namespace) -> int:
                 f"SimSparkWorld, bare server {r.simspark_bare_cycles_per_s:,.0f} cycles/s; "
                 f"world / SimSpark {r.world_over_simspark:.1f}"
             )
-    if train is not None:
+    for k, r in enumerate(rounds):
         print(
-            f"PPO training ({workload}, {cores} worker processes): {train:,.0f} samples/s = "
-            f"{train / results[0].world_cycles_per_s:.2f}x the 1-thread world rate"
+            f"round {k + 1}: PPO training ({workload}, {cores} worker processes) {r['training_samples_per_s']:,.0f} "
+            f"samples/s, 1-thread world {r['world_1_thread_cycles_per_s']:,.0f} cycles/s: {r['ratio']:.2f}x"
         )
+    if rounds:
+        spread = f" (range {ratios[0]:.2f}-{ratios[-1]:.2f} over {len(rounds)} rounds)" if len(rounds) > 1 else ""
+        print(f"PPO training = {median:.2f}x the 1-thread world rate, median{spread}")
     return 0
