@@ -59,13 +59,9 @@ def _nao_foot(world) -> Callable[[], np.ndarray]:
 
 def _nao_sole_z(world) -> Callable[[], float]:
     """The lowest corner of our right foot (and toe) boxes, where our joints put them."""
-    import mujoco
-
     from k2p.motion.world.placement import lowest_point_z
 
-    m, d = world.model, world.data
-    ids = (mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, n) for n in ("rfoot_geom", "rtoe_geom"))
-    geoms = [g for g in ids if g >= 0]
+    m, d, geoms = world.model, world.data, world.foot_geoms[1]
     return lambda: min(lowest_point_z(m, d, g) for g in geoms)
 
 

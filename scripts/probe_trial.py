@@ -40,6 +40,8 @@ def _world(sim: str, config: WorldConfig):
 
         world = KickWorld(config)
         m, d = world.model, world.data
+        if world.ball_contact is not None and world.ball_contact.pose is not None:
+            world.ball_contact.record_poses(foot_colliders(m))
         g = m.geom("rfoot_geom").id
         i = int(np.flatnonzero(foot_colliders(m) == g)[0])
 

@@ -11,7 +11,6 @@ SimSpark: ten protocol kicks in the real server give the documented figure's ord
 from __future__ import annotations
 
 import math
-import os
 import sys
 from pathlib import Path
 
@@ -122,22 +121,16 @@ def test_kick_meets_documented_figures(kick):
 
 
 def _ten_server_kicks(path: Path):
-    """Ten protocol kicks (seed 0) of a kick file in the real server (a missing server fails in CI)."""
-    from k2p.motion.errors import ServerError
-    from k2p.motion.simspark import SimSparkWorld, find_server
+    """Ten protocol kicks (seed 0) of a kick file in the real server (the test asks for
+    ``simspark_install``: a missing server fails in CI)."""
+    from k2p.motion.simspark import SimSparkWorld
 
-    try:
-        find_server()
-    except ServerError as exc:
-        if os.environ.get("CI") == "true":
-            pytest.fail(f"CI needs the server: {exc}")
-        pytest.skip(str(exc))
     kick = load_motion(path, strict=True)
     return evaluate(keyframe_source(kick), WorldConfig(), trials=10, seed=0, make_world=SimSparkWorld, workers=2)
 
 
 @pytest.mark.simspark
-def test_kick_in_the_server():
+def test_kick_in_the_server(simspark_install):
     """Ten protocol kicks (seed 0) in the real server: the distance of the documented 100-trial
     figure's order (within 25 %: ten kicks of a kick whose spread is ~20 %), no more than one miss
     or fall."""

@@ -73,13 +73,17 @@ def test_only_the_twin_meets_the_field_even_moved_off_its_compiled_place():
     assert world.foot_contacts().tolist() == [False, True]
 
 
-def test_the_ball_contact_records_the_servers_feet_and_rest_is_the_joints():
+def test_the_ball_contact_records_the_servers_feet_when_asked_and_rest_is_the_joints():
     world = KickWorld(WorldConfig())
+    contact, d = world.ball_contact, world.data
+    feet = foot_colliders(world.model)
+    assert len(contact.posed_geoms) == 0  # without twins nobody reads them: not copied every cycle
+    twinned = KickWorld(WorldConfig(foot_ground="server"))
+    assert list(twinned.ball_contact.posed_geoms) == list(foot_colliders(twinned.model))
+    contact.record_poses(feet)
     world.reset(seed=0)
     for _ in range(5):
         world.step(np.zeros(len(world.joint_names)))
-    contact, d = world.ball_contact, world.data
-    feet = foot_colliders(world.model)
     assert list(contact.posed_geoms) == list(feet) and len(feet) == 2  # type 0: one box per foot
     mujoco.mj_kinematics(world.model, d)
     np.testing.assert_allclose(contact.posed_xpos, d.geom_xpos[feet], atol=1e-5)

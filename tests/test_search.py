@@ -313,18 +313,9 @@ def test_tune_cli_end_to_end_small(tmp_path, capsys):
 
 
 @pytest.mark.simspark
-def test_tune_in_simspark_smallest(tmp_path, capsys):
+def test_tune_in_simspark_smallest(simspark_install, tmp_path, capsys):
     """The same search loop in the league's server: the base and one candidate, one kick each."""
     from k2p.cli import main
-    from k2p.motion.errors import ServerError
-    from k2p.motion.simspark import find_server
-
-    try:
-        find_server()
-    except ServerError as exc:
-        if os.environ.get("CI") == "true":
-            pytest.fail(f"CI needs the server: {exc}")
-        pytest.skip(str(exc))
 
     out = tmp_path / "tuned.txt"
     argv = [

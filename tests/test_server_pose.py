@@ -4,7 +4,6 @@ and the drift of ODE's joints, checked against their closed forms and in the kic
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
 
 import mujoco
@@ -38,17 +37,13 @@ PENDULUM = f"""
 """
 
 
-def _server():
-    """The league's server as a kick world: in CI a missing one fails the test, elsewhere it skips."""
-    from k2p.motion.errors import ServerError
+@pytest.fixture
+def server(simspark_install):
+    """The league's server as a kick world (``simspark_install``: in CI a missing one fails the
+    test, elsewhere it skips)."""
     from k2p.motion.simspark import SimSparkWorld
 
-    try:
-        return SimSparkWorld(WorldConfig())
-    except ServerError as exc:
-        if os.environ.get("CI") == "true":
-            pytest.fail(f"CI needs the server: {exc}")
-        pytest.skip(str(exc))
+    return SimSparkWorld(WorldConfig())
 
 
 def _pendulum() -> tuple[mujoco.MjModel, mujoco.MjData, ServerPose]:
@@ -128,12 +123,11 @@ def test_a_fast_swing_sits_ahead_behind_and_below_in_the_kick_world():
 
 
 @pytest.mark.simspark
-def test_the_drift_predicts_the_servers_swinging_foot():
+def test_the_drift_predicts_the_servers_swinging_foot(server):
     """The default (whip) kick in the server: the drift stepped on the server's own joint angles and their
     cycle-to-cycle velocities puts the kicking foot within 4 mm of where the server has it (3.1 mm
     measured), in every cycle of the swing, where the foot sits up to 2 cm off its joints
     (``scripts/server_leg_drift.py`` prints the same)."""
-    server = _server()
     seen = {}
 
     def record(obs, _action) -> None:
@@ -161,7 +155,7 @@ def test_the_drift_predicts_the_servers_swinging_foot():
 
 
 @pytest.mark.simspark
-def test_the_servers_kicking_toe_is_predicted_to_millimetres_down_to_the_ground():
+def test_the_servers_kicking_toe_is_predicted_to_millimetres_down_to_the_ground(server):
     """The default kick's downswing (cycles 112–116, the hip at up to 6 rad/s): the lowest corner of
     the kicking foot where the ball contact puts the server's foot (lead and drift) is within 5 mm
     of the server's own, and both are within 1 cm of the ground at the bottom, where our joints'
@@ -172,7 +166,6 @@ def test_the_servers_kicking_toe_is_predicted_to_millimetres_down_to_the_ground(
     from k2p.motion.world.foot_ground import foot_colliders
     from k2p.motion.world.placement import box_corners
 
-    server = _server()
     size = sole_sizes(0)["rfoot"]
     theirs = {}
 
@@ -187,6 +180,7 @@ def test_the_servers_kicking_toe_is_predicted_to_millimetres_down_to_the_ground(
         server.close()
     world = KickWorld(WorldConfig())
     m, contact = world.model, world.ball_contact
+    contact.record_poses(foot_colliders(m))
     foot = m.geom("rfoot_geom").id
     i = int(np.flatnonzero(foot_colliders(m) == foot)[0])
     predicted = {}  # the server's foot after cycle k: the pose the ball contact gives cycle k + 1

@@ -217,8 +217,8 @@ class ServerBallContact:
         ``pose``: where the server's bodies are (server_pose.py), stepped every call; the ball
         meets each collider there (the joints moved by their lead, each body off its joints by
         its drift, moving with the constraints' pull back toward them); None: the colliders are
-        where our joints put them. ``posed_geoms``: geoms whose server pose (``pose``'s lead and
-        drift) each call records in ``posed_xpos`` and ``posed_xmat`` (foot_ground.py)."""
+        where our joints put them. ``posed_geoms``: geoms whose server pose each call records
+        (``record_poses``)."""
         self.model = model
         self.pose = pose
         self.with_field = with_field
@@ -238,8 +238,15 @@ class ServerBallContact:
         """The ball impulses [N·s, world] of the robot contacts in the last call (tests, probes)."""
         self.field_impulse = np.zeros(3)
         """The ball's field impulse [N·s, world] of the last call (zero if it was not solved)."""
-        self.posed_geoms = np.zeros(0, dtype=int) if posed_geoms is None else np.asarray(posed_geoms, dtype=int)
-        if len(self.posed_geoms) and pose is None:
+        self.record_poses(np.zeros(0, dtype=int) if posed_geoms is None else posed_geoms)
+
+    def record_poses(self, geoms: np.ndarray) -> None:
+        """From the next call on, record where the server has ``geoms`` (``pose``'s lead and
+        drift) in ``posed_xpos`` and ``posed_xmat``: the ground twins place the feet there
+        (foot_ground.py), probes compare it with the server's own. Empty: record nothing (the
+        default: a 13 µs copy of a 1.3 ms cycle that only they read)."""
+        self.posed_geoms = np.asarray(geoms, dtype=int)
+        if len(self.posed_geoms) and self.pose is None:
             raise ValueError("server ball contact: posed geoms need a server pose")
         self.posed_xpos = np.zeros((len(self.posed_geoms), 3))
         """(k, 3): where the server has each posed geom's centre this cycle [m, world]."""

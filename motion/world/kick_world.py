@@ -76,10 +76,11 @@ class KickWorld:
         self._rest_solref = np.array(self.config.ball_rest_solref)
         self._bounce_min_sq = self.config.ball_bounce_min_speed_m_s**2
         feet = [("lfoot", "ltoe"), ("rfoot", "rtoe")]
-        self._foot_geoms = [
+        self.foot_geoms = [
             np.array([m.geom(f"{b}_geom").id for b in side if _has_geom(m, f"{b}_geom")]) for side in feet
         ]
-        self._sole_geoms = np.concatenate(self._foot_geoms)
+        """(left, right): each foot's collider geoms, its sole box and the toe box where the type has one."""
+        self._sole_geoms = np.concatenate(self.foot_geoms)
         self._robot_colliders = np.array(
             [
                 g
@@ -93,9 +94,9 @@ class KickWorld:
         """Where the feet meet the field (foot_ground.py); None: on our joints' feet."""
         # the geoms that meet the field, per foot (the twins when there are twins)
         self._field_foot_geoms = (
-            self._foot_geoms
+            self.foot_geoms
             if self.ground_twins is None
-            else [self.ground_twins.twins[np.isin(self.ground_twins.originals, side)] for side in self._foot_geoms]
+            else [self.ground_twins.twins[np.isin(self.ground_twins.originals, side)] for side in self.foot_geoms]
         )
         self.ball_contact: ServerBallContact | None = None
         if self.config.ball_contact == "server":
@@ -114,7 +115,7 @@ class KickWorld:
                 held,
                 c.ball_contact_field,
                 pose,
-                foot_colliders(m) if pose is not None else None,  # where the server's feet are (probes, twins)
+                foot_colliders(m) if self.ground_twins is not None else None,  # where the twins go
             )
         self._sole_body_geoms = (m.geom("lfoot_geom").id, m.geom("rfoot_geom").id)
         self.stand_pose_rad = standing_pose_rad(self.robot_type)
@@ -193,7 +194,7 @@ class KickWorld:
         mirror = -1.0 if foot == "left" else 1.0  # the left foot's ball is the mirror image
         foot_y = d.geom_xpos[self._sole_body_geoms[side]][1]
         # The front of the foot: on type 4 the toe box continues the shorter foot box.
-        toe_x = max(_front_x(m, d, g) for g in self._foot_geoms[side])
+        toe_x = max(_front_x(m, d, g) for g in self.foot_geoms[side])
         pos = np.array(
             [
                 toe_x + self.config.ball_gap_m + BALL_RADIUS_M + offset_m[0],
