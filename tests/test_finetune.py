@@ -794,3 +794,16 @@ def test_a_run_started_from_another_begins_with_its_weights_and_refuses_another_
     argv = ["finetune", str(tmp_path / "clone.pt"), "-o", str(tmp_path / "f"), "--init", str(tmp_path / "nowhere")]
     assert main(argv) == 2 and not (tmp_path / "f").exists()
     assert "nowhere: no such file" in capsys.readouterr().err
+
+
+def test_the_rewards_table_in_the_docs_gives_the_default_weights():
+    """docs/finetune.md's table of terms states each term's default weight: it is DEFAULT_WEIGHTS'."""
+    from k2p.finetune.config import DEFAULT_WEIGHTS
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "finetune.md").read_text()
+    rows = {}
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) >= 3 and cells[0].startswith("`") and cells[0].strip("`") in DEFAULT_WEIGHTS:
+            rows[cells[0].strip("`")] = float(cells[-1].replace(",", ""))
+    assert rows == DEFAULT_WEIGHTS
