@@ -20,12 +20,13 @@ def in_ci() -> bool:
 def pytest_configure(config: pytest.Config) -> None:
     """The tests read other teams' files where they lie (never copied into the repo): without that
     folder the run ends here, in one line, instead of failing a hundred tests with "no such file"."""
-    from _shared import EXTERNAL, SHARED, SHARED_ENV
+    from k2p.motion.fidelity.kicks import SHARED_ENV, shared_folder
 
-    if not EXTERNAL.is_dir():
+    shared = shared_folder()  # what tests/_shared.py reads
+    if not (shared / "external-keyframes").is_dir():
         raise pytest.UsageError(
-            f"no {EXTERNAL}: the tests read other teams' files from the shared/ folder; "
-            f"clone k2p beside it or set {SHARED_ENV}=/path/to/shared (now {SHARED})"
+            f"no {shared / 'external-keyframes'}: the tests read other teams' files from the shared/ folder; "
+            f"clone k2p beside it or set {SHARED_ENV}=/path/to/shared (now {shared})"
         )
 
 
