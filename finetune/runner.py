@@ -40,6 +40,12 @@ def update_seed(seed: int, update: int) -> int:
     return int(np.random.SeedSequence([seed, update, 7]).generate_state(1)[0])
 
 
+def run_checkpoint(run: str | Path) -> Path:
+    """A run's checkpoint: ``run`` itself, or ``run/checkpoint.pt`` for a run folder."""
+    path = Path(run)
+    return path / CHECKPOINT if path.is_dir() else path
+
+
 INIT_FIELDS = ("obs", "action", "actor", "critic", "hidden", "noise", "noise_features", "obs_min_std")
 """What a run started from another (``init_from``) must share with it: the model's layout and meaning."""
 
@@ -47,8 +53,7 @@ INIT_FIELDS = ("obs", "action", "actor", "critic", "hidden", "noise", "noise_fea
 def start_from_run(model, reference: Reference, config: FinetuneConfig) -> None:
     """Load the weights of the run ``config.init_from`` (actor, critic, log-std, observation
     statistics) into ``model``; a run of another clone, robot or model layout is a ConfigError."""
-    path = Path(config.init_from)
-    path = path / CHECKPOINT if path.is_dir() else path
+    path = run_checkpoint(config.init_from)
     source = load_checkpoint(path)
     for name in INIT_FIELDS:
         theirs, ours = getattr(source.config, name), getattr(config, name)

@@ -122,8 +122,9 @@ def run(args: argparse.Namespace) -> int:
 
         for k in range(n_rounds):
             # each round times the 1-thread world just before the training, so both see the same CPU
-            world = results[0].world_cycles_per_s if k == 0 else None
-            if world is None:
+            if k == 0:
+                world = results[0].world_cycles_per_s
+            else:
                 print(f"k2p bench: round {k + 1}: measuring on 1 thread ...", file=sys.stderr)
                 world = run_bench(config, motion, threads=1, seconds=args.seconds).world_cycles_per_s
             print(

@@ -212,9 +212,10 @@ def run(args: argparse.Namespace) -> int:
         config = config.with_(obs_min_std=load_run(args.output / "checkpoint.pt").config.obs_min_std)
     elif args.init is not None and args.obs_min_std is None:
         from k2p.finetune.checkpoint import load_checkpoint as load_run
+        from k2p.finetune.runner import run_checkpoint
 
-        start = args.init / "checkpoint.pt" if args.init.is_dir() else args.init
-        config = config.with_(obs_min_std=load_run(start).config.obs_min_std)  # the normaliser it was trained with
+        # the normaliser the run it starts from was trained with
+        config = config.with_(obs_min_std=load_run(run_checkpoint(args.init)).config.obs_min_std)
     if config.sim == "simspark":  # before any worker starts: a missing server is one line
         from k2p.motion.simspark import find_server
 
