@@ -157,12 +157,24 @@ class KickEnv(gym.Env):
             close()
 
     def step(self, action):
-        obs = self._cycle(np.asarray(action, dtype=float))
+        cycles = self.step_cycles(action)
+        world_action = next(cycles)
+        while True:
+            try:
+                world_action = cycles.send(self.world.step(world_action))
+            except StopIteration as done:
+                return done.value
+
+    def step_cycles(self, action):
+        """``step`` as a generator of the world's cycles: it yields each cycle's world action and
+        is sent the percept the world returns; its return value is ``step``'s. Many envs' cycles
+        can then be stepped together (``step_worlds``, vec_env.py)."""
+        obs = yield self._command(np.asarray(action, dtype=float))
         self._step += 1
         kick_over = self.commander.done(self._step)
         reward, terminated = self._reward(obs, self._obs, terminal=kick_over and self._hold_cycles == 0)
         if not terminated and kick_over:
-            reward_hold, obs = self._hold(obs)
+            reward_hold, obs = yield from self._hold(obs)
             reward += reward_hold
             terminated = True
         self._obs = obs
@@ -177,15 +189,17 @@ class KickEnv(gym.Env):
         self._return += reward
         return self._observer.vector(self._obs), float(reward), terminated, False, info
 
-    def _cycle(self, action: np.ndarray | None):
+    def _command(self, action: np.ndarray | None) -> Action:
         v, target = self.commander.command(self._step, action, self._obs.q_rad)
-        return self.world.step(Action(v, target))
+        return Action(v, target)
 
     def _hold(self, obs):
-        """The hold after the kick, from percept ``obs``: (its reward, the last percept)."""
+        """The hold after the kick, from percept ``obs`` (cycles as in ``step_cycles``): returns
+        (its reward, the last percept)."""
         total = 0.0
         for k in range(self._hold_cycles):
-            prev, obs = obs, self._cycle(None)
+            prev = obs
+            obs = yield self._command(None)
             r, end = self._reward(obs, prev, terminal=k == self._hold_cycles - 1)
             total += r
             if end:

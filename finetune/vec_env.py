@@ -4,8 +4,11 @@ The per-cycle Python of a kick world holds the GIL, so threads gain nothing; ``P
 starts ``workers`` processes, each holding its slice of the envs and a copy of the policy. Per
 update the learner sends the policy once and each worker runs its envs for the whole update on
 its own, the policy batched over its envs (``_EnvGroup.rollout``), and sends back its part of the
-rollout: one exchange per update, no lockstep between the processes in between. ``SerialVecEnv``
-runs the same rollout in this process. Env i's episodes are seeded from (seed, update, i,
+rollout: one exchange per update, no lockstep between the processes in between. Within a worker
+the envs' world cycles are stepped together (``step_worlds``: the capped motor's per-substep
+vector work done once for all the worlds, the same physics bit for bit), so a worker's sample
+costs less Python than a cycle of one world alone. ``SerialVecEnv`` runs the same rollout in
+this process. Env i's episodes are seeded from (seed, update, i,
 episode) and its action noise comes from its own generator seeded with (seed, update, i), so a
 run's samples depend on the seed, the env count and how the envs are batched (the worker count:
 a batched matrix product rounds differently at another batch size), and on nothing else.
@@ -22,6 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import torch
+
+from k2p.motion.world.kick_world import step_worlds
 
 from .config import FinetuneConfig
 from .reference import Reference
@@ -51,7 +56,7 @@ class RolloutPart:
 
 
 class _EnvGroup:
-    """Envs ``indices`` of a run, stepped in turn (the body of a worker)."""
+    """Envs ``indices`` of a run, stepped together (the body of a worker)."""
 
     def __init__(self, config: FinetuneConfig, reference: Reference, indices: list[int], progress: float) -> None:
         from .env import KickEnv
@@ -100,8 +105,7 @@ class _EnvGroup:
                 value = model.value(obs)
             actions = action.numpy()
             next_obs, rewards, dones = [], np.empty(n, dtype=np.float32), np.zeros(n, dtype=bool)
-            for k, env in enumerate(self.envs):
-                o, rewards[k], terminated, truncated, info = env.step(actions[k])
+            for k, (o, rewards[k], terminated, truncated, info) in enumerate(self._step_all(actions)):
                 if terminated or truncated:
                     dones[k] = True
                     infos.append((self.indices[k], info))
@@ -114,6 +118,22 @@ class _EnvGroup:
         with torch.inference_mode():
             last_value = model.value(obs).numpy()
         return RolloutPart(*(np.stack(column) for column in zip(*rows, strict=True)), last_value, infos)
+
+    def _step_all(self, actions: np.ndarray) -> list[tuple]:
+        """``env.step(actions[k])`` of every env, their world cycles stepped together."""
+        cycles = [env.step_cycles(a) for env, a in zip(self.envs, actions, strict=True)]
+        pending = {k: next(c) for k, c in enumerate(cycles)}  # env -> its next world action
+        results: list = [None] * len(cycles)
+        while pending:
+            ks = list(pending)
+            percepts = step_worlds([self.envs[k].world for k in ks], [pending[k] for k in ks])
+            for k, percept in zip(ks, percepts, strict=True):
+                try:
+                    pending[k] = cycles[k].send(percept)
+                except StopIteration as done:
+                    results[k] = done.value
+                    del pending[k]
+        return results
 
 
 def _split(n_envs: int, workers: int) -> list[list[int]]:

@@ -2,9 +2,10 @@
 
 Runs PPO updates of the hybrid model (``k2p finetune``'s defaults from the clone) with the envs in this process
 (``--workers 1``), so every part is timed on one clock, and prints each part's share of the wall
-time. Timing wrappers go around ``mujoco.mj_step`` (as the kick world calls it), ``KickWorld.step``,
-``KickEnv.step`` and ``PPO.update``; the rest of the update is the learner's per-cycle work
-(batched inference, storage, GAE, the observation statistics).
+time. Timing wrappers go around ``mujoco.mj_step`` (as the kick world calls it), ``step_worlds``
+(the envs' world cycles, stepped together), the envs' steps around it (``_EnvGroup._step_all``)
+and ``PPO.update``; the rest of the update is the learner's per-cycle work (batched inference,
+storage, GAE, the observation statistics).
 
     .venv/bin/python scripts/profile_finetune.py CLONE.pt [--envs 16] [--updates 2]
 """
@@ -19,8 +20,8 @@ from collections import defaultdict
 
 import mujoco
 
-import k2p.finetune.env as env_module
 import k2p.finetune.ppo as ppo_module
+import k2p.finetune.vec_env as vec_env_module
 import k2p.motion.world.kick_world as world_module
 from k2p.finetune.config import HYBRID_DEFAULTS
 from k2p.finetune.reference import clone_reference, default_steps_per_env
@@ -45,8 +46,8 @@ def instrument() -> None:
     shim = types.SimpleNamespace(**{k: getattr(mujoco, k) for k in dir(mujoco) if not k.startswith("__")})
     shim.mj_step = timed("mj_step", mujoco.mj_step)
     world_module.mujoco = shim
-    world_module.KickWorld.step = timed("world", world_module.KickWorld.step)
-    env_module.KickEnv.step = timed("env", env_module.KickEnv.step)
+    vec_env_module.step_worlds = timed("world", world_module.step_worlds)
+    vec_env_module._EnvGroup._step_all = timed("env", vec_env_module._EnvGroup._step_all)
     ppo_module.PPO.update = timed("update", ppo_module.PPO.update)
 
 
@@ -73,8 +74,8 @@ def main() -> None:
     s = SECONDS
     parts = (
         ("MuJoCo (mj_step)", s["mj_step"]),
-        ("kick world Python (KickWorld.step minus mj_step)", s["world"] - s["mj_step"]),
-        ("env Python (KickEnv.step minus the world)", s["env"] - s["world"]),
+        ("kick world Python (step_worlds minus mj_step)", s["world"] - s["mj_step"]),
+        ("env Python (the envs' steps minus the worlds)", s["env"] - s["world"]),
         ("learner per cycle (inference, storage, GAE, statistics)", wall - s["env"] - s["update"]),
         ("learner PPO update", s["update"]),
     )

@@ -750,6 +750,35 @@ def test_a_run_in_the_server_is_a_nao_run_without_risd(clone, monkeypatch, tmp_p
     assert not (tmp_path / "run").exists()
 
 
+def test_clearance_in_the_server_is_warned_about_in_one_line(clone, monkeypatch, tmp_path, capsys):
+    """`clearance`'s margin is the gap between the server's toe and ours: with `--sim simspark` the
+    run is told so in one line before it starts (and without the term, or in our world, not)."""
+    from k2p.cli import main
+    from k2p.imitation.checkpoint import save_checkpoint
+    from k2p.motion.errors import K2PError
+
+    save_checkpoint(tmp_path / "clone.pt", clone)
+    monkeypatch.setattr("k2p.motion.simspark.find_server", lambda *a, **k: tmp_path)
+
+    class Started(K2PError):
+        pass
+
+    def start(*args, **kwargs):
+        raise Started("the run would start here")
+
+    monkeypatch.setattr("k2p.finetune.runner.Runner", start)
+    base = ["finetune", str(tmp_path / "clone.pt"), "-o", str(tmp_path / "run"), "--samples", "1"]
+    warnings = {}
+    for sim in ("simspark", "mujoco"):
+        for reward in ("rnr+lateral+fall+clearance+ret", "rnr+lateral+fall+ret"):
+            assert main([*base, "--sim", sim, "--reward", reward]) != 0
+            err = capsys.readouterr().err
+            assert "the run would start here" in err
+            warnings[sim, "clearance" in reward] = [line for line in err.splitlines() if "warning" in line]
+    assert len(warnings["simspark", True]) == 1 and "server's own toe" in warnings["simspark", True][0]
+    assert warnings["simspark", False] == warnings["mujoco", True] == warnings["mujoco", False] == []
+
+
 def test_finetune_help_lists_the_reward_registry_and_the_configs_default(capsys):
     """The command names the terms by hand (it does not import k2p.finetune to parse): the list
     and the default must be the registry's and the config's."""
@@ -807,3 +836,34 @@ def test_the_rewards_table_in_the_docs_gives_the_default_weights():
         if len(cells) >= 3 and cells[0].startswith("`") and cells[0].strip("`") in DEFAULT_WEIGHTS:
             rows[cells[0].strip("`")] = float(cells[-1].replace(",", ""))
     assert rows == DEFAULT_WEIGHTS
+
+
+def test_a_workers_envs_stepped_together_give_the_rollout_of_each_env_stepped_alone(clone, monkeypatch):
+    """A worker steps its envs' world cycles together (``step_worlds``, the hold after the kick
+    included); its rollout is, bit for bit, the one of stepping each env's world on its own."""
+    import k2p.finetune.vec_env as vec_env
+    from k2p.finetune.vec_env import SerialVecEnv
+
+    config = small_config(envs_per_worker=3, steps_per_env=45, reward=RewardSpec(("rnr", "rrr", "fall"), risd=True))
+    reference = clone_reference(clone)
+    model = build_model(config, clone, 22, reference.kick_cycles)
+
+    def rollout():
+        envs = SerialVecEnv(config, reference)
+        part = envs.rollout(model, 1, config.steps_per_env)
+        envs.close()
+        return part
+
+    together = rollout()
+    stepped: list[int] = []
+
+    def one_by_one(worlds, actions):
+        stepped.append(len(worlds))
+        return [w.step(a) for w, a in zip(worlds, actions, strict=True)]
+
+    monkeypatch.setattr(vec_env, "step_worlds", one_by_one)
+    alone = rollout()
+    assert len(stepped) > config.steps_per_env, "no env held its pose after a kick"
+    assert together.infos and repr(together.infos) == repr(alone.infos)
+    for name in ("obs", "actions", "log_probs", "values", "rewards", "dones", "last_value"):
+        np.testing.assert_array_equal(getattr(together, name), getattr(alone, name), err_msg=name)

@@ -358,3 +358,57 @@ def test_a_ball_offset_past_the_gap_starts_inside_the_foot_and_is_pushed_away():
     assert 5 < len(inside) < 30  # uniform in ±6 cm: about a sixth of the balls lie 4–6 cm closer
     assert all(xs[i] < -0.035 for i in inside)  # some closer ones lie beside the toe (their y offset)
     assert balls_inside_robot(WorldConfig(), 100, 0) == []  # ±2 cm: within the gap
+
+
+def test_worlds_stepped_together_move_bit_for_bit_as_each_stepped_alone(monkeypatch):
+    """``step_worlds`` takes the capped motor's substeps of many worlds together: each world's
+    state, torques and percepts are those it gets stepped alone, through the bench kick shaken
+    by noise, with both cap rules, a world on MuJoCo's servo among them (stepped on its own), and
+    substeps retaken in some worlds but not in others."""
+    import mujoco
+
+    import k2p.motion.world.kick_world as kw
+    from k2p.motion.bench import bench_motion
+    from k2p.motion.player import KeyframePlayer
+
+    configs = [WorldConfig(), WorldConfig(), WorldConfig(servo="mujoco"), WorldConfig()]
+    configs += [WorldConfig(torque_cap_rule="cycle")] * 2
+
+    def run(together: bool) -> tuple[list[bytes], list[int]]:
+        worlds = [KickWorld(c) for c in configs]
+        players = [KeyframePlayer(bench_motion(0)) for _ in worlds]
+        obs = [w.reset(ball_offset_m=(0.01 * k, -0.01 * k)) for k, w in enumerate(worlds)]
+        for p, o in zip(players, obs, strict=True):
+            p.reset(o)
+        steps: dict[int, int] = {}
+        step = mujoco.mj_step
+
+        def counting(m, d, nstep=1):
+            steps[id(d)] = steps.get(id(d), 0) + 1
+            step(m, d, nstep)
+
+        monkeypatch.setattr(kw.mujoco, "mj_step", counting)
+        rng = np.random.default_rng(3)
+        trace, uneven = [], 0
+        for _ in range(120):
+            commands = [
+                p.act(o).joint_velocity_rad_s + rng.normal(0.0, 3.0, 22) for p, o in zip(players, obs, strict=True)
+            ]
+            steps.clear()
+            obs = (
+                kw.step_worlds(worlds, commands)
+                if together
+                else [w.step(c) for w, c in zip(worlds, commands, strict=True)]
+            )
+            capped = [steps[id(w.data)] for w in worlds if w.config.servo != "mujoco"]
+            uneven += len(set(capped)) > 1  # some worlds retook a substep, others did not
+            for w, o in zip(worlds, obs, strict=True):
+                trace.append(w.data.qpos.tobytes() + w.data.qvel.tobytes() + w.servo_torque_nm().tobytes())
+                trace.append(o.q_rad.tobytes() + o.ball_pos_world.tobytes() + bytes([o.step]))
+        monkeypatch.undo()
+        return trace, uneven
+
+    alone, _ = run(together=False)
+    together, uneven = run(together=True)
+    assert uneven > 10, "the test never had worlds retake their substeps apart"
+    assert together == alone

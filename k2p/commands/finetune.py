@@ -220,6 +220,13 @@ def run(args: argparse.Namespace) -> int:
         from k2p.motion.simspark import find_server
 
         find_server()
+        if "clearance" in config.reward.terms:
+            print(
+                "k2p finetune: warning: clearance's 10 mm margin is the gap between the server's toe and ours; "
+                "with --sim simspark it reads the server's own toe, where a polish with it kicked less far "
+                "(docs/finetune.md, the rewards table)",
+                file=sys.stderr,
+            )
     dist = None
     if Distributed.requested():  # under torchrun
         if config.ppo.target_kl > 0:

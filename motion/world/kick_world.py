@@ -8,7 +8,9 @@ damping of its free joint, ball.py) and body drag. Per-cycle work is a few numpy
 cached indices and views; per substep the capped motor sets the servo commands and force ranges
 (a handful of vector operations, and the substep again when the set of saturated motors
 changes) around ``mj_step``, which releases the GIL (with ``servo="mujoco"`` the substeps run in
-one call).
+one call). ``step_worlds`` steps many worlds a cycle at once, that vector work done once on
+their stacked rows: the same physics, bit for bit, for less Python per world (how fine-tuning's
+workers step their envs).
 
 Each world owns its MjModel (the motor writes ``actuator_forcerange`` every substep, the bounce
 switch ``pair_solref`` every cycle) and its MjData (fixed for the world's life: views of it are
@@ -17,7 +19,9 @@ cached), so worlds in different threads never share mutable state.
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Sequence
 
 import mujoco
 import numpy as np
@@ -260,6 +264,15 @@ class KickWorld:
         return self.observe()
 
     def _advance(self, command_rad_s: np.ndarray) -> None:
+        motor = self._begin_cycle(command_rad_s)
+        if self.config.servo == "mujoco":
+            mujoco.mj_step(self.model, self.data, nstep=self.substeps)
+            self.servo_torque_max_nm = np.abs(self.data.actuator_force[self._act])
+        else:
+            self.servo_torque_max_nm = self._capped_cycle(motor)
+
+    def _begin_cycle(self, command_rad_s: np.ndarray) -> np.ndarray:
+        """Everything of a cycle before its substeps; returns the motor speeds of the cycle."""
         m, d = self.model, self.data
         motor = self.actuation.advance(command_rad_s, d.qpos[self._jq])
         d.ctrl[self._act] = motor
@@ -281,28 +294,14 @@ class KickWorld:
             v = d.cvel[ids, 3:] + cross_rows(w, d.xipos[ids] - d.subtree_com[self._robot_roots])
             d.xfrc_applied[ids, :3] = -c * v
             d.xfrc_applied[ids, 3:] = -c * w
-        if self.config.servo == "mujoco":
-            mujoco.mj_step(m, d, nstep=self.substeps)
-            self.servo_torque_max_nm = np.abs(d.actuator_force[self._act])
-            return
-        peak = np.zeros(len(motor))
-        cap_nm, dt = self.config.torque_limit_nm, m.opt.timestep
-        speed_per_nm = dt / self._qM[self._madr]  # joint speed change per N·m in one substep
-        cap = np.full(len(motor), cap_nm)
-        self._reach = speed_per_nm * cap
-        # "cycle": the impulse left this cycle [N·m·s], spent as early as the joint needs it
-        budget = np.full(len(motor), cap_nm * CYCLE_S) if self.config.torque_cap_rule == "cycle" else None
-        for _ in range(self.substeps):
-            if budget is not None:
-                cap = budget / dt
-                self._reach = speed_per_nm * cap
-            torque = np.abs(self._capped_substep(motor, cap))
-            if budget is not None:
-                budget = np.maximum(0.0, budget - torque * dt)
-            peak = np.maximum(peak, torque)
-        self.servo_torque_max_nm = peak
+        return motor
 
-    def _capped_substep(self, motor: np.ndarray, cap: np.ndarray) -> np.ndarray:
+    def _capped_cycle(self, motor: np.ndarray) -> np.ndarray:
+        """The cycle's substeps of the server's capped motor; returns each joint's largest |torque|."""
+        speed_per_nm = self.model.opt.timestep / self._qM[self._madr]  # joint speed change per N·m in one substep
+        return _cycle_peak_torques(self, motor, speed_per_nm, self._capped_substep)
+
+    def _capped_substep(self, motor: np.ndarray, cap: np.ndarray, reach: np.ndarray) -> np.ndarray:
         """One substep of the server's motor: the joint reaches ``motor`` unless that takes more
         than the cap, and then the motor pushes with exactly ±cap (ODE's velocity motor with
         FMax). A free joint is MuJoCo's implicit velocity servo (stiff gain kv, unclamped: its
@@ -311,45 +310,43 @@ class KickWorld:
         Which joints saturate is found as an active set: the step is taken with a first guess of
         the set, and taken again from the saved state while a free joint's torque came out beyond the
         cap (it saturates) or a saturated joint passed its target (it is freed). Returns the
-        applied torques."""
-        m, d = self.model, self.data
+        applied torques. (``_capped_substeps`` takes many worlds' substeps together.)"""
+        qd0 = self._qvel[self._jv_s].copy()
+        self._save_substep()
         kv = self.config.actuator_kv
-        act, jv = self._act_s, self._jv_s
-        qd0 = self._qvel[jv].copy()
-        # First guess of the set: a joint saturates when one substep at the cap does not reach
-        # its target (the speed change dt·cap/M, M the joint's inertia at the cycle start).
-        error = motor - qd0
-        saturated = np.abs(error) >= self._reach
-        sign = np.sign(error)
+        saturated, sign = _first_guess(motor, qd0, reach)
+        attempt = 0
+        while True:
+            qd = self._take_substep(*_servo_commands(saturated, sign, motor, cap, qd0))
+            torque, over, passed = _substep_outcome(saturated, sign, motor, cap, qd, kv, attempt)
+            if not (over.any() or passed.any()):
+                return torque
+            saturated, sign = _revise_set(saturated, sign, torque, over, passed)
+            self._restore_substep()
+            attempt += 1
+
+    def _save_substep(self) -> None:
+        d = self.data
         np.copyto(self._saved_qpos, d.qpos)
         np.copyto(self._saved_qvel, d.qvel)
         np.copyto(self._saved_warm, d.qacc_warmstart)
-        saved_time = d.time
-        attempt = 0
-        while True:
-            self._ctrl[act] = np.where(saturated, qd0 + sign * SATURATING_ERROR_RAD_S, motor)
-            self._forcerange[act, 0] = np.where(saturated, -cap, -UNLIMITED_NM)
-            self._forcerange[act, 1] = np.where(saturated, cap, UNLIMITED_NM)
-            mujoco.mj_step(m, d)
-            qd = self._qvel[jv]
-            torque = np.where(saturated, sign * cap, kv * (motor - qd))
-            over = ~saturated & (np.abs(torque) > cap)
-            # After MAX_ACTIVE_SET_PASSES attempts joints are only saturated, never freed, so the
-            # loop ends (each pass adds one) and the cap holds in every substep.
-            passed = saturated & (sign * (qd - motor) > 0) if attempt < MAX_ACTIVE_SET_PASSES else over & False
-            if not (over.any() or passed.any()):
-                break
-            if over.any():  # saturate first; free the passed ones only when nothing saturates
-                sign = np.where(over, np.sign(torque), sign)
-                saturated = saturated | over
-            else:
-                saturated = saturated & ~passed
-            np.copyto(d.qpos, self._saved_qpos)
-            np.copyto(d.qvel, self._saved_qvel)
-            np.copyto(d.qacc_warmstart, self._saved_warm)
-            d.time = saved_time
-            attempt += 1
-        return torque
+        self._saved_time = d.time
+
+    def _take_substep(self, ctrl: np.ndarray, low_nm: np.ndarray, high_nm: np.ndarray) -> np.ndarray:
+        """One ``mj_step`` with these servo speeds and force ranges; the joint speeds after it (a view)."""
+        act = self._act_s
+        self._ctrl[act] = ctrl
+        self._forcerange[act, 0] = low_nm
+        self._forcerange[act, 1] = high_nm
+        mujoco.mj_step(self.model, self.data)
+        return self._qvel[self._jv_s]
+
+    def _restore_substep(self) -> None:
+        d = self.data
+        np.copyto(d.qpos, self._saved_qpos)
+        np.copyto(d.qvel, self._saved_qvel)
+        np.copyto(d.qacc_warmstart, self._saved_warm)
+        d.time = self._saved_time
 
     def _views(self) -> None:
         """Cache the numpy views of MjData's arrays (each attribute access builds a new view)."""
@@ -358,6 +355,7 @@ class KickWorld:
         self._saved_qpos = np.empty_like(self.data.qpos)  # the substep's start, to take it again
         self._saved_qvel = np.empty_like(self.data.qvel)
         self._saved_warm = np.empty_like(self.data.qacc_warmstart)
+        self._saved_time = 0.0
 
     def servo_torque_nm(self) -> np.ndarray:
         """The largest |servo torque| of each joint over the last cycle's substeps, canonical
@@ -418,6 +416,145 @@ class KickWorld:
             )
             out[side] = bool(hit.any())
         return out
+
+
+def step_worlds(worlds: Sequence, actions: Sequence[Action | np.ndarray]) -> list[Observation]:
+    """``world.step(action)`` for each world and its action, with the capped motor's per-substep
+    vector work done once for all the kick worlds among them (``_capped_cycle``): the same
+    physics, bit for bit, as stepping them in turn, for less Python per world. Other simulators,
+    kick worlds whose substep settings differ from the first one's (or that use MuJoCo's servo),
+    and worlds that share one MjModel are stepped on their own."""
+    first = next((w for w in worlds if _batchable(w, w)), None)
+    joins = [first is not None and _batchable(w, first) for w in worlds]
+    shared = len({id(getattr(w, "model", w)) for w in worlds}) < len(worlds)  # a model holds per-world state
+    if sum(joins) < 2 or shared:
+        return [world.step(action) for world, action in zip(worlds, actions, strict=True)]
+    batch, motors, out = [], [], list[Observation | None]()
+    for world, action, join in zip(worlds, actions, joins, strict=True):
+        if join:
+            command = action.joint_velocity_rad_s if isinstance(action, Action) else action
+            motors.append(world._begin_cycle(np.asarray(command, dtype=float)))
+            batch.append(world)
+        out.append(None if join else world.step(action))
+    _capped_cycle(batch, np.stack(motors))
+    for world in batch:
+        world.step_count += 1
+    return [o if o is not None else world.observe() for world, o in zip(worlds, out, strict=True)]
+
+
+def _substep_key(world: KickWorld) -> tuple:
+    c = world.config
+    layout = (world._jv.tobytes(), world._act.tobytes())
+    return (world.substeps, world.model.opt.timestep, c.actuator_kv, c.torque_limit_nm, c.torque_cap_rule, layout)
+
+
+def _batchable(world, first: KickWorld) -> bool:
+    capped = isinstance(world, KickWorld) and world.config.servo != "mujoco"
+    return capped and _substep_key(world) == _substep_key(first)
+
+
+def _capped_cycle(worlds: Sequence[KickWorld], motor: np.ndarray) -> None:
+    """``KickWorld._capped_cycle`` of each world, the substeps taken together (``motor``: one row
+    per world; all with the same substep settings)."""
+    speed_per_nm = np.empty(motor.shape)
+    for i, w in enumerate(worlds):
+        speed_per_nm[i] = w._qM[w._madr]
+    np.divide(worlds[0].model.opt.timestep, speed_per_nm, out=speed_per_nm)
+    peak = _cycle_peak_torques(worlds[0], motor, speed_per_nm, functools.partial(_capped_substeps, worlds))
+    for world, row in zip(worlds, peak, strict=True):
+        world.servo_torque_max_nm = row
+
+
+def _cycle_peak_torques(world: KickWorld, motor: np.ndarray, speed_per_nm: np.ndarray, substep) -> np.ndarray:
+    """Run ``world.substeps`` substeps, ``substep(motor, cap, reach)`` each, under the cap rule of
+    ``world``'s config; returns the largest |torque| of each joint. ``speed_per_nm``: the joint
+    speed change per N·m in one substep (a row per world, or one world's vector)."""
+    cap_nm, dt = world.config.torque_limit_nm, world.model.opt.timestep
+    cap = np.full(speed_per_nm.shape, cap_nm)
+    reach = speed_per_nm * cap
+    # "cycle": the impulse left this cycle [N·m·s], spent as early as the joint needs it
+    budget = np.full(speed_per_nm.shape, cap_nm * CYCLE_S) if world.config.torque_cap_rule == "cycle" else None
+    peak = np.zeros(speed_per_nm.shape)
+    for _ in range(world.substeps):
+        if budget is not None:
+            cap = budget / dt
+            reach = speed_per_nm * cap
+        torque = np.abs(substep(motor, cap, reach))
+        if budget is not None:
+            budget = np.maximum(0.0, budget - torque * dt)
+        peak = np.maximum(peak, torque)
+    return peak
+
+
+def _capped_substeps(worlds: Sequence[KickWorld], motor: np.ndarray, cap: np.ndarray, reach: np.ndarray) -> np.ndarray:
+    """``KickWorld._capped_substep`` of each world (a row of ``motor``, ``cap``, ``reach`` each),
+    the vector work done once on the stacked rows. Every operation on them is elementwise, so
+    each world's result is the one it gets alone; a world retakes only its own substep."""
+    qd0 = np.empty(motor.shape)
+    for i, w in enumerate(worlds):
+        qd0[i] = w._qvel[w._jv_s]
+        w._save_substep()
+    kv = worlds[0].config.actuator_kv
+    saturated, sign = _first_guess(motor, qd0, reach)
+    torque = np.empty(motor.shape)
+    todo = np.arange(len(worlds))  # the worlds whose substep is not yet taken for good
+    s, g, mo, c, q0 = saturated, sign, motor, cap, qd0
+    attempt = 0
+    while True:
+        ctrl, low, high = _servo_commands(s, g, mo, c, q0)
+        qd = np.empty(mo.shape)
+        for i, k in enumerate(todo):
+            qd[i] = worlds[int(k)]._take_substep(ctrl[i], low[i], high[i])
+        t, over, passed = _substep_outcome(s, g, mo, c, qd, kv, attempt)
+        torque[todo] = t
+        again = over.any(axis=1) | passed.any(axis=1)
+        if not again.any():
+            return torque
+        s, g = _revise_set(s[again], g[again], t[again], over[again], passed[again])
+        todo = todo[again]
+        mo, c, q0 = motor[todo], cap[todo], qd0[todo]
+        for k in todo:
+            worlds[int(k)]._restore_substep()
+        attempt += 1
+
+
+def _first_guess(motor: np.ndarray, qd0: np.ndarray, reach: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The first guess of the saturated set and the push's sign: a joint saturates when one
+    substep at the cap does not reach its target (``reach``, the speed change dt·cap/M, M the
+    joint's inertia at the cycle start)."""
+    error = motor - qd0
+    return np.abs(error) >= reach, np.sign(error)
+
+
+def _servo_commands(
+    saturated: np.ndarray, sign: np.ndarray, motor: np.ndarray, cap: np.ndarray, qd0: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Servo speeds and force ranges for a saturated set: a saturated joint is driven far past
+    its target (so MuJoCo clamps it to exactly ±cap), a free one towards ``motor``, unlimited."""
+    ctrl = np.where(saturated, qd0 + sign * SATURATING_ERROR_RAD_S, motor)
+    return ctrl, np.where(saturated, -cap, -UNLIMITED_NM), np.where(saturated, cap, UNLIMITED_NM)
+
+
+def _substep_outcome(
+    saturated: np.ndarray, sign: np.ndarray, motor: np.ndarray, cap: np.ndarray, qd: np.ndarray, kv: float, attempt: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The torques a substep applied (joint speeds ``qd`` after it), the free joints whose torque
+    came out beyond the cap, and the saturated ones that passed their target. After
+    MAX_ACTIVE_SET_PASSES attempts joints are only saturated, never freed, so the retakes end
+    (each adds one) and the cap holds in every substep."""
+    torque = np.where(saturated, sign * cap, kv * (motor - qd))
+    over = ~saturated & (np.abs(torque) > cap)
+    passed = saturated & (sign * (qd - motor) > 0) if attempt < MAX_ACTIVE_SET_PASSES else over & False
+    return torque, over, passed
+
+
+def _revise_set(
+    saturated: np.ndarray, sign: np.ndarray, torque: np.ndarray, over: np.ndarray, passed: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The next guess: saturate the joints beyond the cap (pushing the way their torque did);
+    free the passed ones only when none is (per row)."""
+    any_over = over.any(axis=-1, keepdims=True)
+    return np.where(any_over, saturated | over, saturated & ~passed), np.where(over, np.sign(torque), sign)
 
 
 def tilt_rad(quat_wxyz: np.ndarray) -> float:
