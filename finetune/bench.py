@@ -1,5 +1,8 @@
 """Training throughput: agent samples per second of a real PPO run (process sampling, batched
-inference, updates included), for ``k2p bench`` beside the bare world rate.
+inference, updates included), for ``k2p bench``, paired with the 1-thread world rate: after
+every update, while the workers wait for the next policy, this process times the kick world
+with the keyframe player alone (``WORLD_GAP_S``). So both figures are taken in the same seconds
+of a shared CPU, whose speed can change by a third from one second to the next.
 
 Two workloads: ``k2p finetune CLONE``'s own run (the defaults from the clone, two of its kicks per
 env and update) when a clone is given, else a scratch actor under white noise of 0.1 rad around
@@ -27,12 +30,25 @@ def bench_reference(motion) -> Reference:
     return Reference(motion.robot_type, len(targets), targets)
 
 
-def training_samples_per_s(
-    world_config, motion, *, seconds: float = 10.0, workers: int = 2, envs_per_worker: int = 16, clone=None
-) -> float:
-    """Run PPO updates for about ``seconds``; samples per wall second, worker start-up excluded.
-    ``clone`` (a CloneNet): the hybrid run ``k2p finetune`` makes from it; else a scratch actor
-    (RNR+RET) on ``motion``'s reference, ``envs_per_worker`` worlds per worker."""
+WORLD_GAP_S: float = 1.0
+"""Seconds of the 1-thread world timed after each update."""
+
+
+def training_and_world_rates(
+    world_config,
+    motion,
+    *,
+    seconds: float = 10.0,
+    workers: int = 2,
+    envs_per_worker: int = 16,
+    clone=None,
+    world_gap_s: float = WORLD_GAP_S,
+) -> tuple[float, float]:
+    """Run PPO updates for about ``seconds`` of training; returns (samples per wall second of the
+    updates, worker start-up excluded; the 1-thread world's cycles per second, ``motion`` played
+    by the keyframe player, timed for ``world_gap_s`` between the updates). ``clone`` (a
+    CloneNet): the hybrid run ``k2p finetune`` makes from it; else a scratch actor (RNR+RET) on
+    ``motion``'s reference, ``envs_per_worker`` worlds per worker."""
     from .runner import Runner
 
     if clone is not None:
@@ -44,7 +60,7 @@ def training_samples_per_s(
             checkpoint_every=10**6,
         )
         with tempfile.TemporaryDirectory() as tmp:
-            return _samples_per_s(Runner(config, clone, tmp), seconds)
+            return _rates(Runner(config, clone, tmp), seconds, world_config, motion, world_gap_s)
     reference = bench_reference(motion)
     config = FinetuneConfig(
         actor="scratch",
@@ -58,17 +74,23 @@ def training_samples_per_s(
         init_std=0.1,
     )
     with tempfile.TemporaryDirectory() as tmp:
-        return _samples_per_s(Runner.from_reference(config, reference, tmp), seconds)
+        return _rates(Runner.from_reference(config, reference, tmp), seconds, world_config, motion, world_gap_s)
 
 
-def _samples_per_s(runner, seconds: float) -> float:
-    samples, start = 0, None
-    for figures in runner.iterate():
-        if start is None:  # the first update pays for the worker start-up
-            start = time.perf_counter()
-            continue
-        samples += figures["samples"]
-        if time.perf_counter() - start >= seconds:
-            break
-    assert start is not None
-    return samples / (time.perf_counter() - start)
+def _rates(runner, seconds: float, world_config, motion, world_gap_s: float) -> tuple[float, float]:
+    from k2p.motion.bench import world_rate
+    from k2p.motion.world import KickWorld
+
+    world = KickWorld(world_config)
+    samples, train_s, cycles, world_s = 0, 0.0, 0, 0.0
+    start = None
+    for figures in runner.iterate():  # the workers wait between the updates
+        if start is not None:  # the first update pays for the worker start-up
+            samples += figures["samples"]
+            train_s += time.perf_counter() - start
+            if train_s >= seconds:
+                break
+        c, dt = world_rate(world_config, motion, world_gap_s, world)
+        cycles, world_s = cycles + c, world_s + dt
+        start = time.perf_counter()
+    return samples / train_s, cycles / world_s

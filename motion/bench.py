@@ -65,9 +65,14 @@ class BenchResult:
         return asdict(self)
 
 
-def _world_rate(config: WorldConfig, motion: KeyframeMotion, seconds: float) -> tuple[int, float]:
-    world = KickWorld(config)
+def world_rate(
+    config: WorldConfig, motion: KeyframeMotion, seconds: float, world: KickWorld | None = None
+) -> tuple[int, float]:
+    """(cycles, wall seconds) of ``motion``'s episodes in one kick world (``world``, or a new one
+    of ``config``), for about ``seconds``; the world's one-off settling is not timed."""
+    world = world or KickWorld(config)
     player = KeyframePlayer(motion)
+    world.reset()  # settles the start pose once (cached): every timed reset is a copy
     episode = player.total_cycles + 50
     cycles, t0 = 0, time.perf_counter()
     while time.perf_counter() - t0 < seconds:
@@ -149,7 +154,7 @@ def run_bench(
     ``simspark`` also the same kick in the league's server (``ServerError`` if it is missing)."""
     config = config or WorldConfig()
     motion = motion or bench_motion(config.robot_type)
-    world = _parallel(_world_rate, threads, config, motion, seconds)
+    world = _parallel(world_rate, threads, config, motion, seconds)
     bare = _parallel(_bare_rate, threads, config, seconds)
     server = server_bare = None
     if simspark:

@@ -714,10 +714,12 @@ def test_bench_measures_the_finetune_run_of_a_clone(clone, tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["training_workload"] == "clone"
     assert out["training_samples_per_s"] > 0.1 * out["results"][0]["world_cycles_per_s"]
-    # two rounds, each a world rate timed beside its own training; the figure is their median
+    # two rounds, each with the 1-thread world timed between its own updates; the figure is their median
     rounds = out["training_rounds"]
-    assert len(rounds) == 2 and rounds[0]["world_1_thread_cycles_per_s"] == out["results"][0]["world_cycles_per_s"]
+    assert len(rounds) == 2
     for r in rounds:
+        # the same world on the same CPU as bench's own 1-thread figure, within the shared CPU's swings
+        assert r["world_1_thread_cycles_per_s"] == pytest.approx(out["results"][0]["world_cycles_per_s"], rel=0.5)
         assert r["ratio"] == pytest.approx(r["training_samples_per_s"] / r["world_1_thread_cycles_per_s"])
     assert out["training_vs_1_thread_world"] == pytest.approx((rounds[0]["ratio"] + rounds[1]["ratio"]) / 2)
 

@@ -18,7 +18,8 @@ from k2p.motion.world import WorldConfig
 from ._options import default_of
 
 TRAIN_ROUNDS = 3
-"""Rounds of (1-thread world, training) that ``--train`` times by default; the median ratio is reported."""
+"""Rounds of training (the 1-thread world timed between its updates) that ``--train`` runs by
+default; the median ratio is reported."""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -48,9 +49,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--rounds",
         type=_rounds,
         default=None,
-        help="with --train: alternate the 1-thread world and the training measurement this many times and "
-        f"report the median ratio and its range (default {TRAIN_ROUNDS}: on a shared CPU one round's ratio "
-        "can be a quarter off the next)",
+        help="with --train: measure the training this many times, each with the 1-thread world timed "
+        f"between its updates, and report the median ratio and its range (default {TRAIN_ROUNDS})",
     )
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
@@ -117,22 +117,16 @@ def run(args: argparse.Namespace) -> int:
         results.append(run_bench(config, motion, threads=threads, seconds=args.seconds, simspark=simspark))
     rounds: list[dict[str, float]] = []
     if args.train:
-        from k2p.finetune.bench import training_samples_per_s
+        from k2p.finetune.bench import training_and_world_rates
         from k2p.motion.bench import bench_motion
 
         for k in range(n_rounds):
-            # each round times the 1-thread world just before the training, so both see the same CPU
-            if k == 0:
-                world = results[0].world_cycles_per_s
-            else:
-                print(f"k2p bench: round {k + 1}: measuring on 1 thread ...", file=sys.stderr)
-                world = run_bench(config, motion, threads=1, seconds=args.seconds).world_cycles_per_s
             print(
                 f"k2p bench: round {k + 1}/{n_rounds}: measuring PPO training ({workload}) on {cores} "
-                "worker process(es) ...",
+                "worker process(es), the 1-thread world between its updates ...",
                 file=sys.stderr,
             )
-            train = training_samples_per_s(
+            train, world = training_and_world_rates(
                 config,
                 motion or bench_motion(config.robot_type),
                 seconds=max(5.0, 3 * args.seconds) if clone is None else max(15.0, 6 * args.seconds),
@@ -167,7 +161,8 @@ def run(args: argparse.Namespace) -> int:
     for k, r in enumerate(rounds):
         print(
             f"round {k + 1}: PPO training ({workload}, {cores} worker processes) {r['training_samples_per_s']:,.0f} "
-            f"samples/s, 1-thread world {r['world_1_thread_cycles_per_s']:,.0f} cycles/s: {r['ratio']:.2f}x"
+            f"samples/s, 1-thread world between its updates {r['world_1_thread_cycles_per_s']:,.0f} cycles/s: "
+            f"{r['ratio']:.2f}x"
         )
     if rounds:
         spread = f" (range {ratios[0]:.2f}-{ratios[-1]:.2f} over {len(rounds)} rounds)" if len(rounds) > 1 else ""
