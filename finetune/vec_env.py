@@ -5,10 +5,11 @@ starts ``workers`` processes, each holding its slice of the envs and a copy of t
 update the learner sends the policy once and each worker runs its envs for the whole update on
 its own, the policy batched over its envs (``_EnvGroup.rollout``), and sends back its part of the
 rollout: one exchange per update, no lockstep between the processes in between. Within a worker
-the envs' world cycles are stepped together (``step_worlds``: the capped motor's per-substep
-vector work done once for all the worlds, the same physics bit for bit), so a worker's sample
-costs less Python than a cycle of one world alone. ``SerialVecEnv`` runs the same rollout in
-this process. Env i's episodes are seeded from (seed, update, i,
+the envs' world cycles are stepped together (``step_simulators``: for our kick worlds the capped
+motor's per-substep vector work done once for all of them, the same physics bit for bit, so a
+worker's sample costs less Python than a cycle of one world alone; the league's servers all sent
+their commands before any percept is read, so they run their cycles side by side).
+``SerialVecEnv`` runs the same rollout in this process. Env i's episodes are seeded from (seed, update, i,
 episode) and its action noise comes from its own generator seeded with (seed, update, i), so a
 run's samples depend on the seed, the env count and how the envs are batched (the worker count:
 a batched matrix product rounds differently at another batch size), and on nothing else.
@@ -26,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from k2p.motion.world.kick_world import step_worlds
+from k2p.motion.simulator import step_simulators
 
 from .config import FinetuneConfig
 from .reference import Reference
@@ -126,7 +127,7 @@ class _EnvGroup:
         results: list = [None] * len(cycles)
         while pending:
             ks = list(pending)
-            percepts = step_worlds([self.envs[k].world for k in ks], [pending[k] for k in ks])
+            percepts = step_simulators([self.envs[k].world for k in ks], [pending[k] for k in ks])
             for k, percept in zip(ks, percepts, strict=True):
                 try:
                     pending[k] = cycles[k].send(percept)

@@ -8,7 +8,7 @@ ball of trial i under a seed lies, in every simulator and every command.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
@@ -74,6 +74,28 @@ class KickSimulator(Protocol):
     def close(self) -> None:
         """Release what the simulator holds (a server process, connections)."""
         ...
+
+
+def step_simulators(worlds: Sequence[KickSimulator], actions: Sequence[Action | np.ndarray]) -> list[Observation]:
+    """``world.step(action)`` for each simulator and its action, taken together where they can be:
+    our kick worlds a cycle at once (``world.kick_world.step_worlds``: the motor's vector work once
+    for all, bit for bit the same physics), and simulators that split a step in two
+    (``send_step``/``receive_step``: the league's server, one process per world) are all sent
+    their command before any is read, so the servers run their cycles side by side. The rest
+    step in turn. Returns the observations in the worlds' order."""
+    from .world.kick_world import KickWorld, step_worlds
+
+    out: list[Observation | None] = [None] * len(worlds)
+    kick = [i for i, w in enumerate(worlds) if isinstance(w, KickWorld)]
+    split = [i for i, w in enumerate(worlds) if not isinstance(w, KickWorld) and hasattr(w, "send_step")]
+    if kick:
+        for i, obs in zip(kick, step_worlds([worlds[i] for i in kick], [actions[i] for i in kick]), strict=True):
+            out[i] = obs
+    for i in split:
+        worlds[i].send_step(actions[i])  # type: ignore[attr-defined]
+    for i in split:
+        out[i] = worlds[i].receive_step()  # type: ignore[attr-defined]
+    return [o if o is not None else w.step(a) for w, a, o in zip(worlds, actions, out, strict=True)]
 
 
 class WorldSettings(Protocol):

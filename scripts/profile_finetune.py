@@ -3,7 +3,7 @@
 Runs PPO updates of the hybrid model (``k2p finetune``'s defaults from the clone) with the envs in this process
 (``--workers 1``), so every part is timed on one clock, and prints each part's share of the wall
 time. Timing wrappers go around ``mujoco.mj_step`` (as the kick world calls it), ``step_worlds``
-(the envs' world cycles, stepped together), the envs' steps around it (``_EnvGroup._step_all``)
+(the envs' world cycles, stepped together by ``step_simulators``), the envs' steps around it (``_EnvGroup._step_all``)
 and ``PPO.update``; the rest of the update is the learner's per-cycle work (batched inference,
 storage, GAE, the observation statistics).
 
@@ -46,7 +46,7 @@ def instrument() -> None:
     shim = types.SimpleNamespace(**{k: getattr(mujoco, k) for k in dir(mujoco) if not k.startswith("__")})
     shim.mj_step = timed("mj_step", mujoco.mj_step)
     world_module.mujoco = shim
-    vec_env_module.step_worlds = timed("world", world_module.step_worlds)
+    vec_env_module.step_simulators = timed("world", vec_env_module.step_simulators)
     vec_env_module._EnvGroup._step_all = timed("env", vec_env_module._EnvGroup._step_all)
     ppo_module.PPO.update = timed("update", ppo_module.PPO.update)
 
@@ -74,7 +74,7 @@ def main() -> None:
     s = SECONDS
     parts = (
         ("MuJoCo (mj_step)", s["mj_step"]),
-        ("kick world Python (step_worlds minus mj_step)", s["world"] - s["mj_step"]),
+        ("kick world Python (step_simulators minus mj_step)", s["world"] - s["mj_step"]),
         ("env Python (the envs' steps minus the worlds)", s["env"] - s["world"]),
         ("learner per cycle (inference, storage, GAE, statistics)", wall - s["env"] - s["update"]),
         ("learner PPO update", s["update"]),

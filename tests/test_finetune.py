@@ -841,7 +841,7 @@ def test_the_rewards_table_in_the_docs_gives_the_default_weights():
 
 
 def test_a_workers_envs_stepped_together_give_the_rollout_of_each_env_stepped_alone(clone, monkeypatch):
-    """A worker steps its envs' world cycles together (``step_worlds``, the hold after the kick
+    """A worker steps its envs' world cycles together (``step_simulators``, the hold after the kick
     included); its rollout is, bit for bit, the one of stepping each env's world on its own."""
     import k2p.finetune.vec_env as vec_env
     from k2p.finetune.vec_env import SerialVecEnv
@@ -863,7 +863,7 @@ def test_a_workers_envs_stepped_together_give_the_rollout_of_each_env_stepped_al
         stepped.append(len(worlds))
         return [w.step(a) for w, a in zip(worlds, actions, strict=True)]
 
-    monkeypatch.setattr(vec_env, "step_worlds", one_by_one)
+    monkeypatch.setattr(vec_env, "step_simulators", one_by_one)
     alone = rollout()
     assert len(stepped) > config.steps_per_env, "no env held its pose after a kick"
     assert together.infos and repr(together.infos) == repr(alone.infos)

@@ -412,3 +412,44 @@ def test_worlds_stepped_together_move_bit_for_bit_as_each_stepped_alone(monkeypa
     together, uneven = run(together=True)
     assert uneven > 10, "the test never had worlds retake their substeps apart"
     assert together == alone
+
+
+def test_step_simulators_sends_to_every_split_simulator_before_it_reads_any():
+    """``step_simulators`` over a mix: kick worlds together (each as stepped alone), simulators
+    with ``send_step``/``receive_step`` (the league's server) all sent before any is read, the
+    rest stepped; the observations come back in the worlds' order."""
+    from k2p.motion.policy import Observation
+    from k2p.motion.simulator import step_simulators
+
+    log: list[str] = []
+
+    class Split:
+        def __init__(self, name: str) -> None:
+            self.name, self.sent = name, None
+
+        def send_step(self, action) -> None:
+            log.append(f"send {self.name}")
+            self.sent = action
+
+        def receive_step(self) -> Observation:
+            log.append(f"receive {self.name}")
+            return self.sent
+
+        def step(self, action):
+            raise AssertionError("a split simulator is stepped in two halves")
+
+    class Plain:
+        def step(self, action):
+            log.append("step plain")
+            return action
+
+    worlds = [KickWorld(WorldConfig()), Split("a"), Plain(), KickWorld(WorldConfig()), Split("b")]
+    alone = [KickWorld(WorldConfig()), KickWorld(WorldConfig())]
+    for w in (worlds[0], worlds[3], *alone):
+        w.reset()
+    hold = [_hold(w, w.observe()) for w in (worlds[0], worlds[3])]
+    out = step_simulators(worlds, [hold[0], "A", "P", hold[1], "B"])
+    assert log == ["send a", "send b", "receive a", "receive b", "step plain"]
+    assert out[1:3] == ["A", "P"] and out[4] == "B"
+    for ours, other, command in zip((out[0], out[3]), alone, hold, strict=True):
+        assert ours.q_rad.tobytes() == other.step(command).q_rad.tobytes()

@@ -59,10 +59,18 @@ class AgentConnection:
     def step(self, joint_velocity_rad_s: np.ndarray | None = None, extra: str = "") -> Percept:
         """Send this cycle's joint velocities [rad/s, canonical order] (None: no joint command)
         and any ``extra`` effector text (e.g. a beam), then ``(syn)``; return the next percept."""
+        self.send(joint_velocity_rad_s, extra)
+        return self._receive()
+
+    def send(self, joint_velocity_rad_s: np.ndarray | None = None, extra: str = "") -> None:
+        """The first half of ``step``: the command and ``(syn)`` go out; ``receive`` reads the percept."""
         text = extra
         if joint_velocity_rad_s is not None:
             text += joint_velocity_message(self.effectors, joint_velocity_rad_s)
         self.sock.send(text + SYN)
+
+    def receive(self) -> Percept:
+        """The second half of ``step``: the next percept."""
         return self._receive()
 
     def beam(self, x_m: float, y_m: float, yaw_deg: float = 0.0) -> Percept:

@@ -211,6 +211,13 @@ class SimSparkWorld:
     def step(self, action: Action | np.ndarray) -> Observation:
         """One 20 ms cycle: the previous command acts, ``action``'s goes to the server and acts
         in the next cycle (the kick world's one-cycle lag)."""
+        self.send_step(action)
+        return self.receive_step()
+
+    def send_step(self, action: Action | np.ndarray) -> None:
+        """The first half of ``step``: ``action`` (and any trainer command) goes to the server,
+        which runs its cycle while this process goes on (``step_simulators`` sends to many
+        servers before it reads any); ``receive_step`` reads the cycle's percept and scene."""
         command = action.joint_velocity_rad_s if isinstance(action, Action) else action
         if self.agent is None:
             raise ServerError("step() before reset(): the server has no robot of ours yet")
@@ -220,7 +227,12 @@ class SimSparkWorld:
             self._ball_prev = self._ball_pos() if self._ball_placed is None else self._ball_placed
             self._ball_placed, self._ball_placing = self._ball_placing, None
             trainer, self._trainer = self._trainer, []
-            self._cycle(np.asarray(command, dtype=float), trainer)
+            self._send_cycle(np.asarray(command, dtype=float), trainer)
+
+    def receive_step(self) -> Observation:
+        """The second half of ``step``: the observation of the cycle ``send_step`` began."""
+        with self._guard():
+            self._receive_cycle()
             self.step_count += 1
             return self._observe()
 
@@ -348,10 +360,24 @@ class SimSparkWorld:
         """Trainer commands and a full-scene request, then the joint command and ``(syn)``;
         the next percept and the monitor message of the same cycle. ``restart_clock``: set the
         game clock to 0 in this cycle (the percept of this cycle still shows the old clock)."""
+        self._send_cycle(command_rad_s, trainer, restart_clock=restart_clock)
+        self._receive_cycle(restart_clock=restart_clock)
+
+    def _send_cycle(
+        self,
+        command_rad_s: np.ndarray | None,
+        trainer: tuple[str, ...] | list[str] = (),
+        *,
+        restart_clock: bool = False,
+    ) -> None:
         assert self.agent is not None and self.monitor is not None
         clock = "(time 0)" if restart_clock else ""
         self.monitor.sock.send(clock + "".join(trainer) + "(reqfullstate)")
-        self.percept = self.agent.step(command_rad_s)
+        self.agent.send(command_rad_s)
+
+    def _receive_cycle(self, *, restart_clock: bool = False) -> None:
+        assert self.agent is not None
+        self.percept = self.agent.receive()
         if restart_clock:
             self._monitor_until(
                 lambda s: s.game_time_s is not None and s.game_time_s < 0.5, "the game clock to restart"
