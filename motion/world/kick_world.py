@@ -424,8 +424,8 @@ def step_worlds(worlds: Sequence, actions: Sequence[Action | np.ndarray]) -> lis
     physics, bit for bit, as stepping them in turn, for less Python per world. Other simulators,
     kick worlds whose substep settings differ from the first one's (or that use MuJoCo's servo),
     and worlds that share one MjModel are stepped on their own."""
-    first = next((w for w in worlds if _batchable(w, w)), None)
-    joins = [first is not None and _batchable(w, first) for w in worlds]
+    first = next((w for w in worlds if _capped(w)), None)
+    joins = [first is not None and _capped(w) and _substep_key(w) == _substep_key(first) for w in worlds]
     shared = len({id(getattr(w, "model", w)) for w in worlds}) < len(worlds)  # a model holds per-world state
     if sum(joins) < 2 or shared:
         return [world.step(action) for world, action in zip(worlds, actions, strict=True)]
@@ -448,9 +448,9 @@ def _substep_key(world: KickWorld) -> tuple:
     return (world.substeps, world.model.opt.timestep, c.actuator_kv, c.torque_limit_nm, c.torque_cap_rule, layout)
 
 
-def _batchable(world, first: KickWorld) -> bool:
-    capped = isinstance(world, KickWorld) and world.config.servo != "mujoco"
-    return capped and _substep_key(world) == _substep_key(first)
+def _capped(world) -> bool:
+    """A kick world on the server's capped motor (``servo="mujoco"`` takes its substeps in one call)."""
+    return isinstance(world, KickWorld) and world.config.servo != "mujoco"
 
 
 def _capped_cycle(worlds: Sequence[KickWorld], motor: np.ndarray) -> None:
