@@ -86,10 +86,10 @@ def step_simulators(worlds: Sequence[KickSimulator], actions: Sequence[Action | 
     from .world.kick_world import KickWorld, step_worlds
 
     out: list[Observation | None] = [None] * len(worlds)
-    kick = [i for i, w in enumerate(worlds) if isinstance(w, KickWorld)]
+    kick = [(i, w) for i, w in enumerate(worlds) if isinstance(w, KickWorld)]
     split = [i for i, w in enumerate(worlds) if not isinstance(w, KickWorld) and hasattr(w, "send_step")]
     if kick:
-        for i, obs in zip(kick, step_worlds([worlds[i] for i in kick], [actions[i] for i in kick]), strict=True):
+        for (i, _), obs in zip(kick, step_worlds([w for _, w in kick], [actions[i] for i, _ in kick]), strict=True):
             out[i] = obs
     for i in split:
         worlds[i].send_step(actions[i])  # type: ignore[attr-defined]

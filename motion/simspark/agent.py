@@ -48,9 +48,9 @@ class AgentConnection:
         try:
             sock.send(scene_message(robot_type))
             sock.send(SYN)
-            agent._receive()
+            agent.receive()
             sock.send(init_message(unum, team) + SYN)
-            agent._receive()
+            agent.receive()
         except BaseException:
             sock.close()
             raise
@@ -60,7 +60,7 @@ class AgentConnection:
         """Send this cycle's joint velocities [rad/s, canonical order] (None: no joint command)
         and any ``extra`` effector text (e.g. a beam), then ``(syn)``; return the next percept."""
         self.send(joint_velocity_rad_s, extra)
-        return self._receive()
+        return self.receive()
 
     def send(self, joint_velocity_rad_s: np.ndarray | None = None, extra: str = "") -> None:
         """The first half of ``step``: the command and ``(syn)`` go out; ``receive`` reads the percept."""
@@ -69,15 +69,12 @@ class AgentConnection:
             text += joint_velocity_message(self.effectors, joint_velocity_rad_s)
         self.sock.send(text + SYN)
 
-    def receive(self) -> Percept:
-        """The second half of ``step``: the next percept."""
-        return self._receive()
-
     def beam(self, x_m: float, y_m: float, yaw_deg: float = 0.0) -> Percept:
         """Beam to field (x, y) facing ``yaw_deg`` (0 = +x; only before kick-off, x <= 0)."""
         return self.step(None, beam_message(x_m, y_m, yaw_deg))
 
-    def _receive(self) -> Percept:
+    def receive(self) -> Percept:
+        """The second half of ``step``: the next percept."""
         self.percept = parse_percept(self.sock.receive(), self.joint_names)
         return self.percept
 

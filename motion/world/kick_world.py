@@ -127,6 +127,9 @@ class KickWorld:
         self._jv_s = _as_slice(self._jv)  # plain slices where contiguous: cheaper than fancy indexing
         self._act_s = _as_slice(self._act)
         self._views()
+        c = self.config  # what worlds stepped together share (step_worlds): substeps, motor, joint layout
+        layout = (self._jv.tobytes(), self._act.tobytes())
+        self._substep_key = (self.substeps, m.opt.timestep, c.actuator_kv, c.torque_limit_nm, c.torque_cap_rule, layout)
         self.actuation = Actuation(self.robot_type, self.config.stop_rule)
         self.servo_torque_max_nm = np.zeros(len(self.joint_names))
         self.step_count = 0
@@ -258,8 +261,10 @@ class KickWorld:
 
     def step(self, action: Action | np.ndarray) -> Observation:
         """One 20 ms cycle: ``action``'s command goes in flight, last cycle's reaches the motors."""
-        command = action.joint_velocity_rad_s if isinstance(action, Action) else action
-        self._advance(np.asarray(command, dtype=float))
+        self._advance(_command_rad_s(action))
+        return self._end_cycle()
+
+    def _end_cycle(self) -> Observation:
         self.step_count += 1
         return self.observe()
 
@@ -418,39 +423,30 @@ class KickWorld:
         return out
 
 
-def step_worlds(worlds: Sequence, actions: Sequence[Action | np.ndarray]) -> list[Observation]:
+def step_worlds(worlds: Sequence[KickWorld], actions: Sequence[Action | np.ndarray]) -> list[Observation]:
     """``world.step(action)`` for each world and its action, with the capped motor's per-substep
-    vector work done once for all the kick worlds among them (``_capped_cycle``): the same
-    physics, bit for bit, as stepping them in turn, for less Python per world. Other simulators,
-    kick worlds whose substep settings differ from the first one's (or that use MuJoCo's servo),
-    and worlds that share one MjModel are stepped on their own."""
-    first = next((w for w in worlds if _capped(w)), None)
-    joins = [first is not None and _capped(w) and _substep_key(w) == _substep_key(first) for w in worlds]
-    shared = len({id(getattr(w, "model", w)) for w in worlds}) < len(worlds)  # a model holds per-world state
-    if sum(joins) < 2 or shared:
+    vector work done once for all of them (``_capped_cycle``): the same physics, bit for bit, as
+    stepping them in turn, for less Python per world. Worlds whose substep settings or joint
+    layout differ from the first capped one's, worlds on MuJoCo's servo, and worlds that share
+    one MjModel are stepped on their own."""
+    capped = [w for w in worlds if w.config.servo != "mujoco"]
+    key = capped[0]._substep_key if capped else None
+    joins = [w.config.servo != "mujoco" and w._substep_key == key for w in worlds]
+    if sum(joins) < 2 or len({id(w.model) for w in worlds}) < len(worlds):  # a model holds per-world state
         return [world.step(action) for world, action in zip(worlds, actions, strict=True)]
     batch, motors, out = [], [], list[Observation | None]()
     for world, action, join in zip(worlds, actions, joins, strict=True):
         if join:
-            command = action.joint_velocity_rad_s if isinstance(action, Action) else action
-            motors.append(world._begin_cycle(np.asarray(command, dtype=float)))
+            motors.append(world._begin_cycle(_command_rad_s(action)))
             batch.append(world)
         out.append(None if join else world.step(action))
     _capped_cycle(batch, np.stack(motors))
-    for world in batch:
-        world.step_count += 1
-    return [o if o is not None else world.observe() for world, o in zip(worlds, out, strict=True)]
+    return [o if o is not None else world._end_cycle() for world, o in zip(worlds, out, strict=True)]
 
 
-def _substep_key(world: KickWorld) -> tuple:
-    c = world.config
-    layout = (world._jv.tobytes(), world._act.tobytes())
-    return (world.substeps, world.model.opt.timestep, c.actuator_kv, c.torque_limit_nm, c.torque_cap_rule, layout)
-
-
-def _capped(world) -> bool:
-    """A kick world on the server's capped motor (``servo="mujoco"`` takes its substeps in one call)."""
-    return isinstance(world, KickWorld) and world.config.servo != "mujoco"
+def _command_rad_s(action: Action | np.ndarray) -> np.ndarray:
+    """The joint velocity command of an action (an ``Action`` or the bare vector)."""
+    return np.asarray(action.joint_velocity_rad_s if isinstance(action, Action) else action, dtype=float)
 
 
 def _capped_cycle(worlds: Sequence[KickWorld], motor: np.ndarray) -> None:
