@@ -14,6 +14,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from test_default_kick import KICK as DEFAULT
+from test_default_kick import MUJOCO_100 as DEFAULT_MUJOCO_100
+from test_default_kick import _ten_server_kicks
 
 from k2p.motion.evaluate import evaluate
 from k2p.motion.formats import load_motion
@@ -22,15 +25,13 @@ from k2p.motion.sources import keyframe_source
 from k2p.motion.world import WorldConfig
 from k2p.motion.world.stand import standing_pose_rad
 
-REPO = Path(__file__).resolve().parents[1]
-DEFAULT = REPO / "keyframes" / "k2p_kick_right.kf.toml"
-SEARCHED = REPO / "keyframes" / "k2p_kick_right_searched.kf.toml"
+SEARCHED = Path(__file__).resolve().parents[1] / "keyframes" / "k2p_kick_right_searched.kf.toml"
 SEARCHED_FRAMES = (3, 4, 5)
 """0-based: frames 4 (the fold), 5 (the wait) and 6 (the swing) of the file."""
 SEARCH_RANGE_RAD = math.radians(10.0)
 
-MUJOCO_100 = {"distance_mean_m": 5.60, "default_distance_mean_m": 4.59}
-"""docs/finetune.md: ``k2p eval`` of each file, 100 trials, seed 0."""
+MUJOCO_100_DISTANCE_M = 5.60
+"""docs/finetune.md: ``k2p eval keyframes/k2p_kick_right_searched.kf.toml`` (100 trials, seed 0)."""
 
 
 @pytest.fixture(scope="module")
@@ -69,23 +70,16 @@ def test_searched_kick_changes_only_the_searched_frames_within_the_searched_rang
 def test_searched_kick_meets_its_documented_figures_and_beats_the_default(kicks):
     default, searched = kicks
     report = evaluate(keyframe_source(searched), WorldConfig(), trials=100, seed=0, workers=2)
-    assert report.distance_mean_m == pytest.approx(MUJOCO_100["distance_mean_m"], rel=0.03), report.summary_line()
+    assert report.distance_mean_m == pytest.approx(MUJOCO_100_DISTANCE_M, rel=0.03), report.summary_line()
     assert report.accuracy == 1.0 and report.fall_rate == 0.0, report.summary_line()
-    assert report.distance_mean_m > 1.15 * MUJOCO_100["default_distance_mean_m"], report.summary_line()
+    assert report.distance_mean_m > 1.15 * DEFAULT_MUJOCO_100["distance_mean_m"], report.summary_line()
 
 
 @pytest.mark.simspark
-def test_searched_kick_goes_further_in_the_server(simspark_install, kicks):
+def test_searched_kick_goes_further_in_the_server(simspark_install):
     """Ten protocol kicks (seed 0) of each file in the real server: the searched kick goes at
     least 1.05x as far as the default (100 kicks: 5.86 against 4.99 m, 1.17x), without a miss
     or a fall."""
-    from k2p.motion.simspark import SimSparkWorld
-
-    default, searched = kicks
-    reports = [
-        evaluate(keyframe_source(kick), WorldConfig(), trials=10, seed=0, make_world=SimSparkWorld, workers=2)
-        for kick in (default, searched)
-    ]
-    base, ours = reports
+    base, ours = _ten_server_kicks(DEFAULT), _ten_server_kicks(SEARCHED)
     assert ours.accuracy == 1.0 and ours.fall_rate == 0.0, ours.summary_line()
     assert ours.distance_mean_m >= 1.05 * base.distance_mean_m, (base.summary_line(), ours.summary_line())
