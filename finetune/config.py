@@ -191,7 +191,8 @@ class FinetuneConfig:
     sim: str = "mujoco"
     """Where the envs kick (worlds.SIMULATORS): ``mujoco``, our kick world (the T1's world for the
     T1); ``simspark``, the league's server, one local rcssserver3d per env (the Nao only; the
-    server is not bit-deterministic, so a seeded run there does not repeat exactly)."""
+    server is not bit-deterministic, so a seeded run there does not repeat exactly);
+    ``mujoco+simspark``, half of each worker's envs in each (``worlds.env_simulator``)."""
     init_from: str = ""
     """A fine-tuned run (its folder or ``checkpoint.pt``) whose actor, critic and observation
     statistics this run starts from at update 0, with a fresh optimizer and learning-rate anneal:
@@ -227,7 +228,7 @@ class FinetuneConfig:
                     f"reward modifier risd is implemented for the Nao's world only, not robot {self.world.robot_type!r}"
                 )
         check_simulator(self.sim, self.world.robot_type)
-        if self.sim == "simspark" and self.reward.risd:
+        if "simspark" in self.sim and self.reward.risd:
             raise ConfigError(
                 "reward modifier risd restarts from copies of our world's state; the server cannot: drop risd"
             )

@@ -54,11 +54,18 @@ def joint_weights(robot_type: int) -> np.ndarray:
 class KickEnv(gym.Env):
     metadata = {"render_modes": []}
 
-    def __init__(self, config: FinetuneConfig, reference: Reference, *, curriculum_progress: float = 0.0) -> None:
+    def __init__(
+        self,
+        config: FinetuneConfig,
+        reference: Reference,
+        *,
+        curriculum_progress: float = 0.0,
+        sim: str | None = None,
+    ) -> None:
         self.config = config
         self.reference = reference
         rt = config.world.robot_type
-        robot = robot_world(rt, config.sim)
+        robot = robot_world(rt, config.sim if sim is None else sim)
         self.world = robot.make(config.world)
         self.n_joints = len(self.world.joint_names)
         self._observer = Observer(config.env_obs, rt)

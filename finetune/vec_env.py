@@ -61,10 +61,14 @@ class _EnvGroup:
 
     def __init__(self, config: FinetuneConfig, reference: Reference, indices: list[int], progress: float) -> None:
         from .env import KickEnv
+        from .worlds import env_simulator
 
         self.config = config
         self.indices = indices
-        self.envs = [KickEnv(config, reference, curriculum_progress=progress) for _ in indices]
+        self.envs = [
+            KickEnv(config, reference, curriculum_progress=progress, sim=env_simulator(config.sim, i, config.workers))
+            for i in indices
+        ]
         self.episode = [0] * len(indices)
         self.update = 0
 

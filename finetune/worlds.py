@@ -19,9 +19,21 @@ import numpy as np
 from k2p.motion.errors import ConfigError
 from k2p.motion.joints import check_robot, is_nao
 
-SIMULATORS: tuple[str, ...] = ("mujoco", "simspark")
-"""Where a run trains: our MuJoCo kick world (the T1's own world for the T1), or the league's
-server rcssserver3d (the Nao only: the server has no T1)."""
+SIMULATORS: tuple[str, ...] = ("mujoco", "simspark", "mujoco+simspark")
+"""Where a run trains: our MuJoCo kick world (the T1's own world for the T1), the league's server
+rcssserver3d (the Nao only: the server has no T1), or both, half the envs in each
+(``env_simulator``), so that one update's kicks come from both worlds."""
+WORLDS: tuple[str, ...] = ("mujoco", "simspark")
+"""The simulators one env kicks in."""
+
+
+def env_simulator(sim: str, env_index: int, workers: int) -> str:
+    """The simulator env ``env_index`` of a run kicks in: ``sim`` itself, or for
+    ``mujoco+simspark`` every other env of each worker's round-robin share (envs ``w``,
+    ``w + workers``, ...), so each worker holds as many envs of one world as of the other."""
+    if sim != "mujoco+simspark":
+        return sim
+    return WORLDS[(env_index // workers) % 2]
 
 
 @dataclass(frozen=True)
@@ -124,14 +136,16 @@ def check_simulator(sim: str, robot=0) -> str:
     """``sim`` if it is one of ``SIMULATORS`` and has ``robot``, else a ConfigError."""
     if sim not in SIMULATORS:
         raise ConfigError(f"simulator {sim!r} is not known; valid: {', '.join(SIMULATORS)}")
-    if sim == "simspark" and not is_nao(check_robot(robot)):
+    if "simspark" in sim and not is_nao(check_robot(robot)):
         raise ConfigError(f"SimSpark has no robot {robot!r}: it simulates the Nao (body types 0-4)")
     return sim
 
 
 def robot_world(robot, sim: str = "mujoco") -> RobotWorld:
-    """The row of a robot (a Nao body type 0-4 or ``"t1"``) in simulator ``sim``."""
+    """The row of a robot (a Nao body type 0-4 or ``"t1"``) in simulator ``sim`` (one of ``WORLDS``)."""
     check_simulator(sim, robot)
+    if sim not in WORLDS:
+        raise ConfigError(f"one env kicks in one simulator, not {sim!r}; valid: {', '.join(WORLDS)}")
     if not is_nao(check_robot(robot)):
         return T1
     return NAO_SIMSPARK if sim == "simspark" else NAO

@@ -88,11 +88,11 @@ def step_simulators(worlds: Sequence[KickSimulator], actions: Sequence[Action | 
     out: list[Observation | None] = [None] * len(worlds)
     kick = [(i, w) for i, w in enumerate(worlds) if isinstance(w, KickWorld)]
     split = [i for i, w in enumerate(worlds) if not isinstance(w, KickWorld) and hasattr(w, "send_step")]
+    for i in split:  # the servers run their cycles while our worlds step here
+        worlds[i].send_step(actions[i])  # type: ignore[attr-defined]
     if kick:
         for (i, _), obs in zip(kick, step_worlds([w for _, w in kick], [actions[i] for i, _ in kick]), strict=True):
             out[i] = obs
-    for i in split:
-        worlds[i].send_step(actions[i])  # type: ignore[attr-defined]
     for i in split:
         out[i] = worlds[i].receive_step()  # type: ignore[attr-defined]
     return [o if o is not None else w.step(a) for w, a, o in zip(worlds, actions, out, strict=True)]

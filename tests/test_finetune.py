@@ -680,7 +680,7 @@ def test_a_run_from_the_clone_defaults_to_the_recipe_and_a_scratch_run_to_its_ow
     assert (hybrid.ppo.learning_rate, hybrid.ppo.value_learning_rate, hybrid.ppo.value_warmup) == (1e-4, 1e-3, 5)
     assert (hybrid.ppo.gamma, hybrid.ppo.gae_lambda, hybrid.ppo.target_kl) == (1.0, 1.0, 0.0)
     assert hybrid == HYBRID_DEFAULTS.config(world=hybrid.world, steps_per_env=hybrid.steps_per_env)
-    demo = ("--obs", "ball", "--reward", "rnr+lateral+fall+clearance+ret", "--samples", "1000000")
+    demo = ("--obs", "ball", "--reward", "rnr+lateral:2+fall+clearance+ret", "--samples", "1000000")
     assert config(*demo, "--checkpoint-every", "5") == FINETUNE
     assert config("--residual").noise == "episode"
     ball = config("--obs", "ball")  # the clone cannot read the ball: a correction of it learns
@@ -869,3 +869,57 @@ def test_a_workers_envs_stepped_together_give_the_rollout_of_each_env_stepped_al
     assert together.infos and repr(together.infos) == repr(alone.infos)
     for name in ("obs", "actions", "log_probs", "values", "rewards", "dones", "last_value"):
         np.testing.assert_array_equal(getattr(together, name), getattr(alone, name), err_msg=name)
+
+
+def test_a_mixed_run_splits_each_workers_envs_between_the_two_worlds():
+    """``--sim mujoco+simspark``: every worker holds as many envs of our world as of the server's,
+    one env is always one world, and the T1 (which the server does not have) is refused."""
+    from k2p.finetune.worlds import env_simulator, robot_world, world_config
+
+    for workers, envs in ((1, 4), (2, 16), (3, 12)):
+        sims = [env_simulator("mujoco+simspark", i, workers) for i in range(workers * envs)]
+        for w in range(workers):
+            share = sims[w::workers]  # the round-robin share of worker w (vec_env._split)
+            assert share.count("mujoco") == share.count("simspark") == envs // 2, (workers, w)
+        assert [env_simulator("simspark", i, workers) for i in range(4)] == ["simspark"] * 4
+    with pytest.raises(ConfigError, match="one env kicks in one simulator"):
+        robot_world(0, "mujoco+simspark")
+    with pytest.raises(ConfigError, match="SimSpark has no robot 't1'"):
+        FinetuneConfig(sim="mujoco+simspark", world=world_config("t1"))
+    with pytest.raises(ConfigError, match="drop risd"):
+        FinetuneConfig(sim="mujoco+simspark", reward=RewardSpec(risd=True))
+
+
+@pytest.mark.slow
+@pytest.mark.simspark
+def test_a_mixed_runs_world_envs_sample_as_in_a_run_in_our_world_alone(clone, simspark_install):
+    """In a ``mujoco+simspark`` worker, envs 0 and 2 kick in our world and 1 and 3 in the server. The
+    rollout of our world's envs is, bit for bit, theirs in a run of our world alone (the servers
+    beside them change nothing), and the server's envs observe the server's robot and ball."""
+    from k2p.finetune.vec_env import SerialVecEnv
+    from k2p.motion.simspark import SimSparkWorld
+    from k2p.motion.world import KickWorld
+
+    steps = 40
+    reference = clone_reference(clone)
+
+    def rollout(sim: str):
+        config = small_config(envs_per_worker=4, steps_per_env=steps, sim=sim, obs="state", actor="residual")
+        torch.manual_seed(0)  # the same critic for both runs
+        model = build_model(config, clone, 22, reference.kick_cycles)
+        envs = SerialVecEnv(config, reference)
+        try:
+            kinds = [type(env.world) for env in envs.group.envs]
+            return kinds, envs.rollout(model, 1, steps)
+        finally:
+            envs.close()
+
+    kinds, mixed = rollout("mujoco+simspark")
+    assert kinds == [KickWorld, SimSparkWorld, KickWorld, SimSparkWorld]
+    _, alone = rollout("mujoco")
+    ours = [0, 2]
+    for name in ("obs", "actions", "log_probs", "values", "rewards", "dones"):
+        np.testing.assert_array_equal(getattr(mixed, name)[:, ours], getattr(alone, name)[:, ours], err_msg=name)
+    # the state observation (joints, torso, ball) of the server's envs is the server's, not our world's
+    server = mixed.obs[:, [1, 3]]
+    assert np.all(np.isfinite(server)) and not np.allclose(server, alone.obs[:, [1, 3]], atol=1e-3)

@@ -49,10 +49,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--sim",
-        choices=("mujoco", "simspark"),
+        choices=("mujoco", "simspark", "mujoco+simspark"),
         default="mujoco",
         help="where the kicks train (default mujoco: k2p's kick world; simspark: the league's server "
-        "rcssserver3d, one local server per env, the Nao only)",
+        "rcssserver3d, one local server per env, the Nao only; mujoco+simspark: half the envs in each)",
     )
     parser.add_argument("--samples", type=int, default=200_000, help="agent samples to train on (default 200000)")
     parser.add_argument("--workers", type=int, default=2, help="sampling processes (default 2)")
@@ -216,7 +216,7 @@ def run(args: argparse.Namespace) -> int:
 
         # the normaliser the run it starts from was trained with
         config = config.with_(obs_min_std=load_run(run_checkpoint(args.init)).config.obs_min_std)
-    if config.sim == "simspark":  # before any worker starts: a missing server is one line
+    if "simspark" in config.sim:  # before any worker starts: a missing server is one line
         from k2p.motion.simspark import find_server
 
         find_server()
