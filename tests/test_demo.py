@@ -18,7 +18,7 @@ import pytest
 
 from k2p.finetune.config import FinetuneConfig, PPOConfig
 from k2p.finetune.demo import DemoConfig, demo_config, run_demo
-from k2p.finetune.demo.config import DEFAULT_KICK, FINETUNE, FULL, QUICK
+from k2p.finetune.demo.config import DEFAULT_KICK, FINETUNE, FULL, QUICK, SEARCHED_KICK
 from k2p.finetune.demo.report import comparison_rows, markdown_table, report_from_dict, rows_as_json
 from k2p.finetune.demo.stages import Stages, stage_key
 from k2p.imitation.train import TrainConfig
@@ -122,11 +122,17 @@ def test_full_and_quick_share_the_finetune_settings_and_differ_in_budgets():
     assert FULL.finetune is FINETUNE
     budgets = {k: getattr(FINETUNE, k) for k in ("samples", "envs_per_worker", "checkpoint_every")}
     assert QUICK.finetune.with_(**budgets) == FINETUNE  # the budgets: samples, worlds per worker, checkpoints
+    for quick, full in zip(QUICK.polish, FULL.polish, strict=True):
+        assert quick.with_(**{k: getattr(full, k) for k in budgets}) == full
+    assert [p.sim for p in FULL.polish] == ["mujoco+simspark"]
     assert QUICK.finetune.samples < FULL.finetune.samples and QUICK.simspark_trials < FULL.simspark_trials
     assert QUICK.trials < FULL.trials == 100
     seeded = demo_config(True, seed=3)
     assert (seeded.seed, seeded.clone.seed, seeded.finetune.seed) == (3, 3, 3)
-    assert FULL.kick == DEFAULT_KICK and DEFAULT_KICK.is_file()
+    # the demo clones the searched kick and compares every kick with the default it was searched from
+    assert FULL.kick == SEARCHED_KICK and FULL.searched_from() == DEFAULT_KICK and DEFAULT_KICK.is_file()
+    assert replace(FULL, kick=DEFAULT_KICK).searched_from() is None  # the kick itself is no second row
+    assert replace(FULL, baseline=None).searched_from() is None
     with pytest.raises(ConfigError, match="trials must be an integer >= 1"):
         DemoConfig(trials=0)
 
@@ -158,14 +164,18 @@ def _stage_log(result) -> dict[str, bool]:
 
 def test_tiny_demo_writes_everything_and_reruns_only_what_changed(tmp_path):
     out = tmp_path / "demo"
-    tiny = _tiny(DEFAULT_KICK)
+    tiny = _tiny(SEARCHED_KICK)
     first = run_demo(tiny, out, simspark="off")
     for name in ("report.md", "report.json", "learning_curve.png", "landing.png", "joints.png"):
         assert (out / name).stat().st_size > 500, name
     summary = json.loads((out / "report.json").read_text())
-    assert [r["source"] for r in summary["rows"]] == ["keyframes", "clone", "fine-tuned"]
+    assert [r["source"] for r in summary["rows"]] == ["keyframes", "searched", "clone", "fine-tuned"]
+    assert summary["searched_from"].endswith("k2p_kick_right.kf.toml") and "searched by `k2p tune`" in first.markdown
+    keyframes, searched = (r["kick_world"]["distance_mean_m"] for r in summary["rows"][:2])
+    assert summary["rows"][1]["share_of_baseline"] == pytest.approx(searched / keyframes)
     assert all(r["kick_world"]["trials"] == 2 and r["simspark"] is None for r in summary["rows"])
     assert summary["finetune"]["samples"] == 210 and summary["finetune"]["last_update_distance_m"] is not None
+    assert [r["stage"] for r in summary["runs"]] == ["finetune"]  # no server: no polish
     assert not any(_stage_log(first).values())
     assert "| fine-tuned |" in first.markdown and "`--simspark off`" in first.markdown
 
@@ -175,7 +185,8 @@ def test_tiny_demo_writes_everything_and_reruns_only_what_changed(tmp_path):
 
     (out / "clone.pt").write_bytes((out / "clone.pt").read_bytes() + b"\0")  # a damaged output
     mended = _stage_log(run_demo(tiny, out, simspark="off"))
-    assert mended["dataset"] and mended["eval.keyframes.mujoco"] and not mended["clone"]
+    assert mended["dataset"] and mended["eval.keyframes.mujoco"] and mended["eval.searched.mujoco"]
+    assert not mended["clone"]
 
     # another fine-tuning seed: the old run's checkpoint is not resumed (its config differs)
     other = replace(tiny, finetune=tiny.finetune.with_(seed=1))
@@ -189,6 +200,8 @@ def test_tiny_demo_writes_everything_and_reruns_only_what_changed(tmp_path):
 def test_bad_demo_inputs_are_one_line_errors(tmp_path):
     with pytest.raises(ConfigError, match="no such kick file"):
         run_demo(replace(FULL, kick=tmp_path / "none.kf.toml"), tmp_path / "d")
+    with pytest.raises(ConfigError, match="base.kf.toml: no such kick file"):
+        run_demo(replace(FULL, baseline=tmp_path / "base.kf.toml"), tmp_path / "d")
     with pytest.raises(ConfigError, match="simspark 'maybe'; valid: auto, on, off"):
         run_demo(FULL, tmp_path / "d", simspark="maybe")
     result = subprocess.run(
@@ -220,8 +233,8 @@ def test_quick_demo_end_to_end(quick_demo):
     out, result = quick_demo
     summary = json.loads((out / "report.json").read_text())
     rows = {r["source"]: r for r in summary["rows"]}
-    assert list(rows) == ["keyframes", "clone", "fine-tuned"]
-    assert "| keyframes | 100 % |" in result.stdout and result.stdout.count("\n| ") == 4
+    assert list(rows) == ["keyframes", "searched", "clone", "fine-tuned"]
+    assert "| keyframes | 100 % |" in result.stdout and result.stdout.count("\n| ") == 5
     kf = rows["keyframes"]["kick_world"]
     # docs/cloning.md: every kick of the keyframes counts, the clone kicks 88-89 % as far, neither falls
     assert (
@@ -230,16 +243,18 @@ def test_quick_demo_end_to_end(quick_demo):
         and kf["fall_rate"] == 0.0
         and kf["distance_mean_m"] > 4.0
     )
-    # docs/demo.md: the quick demo's clone at 90 % of the keyframes' distance, its fine-tuning at 97 %
-    for name, (low, high) in {"clone": (0.8, 1.0), "fine-tuned": (0.8, 1.3)}.items():
+    # docs/demo.md: the searched keyframes at 127 % of the keyframes' distance, their clone at 97 %, and
+    # after the quick demo's 3 updates of the actor the fine-tuned kick at 142 % (it falls in 20 %)
+    bounds = {"searched": (1.15, 1.4, 0.0), "clone": (0.8, 1.1, 0.0), "fine-tuned": (1.0, 1.6, 0.4)}
+    for name, (low, high, falls) in bounds.items():
         figures = rows[name]["kick_world"]
-        assert figures["accuracy"] >= 0.95 and figures["fall_rate"] == 0.0, name
+        assert figures["accuracy"] >= 0.95 and figures["fall_rate"] <= falls, name
         assert low <= rows[name]["share_of_baseline"] <= high, name
-    assert summary["finetune"]["samples"] == QUICK.finetune.samples
+    assert summary["finetune"]["updates"] == 8 and summary["finetune"]["samples"] >= QUICK.finetune.samples
     assert np.isfinite(summary["finetune"]["last_update_distance_m"])
     again = subprocess.run([*QUICK_ARGS, "-o", str(out)], capture_output=True, text=True, cwd=ROOT)
     assert again.returncode == 0
-    assert again.stderr.count(": reused (") == 9  # dataset, clone, finetune, 3 evals, 3 rollouts
+    assert again.stderr.count(": reused (") == 11  # dataset, clone, finetune, 4 evals, 4 rollouts
 
 
 @pytest.mark.slow
@@ -271,8 +286,14 @@ def test_quick_demo_with_the_server_has_a_simspark_column(tmp_path):
     args = [sys.executable, "-m", "k2p.cli", "demo", "--quick", "--no-view", "--simspark", "on"]
     result = subprocess.run([*args, "-o", str(tmp_path / "d")], capture_output=True, text=True, cwd=ROOT)
     assert result.returncode == 0, result.stderr[-2000:]
-    rows = json.loads((tmp_path / "d" / "report.json").read_text())["rows"]
+    summary = json.loads((tmp_path / "d" / "report.json").read_text())
+    rows = summary["rows"]
     assert "SimSpark (4 kicks)" in result.stdout
+    # the fine-tuned kick is polished in both worlds at once
+    assert [(r["stage"], r["sim"]) for r in summary["runs"]] == [("finetune", "mujoco"), ("polish1", "mujoco+simspark")]
+    assert summary["sources"]["fine-tuned"].endswith("polish1/checkpoint.pt")
+    assert [r["updates"] for r in summary["runs"]] == [8, 1]  # QUICK's budgets in updates of the clone's kick
+    assert summary["finetune"]["samples"] == sum(r["samples"] for r in summary["runs"])
     for row in rows:
         ss = row["simspark"]
         # docs/simspark.md: the default kick and its clone count every kick in the server, about 5 m

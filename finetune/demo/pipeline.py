@@ -1,11 +1,13 @@
-"""``run_demo``: the default kick -> dataset -> clone -> fine-tuned kick, the three evaluated
-under the same protocol and trial seeds, compared in a table and pictures.
+"""``run_demo``: the searched default kick -> dataset -> clone -> fine-tuned kick, evaluated beside
+the default kick it was searched from under the same protocol and trial seeds, compared in a
+table and pictures.
 
 Stages and their outputs in the demo folder (each reused when its stamp matches, stages.py):
 
     dataset      kick.npz                       the kick executed by its runtime, 20 ms samples
     clone        clone.pt                       the 75-50-23 clone (imitation.train)
     finetune     finetune/checkpoint.pt         PPO from the clone (finetune.runner); a killed run resumes
+    polish<i>    polish<i>/checkpoint.pt        with a server: PPO from the run before (DemoConfig.polish)
     eval.*       eval/<source>.<sim>.json       the protocol's report with every trial
     rollout.*    rollouts/<source>.npz          trial 0 in the kick world (``k2p view`` shows it)
     (always)     report.md, report.json, learning_curve.png, landing.png, joints.png
@@ -23,6 +25,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
+from k2p.finetune.config import FinetuneConfig
 from k2p.motion.dataset import file_sha256
 from k2p.motion.errors import ConfigError
 from k2p.motion.evaluate import Protocol
@@ -59,7 +62,8 @@ class _NullBar:
 class DemoResult:
     folder: Path
     sources: dict[str, Path]
-    """Label -> the file of each kick source (keyframes, clone, fine-tuned)."""
+    """Label -> the file of each kick source (keyframes, searched when the kick was searched from
+    them, clone, fine-tuned)."""
     reports: dict[str, dict[str, KickReport]]
     """Simulator -> label -> report."""
     markdown: str
@@ -81,8 +85,9 @@ class Demo:
     ) -> None:
         if simspark not in SIMSPARK_CHOICES:
             raise ConfigError(f"simspark {simspark!r}; valid: {', '.join(SIMSPARK_CHOICES)}")
-        if not config.kick.is_file():
-            raise ConfigError(f"{config.kick}: no such kick file")
+        for kick in (config.kick, config.baseline):
+            if kick is not None and not kick.is_file():
+                raise ConfigError(f"{kick}: no such kick file")
         self.config = config
         self.folder = Path(folder)
         self.stages = Stages(self.folder)
@@ -158,24 +163,32 @@ class Demo:
                 )
         return out
 
-    def finetune(self, clone_path: Path) -> Path:
+    def finetune(
+        self, clone_path: Path, name: str = "finetune", config: FinetuneConfig | None = None, init: Path | None = None
+    ) -> Path:
+        """PPO from the clone in ``DIR/<name>`` (``config``: the demo's ``finetune``), from the
+        weights of the run ``init`` when given (a polish)."""
         from k2p.finetune.reference import clone_reference, default_steps_per_env
         from k2p.finetune.runner import CHECKPOINT, Runner
         from k2p.imitation.checkpoint import load_checkpoint
 
-        run_dir = self.folder / "finetune"
+        run_dir = self.folder / name
         out = run_dir / CHECKPOINT
         clone = load_checkpoint(clone_path)
-        config = self.config.finetune.with_(world=WorldConfig(robot_type=clone.config.robot_type))
+        config = (config or self.config.finetune).with_(world=WorldConfig(robot_type=clone.config.robot_type))
         if self.config.kicks_per_update:
             steps = default_steps_per_env(clone_reference(clone.net), self.config.kicks_per_update)
             config = config.with_(steps_per_env=steps)
-        key = stage_key({"clone": file_sha256(clone_path), "finetune": json.loads(config.to_json())})
-        with self._stage("finetune", key, [out]) as run:
+        inputs = {"clone": file_sha256(clone_path), "finetune": json.loads(config.to_json())}
+        if init is not None:  # the weights it starts from, not where they lie
+            inputs["init"] = file_sha256(init)
+            config = config.with_(init_from=str(init.resolve()))
+        key = stage_key(inputs)
+        with self._stage(name, key, [out]) as run:
             if run:
-                if self.stages.started_with("finetune") != key and run_dir.exists():
+                if self.stages.started_with(name) != key and run_dir.exists():
                     shutil.rmtree(run_dir)  # another clone or config: its checkpoint cannot be resumed
-                self.stages.start("finetune", key)
+                self.stages.start(name, key)
                 runner = Runner(config, clone.net, run_dir, resume=True)
                 if runner.reference.kick_cycles > config.steps_per_env:
                     raise ConfigError(
@@ -183,12 +196,21 @@ class Demo:
                         f"{config.steps_per_env} cycles per env and update: no episode would end"
                     )
                 if runner.ckpt.update:
-                    self.say(f"finetune: resuming at update {runner.ckpt.update} of {config.updates}")
+                    self.say(f"{name}: resuming at update {runner.ckpt.update} of {config.updates}")
                 total = config.updates * config.samples_per_update
-                with self.bar("finetune", total, "sample") as bar:
+                where = f" ({SIM_LABELS.get(config.sim, 'both worlds')})" if init is not None else ""
+                with self.bar(f"{name}{where}", total, "sample") as bar:
                     bar.update(runner.ckpt.samples)
                     runner.train(lambda figures: bar.update(figures["samples"]))
         return out
+
+    def polish(self, clone_path: Path, finetuned: Path) -> list[Path]:
+        """The polish runs (``DemoConfig.polish``), each from the one before: their checkpoints."""
+        runs = []
+        for i, config in enumerate(self.config.polish, 1):
+            finetuned = self.finetune(clone_path, f"polish{i}", config, init=finetuned)
+            runs.append(finetuned)
+        return runs
 
     def evaluate(self, label: str, path: Path, sim: str) -> KickReport:
         from k2p.motion.evaluate import evaluate, prepare
@@ -280,8 +302,17 @@ class Demo:
         with_ss = self.use_simspark()
         dataset = self.dataset()
         clone = self.clone(dataset)
-        finetuned = self.finetune(clone)
-        sources = {"keyframes": self.config.kick, "clone": clone, "fine-tuned": finetuned}
+        runs = [self.finetune(clone)]
+        if with_ss:  # the server polish needs the server
+            runs += self.polish(clone, runs[0])
+        finetuned = runs[-1]
+        baseline = self.config.searched_from()
+        start = (
+            {"keyframes": self.config.kick}
+            if baseline is None
+            else {"keyframes": baseline, "searched": self.config.kick}
+        )
+        sources = {**start, "clone": clone, "fine-tuned": finetuned}
         reports: dict[str, dict[str, KickReport]] = {"mujoco": {}}
         for label, path in sources.items():
             reports["mujoco"][label] = self.evaluate(label, path, "mujoco")
@@ -291,19 +322,20 @@ class Demo:
                 "The SimSpark kicks had not run when this report was written; the same command with the same "
                 "`-o` runs them."
             )
-        result = self.write_report(sources, reports, rollouts, time.perf_counter() - t0)
+        result = self.write_report(sources, runs, reports, rollouts, time.perf_counter() - t0)
         if with_ss:  # the slow one last: the kick world's table is on disk before it starts
             reports["simspark"] = {label: self.evaluate(label, path, "simspark") for label, path in sources.items()}
-            result = self.write_report(sources, reports, rollouts, time.perf_counter() - t0)
+            result = self.write_report(sources, runs, reports, rollouts, time.perf_counter() - t0)
         return result
 
-    def write_report(self, sources: dict[str, Path], reports, rollouts, wall_s: float) -> DemoResult:
+    def write_report(self, sources: dict[str, Path], runs: list[Path], reports, rollouts, wall_s: float) -> DemoResult:
         from k2p.finetune.checkpoint import load_checkpoint
         from k2p.finetune.plot import learning_curve
 
         rows = comparison_rows(reports["mujoco"], reports.get("simspark"))
         table = markdown_table(rows)
-        history = load_checkpoint(sources["fine-tuned"]).history
+        histories = [load_checkpoint(run).history for run in runs]
+        history = [h for runs_history in histories for h in runs_history]  # the polish after the run it polished
         learning_curve(history, self.folder / "learning_curve.png", title="k2p demo: fine-tuning the clone")
         plots.landing_points(
             {SIM_LABELS[sim]: by_source for sim, by_source in reports.items()}, self.folder / "landing.png"
@@ -315,10 +347,15 @@ class Demo:
             "date_utc": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M"),
             "kick": _shown(self.config.kick),
             "kick_sha256": file_sha256(self.config.kick),
+            "searched_from": None if (base := self.config.searched_from()) is None else _shown(base),
             "sources": {label: _shown(path) for label, path in sources.items()},
             "simulators": [SIM_LABELS[s] for s in reports],
             "rows": rows_as_json(rows),
             "finetune": _finetune_figures(history),
+            "runs": [
+                {"stage": run.parent.name, "sim": load_checkpoint(run).config.sim, **_finetune_figures(h)}
+                for run, h in zip(runs, histories, strict=True)
+            ],
             "stages": self.log,
             "wall_s": wall_s,
             "stages_wall_s": sum(s["wall_s"] or 0.0 for s in self.log.values()),
@@ -352,18 +389,29 @@ def _finetune_figures(history: list[dict]) -> dict:
 
 def _markdown(config: DemoConfig, table: str, summary: dict, simspark_note: str) -> str:
     ft, c = summary["finetune"], config
+    searched = summary["searched_from"]
+    polished = "".join(
+        f", then {r['samples']:,} from that in {SIM_LABELS.get(r['sim'], 'the kick world and SimSpark')}"
+        for r in summary["runs"][1:]
+    )
+    start = (
+        f"keyframes (`{searched}`) searched by `k2p tune` → searched keyframes (`{summary['kick']}`)"
+        if searched
+        else "keyframes"
+    )
     ss = (
         f" In SimSpark (rcssserver3d 0.7.3), the first {c.simspark_trials} of the same ball spots."
         if "SimSpark" in summary["simulators"]
         else f" {simspark_note}"
     )
     return (
-        f"# k2p demo: keyframes, clone and fine-tuned kick\n\n"
+        f"# k2p demo: {'keyframes, searched keyframes' if searched else 'keyframes'}, clone and fine-tuned kick\n\n"
         f"Kick `{summary['kick']}` (sha256 {summary['kick_sha256'][:16]}…), seed {c.seed}, "
         f"{summary['date_utc']} UTC; the stages took {summary['stages_wall_s'] / 60:.1f} min "
         f"(this run {summary['wall_s'] / 60:.1f} min).\n\n"
-        f"keyframes → dataset (`kick.npz`) → clone (`clone.pt`, the 75-50-23 network) → fine-tuned "
-        f"(`finetune/checkpoint.pt`: PPO from the clone, {ft['samples']:,} samples in {ft['updates']} updates). "
+        f"{start} → dataset (`kick.npz`) → clone (`clone.pt`, the 75-50-23 network) → fine-tuned "
+        f"(`{summary['sources']['fine-tuned']}`: PPO from the clone{polished}, {ft['samples']:,} samples in "
+        f"{ft['updates']} updates). "
         f"Each source kicked {c.trials} times in the MuJoCo kick world from the same ball spots "
         f"(± {c.finetune.world.ball_offset_range_m} m, seed {c.seed}).{ss}\n\n"
         f"{table}\n"
@@ -373,7 +421,7 @@ def _markdown(config: DemoConfig, table: str, summary: dict, simspark_note: str)
         "size; falls: robot not upright 1 s after the kick; distance vs keyframes: mean distance over the "
         "keyframe kick's. The protocol: docs/protocol.md.\n\n"
         "Pictures: `learning_curve.png` (fine-tuning), `landing.png` (ball rest points), `joints.png` "
-        "(the kicking leg in trial 0). `k2p view` shows the three kicks: "
+        "(the kicking leg in trial 0). `k2p view` shows the kicks: "
         f"`k2p view {' '.join(summary['sources'].values())}`.\n"
     )
 

@@ -1,11 +1,12 @@
-"""``k2p demo``: default kick -> dataset -> clone -> fine-tuned kick, the three compared under the
-100-kick protocol (table, plots), then the viewer (``k2p.finetune.demo``)."""
+"""``k2p demo``: the searched default kick -> dataset -> clone -> fine-tuned kick, compared with the
+default kick under the 100-kick protocol (table, plots), then the viewer (``k2p.finetune.demo``)."""
 
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 from ._options import note
@@ -13,7 +14,7 @@ from ._options import note
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from k2p.finetune.demo import SIMSPARK_CHOICES
-    from k2p.finetune.demo.config import DEFAULT_KICK
+    from k2p.finetune.demo.config import SEARCHED_KICK
 
     parser.add_argument(
         "--quick", action="store_true", help="small budgets (8 PPO updates, 4 SimSpark kicks per source): minutes"
@@ -30,8 +31,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--kick",
         type=Path,
-        default=DEFAULT_KICK,
-        help="keyframe file to start from (default: our keyframes/k2p_kick_right.kf.toml)",
+        default=None,
+        help="keyframe file to clone and fine-tune (default: our keyframes/k2p_kick_right_searched.kf.toml, "
+        f"the searched {SEARCHED_KICK.name.replace('_searched', '')})",
+    )
+    parser.add_argument(
+        "--baseline",
+        type=Path,
+        default=None,
+        help="keyframe file KICK was searched from (k2p tune): kicked beside it, the row every distance is "
+        "compared with (default: our keyframes/k2p_kick_right.kf.toml without --kick, none with it)",
     )
     parser.add_argument(
         "--simspark",
@@ -55,10 +64,10 @@ def run(args: argparse.Namespace) -> int:
     folder = args.output or Path("runs/demo-quick" if args.quick else "runs/demo")
     check_output(folder / "report.md", (".md",), "demo report")
     config = demo_config(args.quick, args.seed)
-    if args.kick != config.kick:
-        from dataclasses import replace
-
-        config = replace(config, kick=args.kick)
+    if args.kick is not None:  # another kick: no baseline unless one is named
+        config = replace(config, kick=args.kick, baseline=args.baseline)
+    elif args.baseline is not None:
+        config = replace(config, baseline=args.baseline)
     torch.set_num_threads(1)  # the command owns its process; PPO's learner runs on one thread too
 
     def bar(desc: str, total: int, unit: str):
