@@ -390,10 +390,9 @@ def _finetune_figures(history: list[dict]) -> dict:
 def _markdown(config: DemoConfig, table: str, summary: dict, simspark_note: str) -> str:
     ft, c = summary["finetune"], config
     searched = summary["searched_from"]
-    polished = "".join(
-        f", then {r['samples']:,} from that in {SIM_LABELS.get(r['sim'], 'the kick world and SimSpark')}"
-        for r in summary["runs"][1:]
-    )
+    where = {"mujoco": "the kick world", "simspark": "SimSpark", "mujoco+simspark": "the kick world and SimSpark"}
+    runs = [f"{r['samples']:,} samples in {where.get(r['sim'], r['sim'])}" for r in summary["runs"]]
+    polished = runs[0] + "".join(f", then {run} from those weights" for run in runs[1:])
     start = (
         f"keyframes (`{searched}`) searched by `k2p tune` → searched keyframes (`{summary['kick']}`)"
         if searched
@@ -410,8 +409,8 @@ def _markdown(config: DemoConfig, table: str, summary: dict, simspark_note: str)
         f"{summary['date_utc']} UTC; the stages took {summary['stages_wall_s'] / 60:.1f} min "
         f"(this run {summary['wall_s'] / 60:.1f} min).\n\n"
         f"{start} → dataset (`kick.npz`) → clone (`clone.pt`, the 75-50-23 network) → fine-tuned "
-        f"(`{summary['sources']['fine-tuned']}`: PPO from the clone{polished}, {ft['samples']:,} samples in "
-        f"{ft['updates']} updates). "
+        f"(`{summary['sources']['fine-tuned']}`: PPO from the clone, {polished}; "
+        f"{ft['samples']:,} samples in {ft['updates']} updates). "
         f"Each source kicked {c.trials} times in the MuJoCo kick world from the same ball spots "
         f"(± {c.finetune.world.ball_offset_range_m} m, seed {c.seed}).{ss}\n\n"
         f"{table}\n"
