@@ -719,7 +719,8 @@ def test_bench_measures_the_finetune_run_of_a_clone(clone, tmp_path, capsys):
     assert len(rounds) == 2
     for r in rounds:
         # the same world on the same CPU as bench's own 1-thread figure, within the shared CPU's swings
-        assert r["world_1_thread_cycles_per_s"] == pytest.approx(out["results"][0]["world_cycles_per_s"], rel=0.5)
+        # (its speed changes by a third from one second to the next; CI once saw 636 against 962 cycles/s)
+        assert 1 / 3 < r["world_1_thread_cycles_per_s"] / out["results"][0]["world_cycles_per_s"] < 3
         assert r["ratio"] == pytest.approx(r["training_samples_per_s"] / r["world_1_thread_cycles_per_s"])
     assert out["training_vs_1_thread_world"] == pytest.approx((rounds[0]["ratio"] + rounds[1]["ratio"]) / 2)
 
