@@ -45,9 +45,9 @@ FINETUNE = HYBRID_DEFAULTS.config(
     obs="ball", actor="residual", reward=DEMO_REWARD, samples=1_000_000, workers=2, checkpoint_every=5
 )
 """The fine-tuning run of the full demo: ``k2p finetune clone.pt --obs ball --reward
-rnr+lateral+fall+clearance+ret --samples 1000000`` (``k2p finetune``'s defaults for a run from the
-clone, the ball observation, the toe's clearance); its ``steps_per_env`` is set from the clone
-(``DemoConfig.kicks_per_update``)."""
+rnr+lateral:2+fall+clearance+ret --samples 1000000`` (``k2p finetune``'s defaults for a run from
+the clone, the ball observation, the doubled lateral term, the toe's clearance); its
+``steps_per_env`` is set from the clone (``DemoConfig.kicks_per_update``)."""
 
 POLISH_REWARD = RewardSpec.parse("rnr+lateral:2+fall+ret")
 """The polish's reward: the demo's without ``clearance``, whose 10 mm margin covers the gap between

@@ -40,6 +40,12 @@ from .stages import Stages, stage_key
 
 SIMS: tuple[str, ...] = ("mujoco", "simspark")
 SIM_LABELS: dict[str, str] = {"mujoco": "kick world", "simspark": "SimSpark"}
+TRAINING_WORLDS: dict[str, str] = {
+    "mujoco": "the kick world",
+    "simspark": "SimSpark",
+    "mujoco+simspark": "the kick world and SimSpark",
+}
+"""Where a fine-tuning run's envs kicked (``FinetuneConfig.sim``), in the report's words."""
 SIMSPARK_CHOICES: tuple[str, ...] = ("auto", "on", "off")
 """``auto``: a SimSpark column when a server is found; ``on``: required; ``off``: never."""
 
@@ -198,7 +204,7 @@ class Demo:
                 if runner.ckpt.update:
                     self.say(f"{name}: resuming at update {runner.ckpt.update} of {config.updates}")
                 total = config.updates * config.samples_per_update
-                where = f" ({SIM_LABELS.get(config.sim, 'both worlds')})" if init is not None else ""
+                where = f" ({TRAINING_WORLDS[config.sim]})" if init is not None else ""
                 with self.bar(f"{name}{where}", total, "sample") as bar:
                     bar.update(runner.ckpt.samples)
                     runner.train(lambda figures: bar.update(figures["samples"]))
@@ -334,8 +340,8 @@ class Demo:
 
         rows = comparison_rows(reports["mujoco"], reports.get("simspark"))
         table = markdown_table(rows)
-        histories = [load_checkpoint(run).history for run in runs]
-        history = [h for runs_history in histories for h in runs_history]  # the polish after the run it polished
+        checkpoints = [load_checkpoint(run) for run in runs]
+        history = [h for ckpt in checkpoints for h in ckpt.history]  # the polish after the run it polished
         learning_curve(history, self.folder / "learning_curve.png", title="k2p demo: fine-tuning the clone")
         plots.landing_points(
             {SIM_LABELS[sim]: by_source for sim, by_source in reports.items()}, self.folder / "landing.png"
@@ -353,8 +359,8 @@ class Demo:
             "rows": rows_as_json(rows),
             "finetune": _finetune_figures(history),
             "runs": [
-                {"stage": run.parent.name, "sim": load_checkpoint(run).config.sim, **_finetune_figures(h)}
-                for run, h in zip(runs, histories, strict=True)
+                {"stage": run.parent.name, "sim": ckpt.config.sim, **_finetune_figures(ckpt.history)}
+                for run, ckpt in zip(runs, checkpoints, strict=True)
             ],
             "stages": self.log,
             "wall_s": wall_s,
@@ -390,8 +396,7 @@ def _finetune_figures(history: list[dict]) -> dict:
 def _markdown(config: DemoConfig, table: str, summary: dict, simspark_note: str) -> str:
     ft, c = summary["finetune"], config
     searched = summary["searched_from"]
-    where = {"mujoco": "the kick world", "simspark": "SimSpark", "mujoco+simspark": "the kick world and SimSpark"}
-    runs = [f"{r['samples']:,} samples in {where.get(r['sim'], r['sim'])}" for r in summary["runs"]]
+    runs = [f"{r['samples']:,} samples in {TRAINING_WORLDS[r['sim']]}" for r in summary["runs"]]
     polished = runs[0] + "".join(f", then {run} from those weights" for run in runs[1:])
     start = (
         f"keyframes (`{searched}`) searched by `k2p tune` → searched keyframes (`{summary['kick']}`)"
