@@ -12,6 +12,8 @@ from ._options import add_robot_option, check_robot_agrees
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from k2p.finetune.worlds import SIMULATORS
+
     parser.add_argument(
         "clone", type=Path, help="clone checkpoint (.pt, from `k2p clone`): the start and the reference kick"
     )
@@ -49,7 +51,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--sim",
-        choices=("mujoco", "simspark", "mujoco+simspark"),
+        choices=SIMULATORS,
         default="mujoco",
         help="where the kicks train (default mujoco: k2p's kick world; simspark: the league's server "
         "rcssserver3d, one local server per env, the Nao only; mujoco+simspark: half the envs in each)",
